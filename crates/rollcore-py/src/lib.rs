@@ -1,0 +1,17 @@
+//! `rollmotion._rollcore`: the pyo3 bindings of rollcore. Argument conversion, the release of
+//! the interpreter and error conversion live here; every computation lives in rollcore.
+
+use pyo3::prelude::*;
+
+mod errors;
+mod model;
+mod simulate;
+
+#[pymodule]
+fn _rollcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<model::CoreModel>()?;
+    m.add_function(wrap_pyfunction!(simulate::simulate_py, m)?)?;
+    m.add("DEFAULT_MAX_BYTES", rollcore::rk4::DEFAULT_MAX_BYTES)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

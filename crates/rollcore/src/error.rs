@@ -1,0 +1,73 @@
+//! The one error type of the core. Every variant carries the offending data, and its message
+//! names the argument and the value, so that the Python layer can pass it on unchanged.
+
+use std::fmt;
+
+/// What went wrong, with the data that shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RollError {
+    /// `dt` not finite or not > 0.
+    InvalidStep { dt: f64 },
+    /// `t_end` negative or not finite.
+    InvalidDuration { t_end: f64 },
+    /// A model coefficient that is not finite.
+    NonFiniteCoefficient { name: &'static str, value: f64 },
+    /// An initial condition (or another value that must be finite) that is not.
+    NonFinite { name: &'static str, value: f64 },
+    /// Any other argument outside its domain: `name = value: requirement`.
+    InvalidArgument {
+        name: &'static str,
+        value: String,
+        requirement: &'static str,
+    },
+    /// The output asked for would exceed the memory limit.
+    OutputTooLarge { bytes: u128, limit: u64 },
+    /// The run was stopped from outside (Ctrl-C).
+    Interrupted,
+}
+
+impl fmt::Display for RollError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::InvalidStep { dt } => write!(f, "dt = {dt}: the step must be finite and > 0"),
+            Self::InvalidDuration { t_end } => {
+                write!(f, "t_end = {t_end}: the duration must be finite and >= 0")
+            }
+            Self::NonFiniteCoefficient { name, value } => {
+                write!(f, "{name} = {value}: a model coefficient must be finite")
+            }
+            Self::NonFinite { name, value } => write!(f, "{name} = {value}: must be finite"),
+            Self::InvalidArgument {
+                name,
+                value,
+                requirement,
+            } => {
+                write!(f, "{name} = {value}: {requirement}")
+            }
+            Self::OutputTooLarge { bytes, limit } => write!(
+                f,
+                "the output would take {bytes} bytes ({:.3} GiB), more than max_bytes = {limit} \
+                 ({:.3} GiB): use a larger keep_every, a shorter t_end or raise max_bytes",
+                *bytes as f64 / GIB,
+                *limit as f64 / GIB
+            ),
+            Self::Interrupted => write!(f, "interrupted"),
+        }
+    }
+}
+
+const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
+
+impl std::error::Error for RollError {}
+
+/// Result with the core's error.
+pub type Result<T> = std::result::Result<T, RollError>;
+
+/// `Ok(())` when `value` is finite, else [`RollError::NonFinite`] naming it.
+pub fn require_finite(name: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(RollError::NonFinite { name, value })
+    }
+}

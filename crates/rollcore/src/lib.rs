@@ -1,0 +1,17 @@
+//! rollcore: nonlinear ship roll motion in the time domain, in pure Rust.
+//!
+//! ```text
+//! x'' + D(x') + R(x) = F(t)
+//! ```
+//!
+//! - [`model`]: the model family (damping, restoring and wave moments);
+//! - [`rk4`]: classical fixed-step RK4 for one trajectory, generic over the state size;
+//! - [`error`]: the one error type, whose messages name the argument and the value.
+
+pub mod error;
+pub mod model;
+pub mod rk4;
+
+pub use error::{Result, RollError};
+pub use model::{Damping, Harmonic, Restoring, RollModel};
+pub use rk4::{RunOptions, Status, Trajectory, simulate};

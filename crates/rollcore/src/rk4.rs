@@ -1,0 +1,426 @@
+//! Classical fixed-step fourth-order Runge-Kutta for one trajectory.
+//!
+//! ```text
+//! k1 = f(t, y)
+//! k2 = f(t + h/2, y + h/2·k1)
+//! k3 = f(t + h/2, y + h/2·k2)
+//! k4 = f(t + h, y + h·k3)
+//! y(t + h) = y + h/6·(k1 + 2·k2 + 2·k3 + k4)
+//! ```
+//!
+//! The stepper is generic over the state size (nalgebra's `SVector<f64, N>`), so one stepper
+//! serves the roll model (N = 2) and any larger system. The right-hand side writes in place and
+//! nothing is allocated per step (the shape of ode-solvers' `System`).
+//! Kutta (1901); Hairer, Nørsett and Wanner, *Solving ODEs I*, §II.1.
+
+use nalgebra::SVector;
+
+use crate::error::{Result, RollError};
+use crate::model::RollModel;
+
+/// A first-order system `y' = f(t, y)` of N states.
+pub trait OdeSystem<const N: usize> {
+    /// Writes f(t, y) into `dy`.
+    fn rhs(&self, t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>);
+}
+
+impl OdeSystem<2> for RollModel {
+    /// y = (x, v): y' = (v, F(t) - D(v) - R(x)).
+    #[inline(always)]
+    fn rhs(&self, t: f64, y: &SVector<f64, 2>, dy: &mut SVector<f64, 2>) {
+        dy[0] = y[1];
+        dy[1] = self.acceleration(t, y[0], y[1]);
+    }
+}
+
+/// The RK4 stepper with its stage vectors preallocated.
+#[derive(Debug, Clone)]
+pub struct Rk4<const N: usize> {
+    k: [SVector<f64, N>; 4],
+    stage: SVector<f64, N>,
+}
+
+impl<const N: usize> Default for Rk4<N> {
+    fn default() -> Self {
+        Self {
+            k: [SVector::zeros(); 4],
+            stage: SVector::zeros(),
+        }
+    }
+}
+
+impl<const N: usize> Rk4<N> {
+    /// Advances `y` from t to t + h in place.
+    #[inline]
+    pub fn step<S: OdeSystem<N>>(&mut self, system: &S, t: f64, y: &mut SVector<f64, N>, h: f64) {
+        let half = 0.5 * h;
+        let [k1, k2, k3, k4] = &mut self.k;
+        system.rhs(t, y, k1);
+        axpy(&mut self.stage, y, half, k1);
+        system.rhs(t + half, &self.stage, k2);
+        axpy(&mut self.stage, y, half, k2);
+        system.rhs(t + half, &self.stage, k3);
+        axpy(&mut self.stage, y, h, k3);
+        system.rhs(t + h, &self.stage, k4);
+        let sixth = h / 6.0;
+        for i in 0..N {
+            let sum = 2.0f64.mul_add(k2[i] + k3[i], k1[i] + k4[i]);
+            y[i] = sixth.mul_add(sum, y[i]);
+        }
+    }
+}
+
+/// out = y + a·k, with fused multiply-adds.
+#[inline(always)]
+fn axpy<const N: usize>(
+    out: &mut SVector<f64, N>,
+    y: &SVector<f64, N>,
+    a: f64,
+    k: &SVector<f64, N>,
+) {
+    for i in 0..N {
+        out[i] = a.mul_add(k[i], y[i]);
+    }
+}
+
+/// The time grid of a fixed-step run: `full_steps` steps of `dt`, then, when `t_end` is not a
+/// multiple of `dt`, one shorter step that lands exactly on `t_end`.
+///
+/// "A multiple" allows a relative slack of 1e-9 steps, so that t_end = 1.0 with dt = 0.1 takes
+/// ten steps, not ten and a sliver. Times are `i·dt`, never accumulated, so they do not drift.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeGrid {
+    pub dt: f64,
+    pub t_end: f64,
+    pub full_steps: u64,
+    /// The length of the final partial step (0 when there is none).
+    pub last_step: f64,
+}
+
+/// The most steps one run may take (2^53, where i·dt stops being exact in f64).
+pub const MAX_STEPS: f64 = 9_007_199_254_740_992.0;
+
+impl TimeGrid {
+    pub fn new(t_end: f64, dt: f64) -> Result<Self> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(RollError::InvalidStep { dt });
+        }
+        if !(t_end.is_finite() && t_end >= 0.0) {
+            return Err(RollError::InvalidDuration { t_end });
+        }
+        let ratio = t_end / dt;
+        if ratio >= MAX_STEPS {
+            return Err(RollError::InvalidArgument {
+                name: "t_end / dt",
+                value: format!("{ratio:e}"),
+                requirement: "more steps than one run can count (2^53): raise dt",
+            });
+        }
+        let nearest = ratio.round();
+        let (full_steps, last_step) = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+            (nearest as u64, 0.0)
+        } else {
+            let full = ratio.floor();
+            (full as u64, t_end - full * dt)
+        };
+        Ok(Self {
+            dt,
+            t_end,
+            full_steps,
+            last_step,
+        })
+    }
+
+    /// Steps in all, the partial one included.
+    pub fn steps(&self) -> u64 {
+        self.full_steps + u64::from(self.last_step > 0.0)
+    }
+
+    /// The time after step i (1-based), exactly t_end after the last.
+    #[inline]
+    pub fn time(&self, i: u64) -> f64 {
+        if i > self.full_steps {
+            self.t_end
+        } else {
+            i as f64 * self.dt
+        }
+    }
+
+    /// The length of step i (1-based).
+    #[inline]
+    pub fn step_length(&self, i: u64) -> f64 {
+        if i > self.full_steps {
+            self.last_step
+        } else {
+            self.dt
+        }
+    }
+
+    /// Points kept with every `keep_every`-th step: the start, each multiple, and the end.
+    pub fn kept_points(&self, keep_every: u64) -> u64 {
+        let steps = self.steps();
+        1 + steps / keep_every + u64::from(steps % keep_every != 0)
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Status {
+    /// Reached t_end.
+    Completed,
+    /// |x| passed the capsize angle at time `t` (interpolated within the step).
+    Capsized { t: f64 },
+    /// The state stopped being finite in the step that ends at `t`; the run keeps the last
+    /// finite state.
+    NonFinite { t: f64 },
+}
+
+/// The time at which |x| crosses `angle` in a step from (t0, x0) to (t1, x1), by linear
+/// interpolation of |x|; the sweep kernel uses the same rule.
+#[inline]
+pub fn crossing_time(t0: f64, x0: f64, t1: f64, x1: f64, angle: f64) -> f64 {
+    let (a0, a1) = (x0.abs(), x1.abs());
+    if a1 <= a0 {
+        return t1;
+    }
+    let fraction = ((angle - a0) / (a1 - a0)).clamp(0.0, 1.0);
+    fraction.mul_add(t1 - t0, t0)
+}
+
+/// What a single run asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    pub t_end: f64,
+    pub dt: f64,
+    /// Keep every n-th step (>= 1); the start and the end are always kept.
+    pub keep_every: u64,
+    /// Stop when |x| exceeds this angle (finite and > 0).
+    pub capsize_angle: Option<f64>,
+    /// Refuse an output larger than this many bytes.
+    pub max_bytes: u64,
+}
+
+/// 2 GiB, the default limit of one output.
+pub const DEFAULT_MAX_BYTES: u64 = 2 * 1024 * 1024 * 1024;
+
+/// The arrays one kept point costs in the Python output: t, x, v, a, restoring, damping.
+pub const ARRAYS_PER_POINT: u128 = 6;
+
+impl RunOptions {
+    pub fn new(t_end: f64, dt: f64) -> Self {
+        Self {
+            t_end,
+            dt,
+            keep_every: 1,
+            capsize_angle: None,
+            max_bytes: DEFAULT_MAX_BYTES,
+        }
+    }
+
+    /// The grid, after every check, with the output size refused before anything is allocated.
+    pub fn validate(&self) -> Result<TimeGrid> {
+        let grid = TimeGrid::new(self.t_end, self.dt)?;
+        if self.keep_every == 0 {
+            return Err(RollError::InvalidArgument {
+                name: "keep_every",
+                value: "0".into(),
+                requirement: "must be an integer >= 1",
+            });
+        }
+        if let Some(angle) = self.capsize_angle
+            && !(angle.is_finite() && angle > 0.0)
+        {
+            return Err(RollError::InvalidArgument {
+                name: "capsize_angle",
+                value: angle.to_string(),
+                requirement: "must be finite and > 0 (radians)",
+            });
+        }
+        let bytes = u128::from(grid.kept_points(self.keep_every)) * ARRAYS_PER_POINT * 8;
+        if bytes > u128::from(self.max_bytes) {
+            return Err(RollError::OutputTooLarge {
+                bytes,
+                limit: self.max_bytes,
+            });
+        }
+        Ok(grid)
+    }
+}
+
+/// A run's kept points and how it ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    pub t: Vec<f64>,
+    pub x: Vec<f64>,
+    pub v: Vec<f64>,
+    pub status: Status,
+}
+
+/// How often a long run asks whether it should stop (in steps).
+const INTERRUPT_EVERY: u64 = 1 << 20;
+
+/// Integrates the roll model from (x0, v0) at t = 0 with RK4.
+///
+/// `interrupted` is asked every 2^20 steps (a few milliseconds) and ends the run with
+/// [`RollError::Interrupted`] when it answers true; pass `|| false` where nothing can interrupt.
+pub fn simulate(
+    model: &RollModel,
+    x0: f64,
+    v0: f64,
+    options: &RunOptions,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<Trajectory> {
+    model.validate()?;
+    crate::error::require_finite("x0", x0)?;
+    crate::error::require_finite("v0", v0)?;
+    let grid = options.validate()?;
+    let capacity = grid.kept_points(options.keep_every) as usize;
+    let mut out = Trajectory {
+        t: Vec::with_capacity(capacity),
+        x: Vec::with_capacity(capacity),
+        v: Vec::with_capacity(capacity),
+        status: Status::Completed,
+    };
+    let push = |out: &mut Trajectory, t: f64, y: &SVector<f64, 2>| {
+        out.t.push(t);
+        out.x.push(y[0]);
+        out.v.push(y[1]);
+    };
+
+    let mut y = SVector::<f64, 2>::new(x0, v0);
+    let mut stepper = Rk4::<2>::default();
+    push(&mut out, 0.0, &y);
+    let steps = grid.steps();
+    let mut kept_last = true;
+    for i in 1..=steps {
+        if i % INTERRUPT_EVERY == 0 && interrupted() {
+            return Err(RollError::Interrupted);
+        }
+        let t0 = grid.time(i - 1);
+        let previous = y;
+        stepper.step(model, t0, &mut y, grid.step_length(i));
+        let t1 = grid.time(i);
+        if !(y[0].is_finite() && y[1].is_finite()) {
+            if !kept_last {
+                push(&mut out, t0, &previous);
+            }
+            out.status = Status::NonFinite { t: t1 };
+            return Ok(out);
+        }
+        if let Some(angle) = options.capsize_angle
+            && y[0].abs() > angle
+        {
+            push(&mut out, t1, &y);
+            out.status = Status::Capsized {
+                t: crossing_time(t0, previous[0], t1, y[0], angle),
+            };
+            return Ok(out);
+        }
+        kept_last = i % options.keep_every == 0 || i == steps;
+        if kept_last {
+            push(&mut out, t1, &y);
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Damping, Restoring};
+
+    fn linear(d1: f64, c1: f64) -> RollModel {
+        RollModel {
+            damping: Damping {
+                linear: d1,
+                ..Default::default()
+            },
+            restoring: Restoring {
+                c1,
+                ..Default::default()
+            },
+            forcing: None,
+        }
+    }
+
+    /// x'' + 2ζω x' + ω² x = 0, x(0) = 1, x'(0) = 0:
+    /// x = e^(-ζωt)(cos ωd t + ζω/ωd sin ωd t), ωd = ω√(1-ζ²).
+    fn closed_form(d1: f64, c1: f64, t: f64) -> f64 {
+        let a = 0.5 * d1;
+        let wd = (c1 - a * a).sqrt();
+        (-a * t).exp() * ((wd * t).cos() + a / wd * (wd * t).sin())
+    }
+
+    #[test]
+    fn linear_oscillator_matches_closed_form() {
+        let model = linear(0.1, 4.0);
+        let opts = RunOptions::new(20.0, 1e-3);
+        let traj = simulate(&model, 1.0, 0.0, &opts, &|| false).unwrap();
+        assert_eq!(traj.t.len(), 20_001);
+        let worst = traj
+            .t
+            .iter()
+            .zip(&traj.x)
+            .map(|(&t, &x)| (x - closed_form(0.1, 4.0, t)).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9, "max error {worst:e}");
+    }
+
+    #[test]
+    fn fourth_order_convergence() {
+        let model = linear(0.3, 2.0);
+        let error = |dt: f64| {
+            let traj = simulate(&model, 1.0, 0.0, &RunOptions::new(5.0, dt), &|| false).unwrap();
+            (traj.x.last().unwrap() - closed_form(0.3, 2.0, 5.0)).abs()
+        };
+        let (e1, e2) = (error(0.04), error(0.02));
+        let order = (e1 / e2).log2();
+        assert!((order - 4.0).abs() < 0.1, "observed order {order}");
+    }
+
+    #[test]
+    fn partial_last_step_lands_on_t_end() {
+        let grid = TimeGrid::new(1.05, 0.1).unwrap();
+        assert_eq!(grid.full_steps, 10);
+        assert!((grid.last_step - 0.05).abs() < 1e-12);
+        assert_eq!(grid.time(11), 1.05);
+        let exact = TimeGrid::new(1.0, 0.1).unwrap();
+        assert_eq!((exact.full_steps, exact.last_step), (10, 0.0));
+    }
+
+    #[test]
+    fn capsize_stops_the_run() {
+        let soft = RollModel {
+            damping: Damping::default(),
+            restoring: Restoring {
+                c1: 1.0,
+                c3: -1.0,
+                c5: 0.0,
+            },
+            forcing: None,
+        };
+        let mut opts = RunOptions::new(50.0, 0.01);
+        opts.capsize_angle = Some(1.0);
+        let traj = simulate(&soft, 0.0, 1.0, &opts, &|| false).unwrap();
+        let Status::Capsized { t } = traj.status else {
+            panic!("{:?}", traj.status)
+        };
+        assert!(t > 0.0 && t < 50.0);
+        assert!(traj.x.last().unwrap().abs() > 1.0);
+    }
+
+    #[test]
+    fn bad_steps_are_refused() {
+        let model = linear(0.1, 1.0);
+        for dt in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+            let err = simulate(&model, 1.0, 0.0, &RunOptions::new(1.0, dt), &|| false);
+            assert!(matches!(err, Err(RollError::InvalidStep { .. })));
+        }
+        let mut opts = RunOptions::new(1e9, 1e-3);
+        opts.max_bytes = 1 << 20;
+        assert!(matches!(
+            simulate(&model, 1.0, 0.0, &opts, &|| false),
+            Err(RollError::OutputTooLarge { .. })
+        ));
+    }
+}

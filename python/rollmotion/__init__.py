@@ -1,0 +1,41 @@
+"""rollmotion: nonlinear ship roll motion in the time domain, with a Rust core.
+
+.. math:: x'' + D(x') + R(x) = F(t)
+
+Models (:class:`RollModel`, :class:`Damping`, :class:`Restoring`, :class:`Harmonic`), fast
+fixed-step RK4 (:func:`simulate`), and the paper's examples and tables (:mod:`rollmotion.paper`).
+Heavy optional dependencies (matplotlib, pandas, dask, tqdm) are imported only when used.
+"""
+
+from __future__ import annotations
+
+from . import paper
+from ._rollcore import __version__
+from .errors import (
+    ConvergenceError,
+    InvalidArgumentError,
+    MissingDependencyError,
+    OutputTooLargeError,
+    RollMotionError,
+)
+from .models import Damping, Harmonic, Restoring, RollModel
+from .simulate import Status, Trajectory, simulate
+from .tables import Table
+
+__all__ = [
+    "ConvergenceError",
+    "Damping",
+    "Harmonic",
+    "InvalidArgumentError",
+    "MissingDependencyError",
+    "OutputTooLargeError",
+    "Restoring",
+    "RollModel",
+    "RollMotionError",
+    "Status",
+    "Table",
+    "Trajectory",
+    "__version__",
+    "paper",
+    "simulate",
+]

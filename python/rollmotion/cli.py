@@ -1,0 +1,185 @@
+"""The command line: ``rollmotion <command> ...`` (also ``python -m rollmotion``).
+
+Each command is a function ``_<name>(args) -> int`` with a parser built in ``_add_<name>``;
+:func:`main` turns every expected error into one line on stderr and a non-zero exit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+from .errors import RollMotionError
+
+__all__ = ["main"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error as one line, without the usage block."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+class CommandError(RollMotionError):
+    """A command-line error that is not a bad model value (a missing file, a bad TOML key)."""
+
+
+# -- reproduce ------------------------------------------------------------------------------------
+def _add_reproduce(sub: Any) -> None:
+    p = sub.add_parser(
+        "reproduce",
+        help="rebuild the paper's tables (and more) and write them to a folder",
+        description="Prints the paper's Tables 1 and 2, rebuilt with rollmotion, and writes "
+        "them as CSV into --out.",
+    )
+    p.add_argument("--out", type=Path, default=Path("rollmotion-output"),
+                   help="output folder (default: ./rollmotion-output)")  # fmt: skip
+    p.set_defaults(run=_reproduce)
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from . import paper
+
+    out: Path = args.out
+    for name, table in (("table1", paper.table1()), ("table2", paper.table2())):
+        print(table.to_text(), end="\n\n")
+        table.to_csv(out / f"{name}.csv")
+    print(f"wrote {out}/table1.csv, {out}/table2.csv")
+    return 0
+
+
+# -- simulate -------------------------------------------------------------------------------------
+_COEFFICIENT_OPTIONS = {
+    # option: (TOML table, TOML key, help)
+    "d1": ("damping", "linear", "linear damping d1 (1/s)"),
+    "d2": ("damping", "quadratic", "quadratic damping d2 of |v|*v"),
+    "d3": ("damping", "cubic", "cubic damping d3 of v^3"),
+    "s2": ("damping", "square", "the paper's square damping s2 of v^2"),
+    "c1": ("restoring", "c1", "linear restoring c1 (1/s^2)"),
+    "c3": ("restoring", "c3", "cubic restoring c3"),
+    "c5": ("restoring", "c5", "quintic restoring c5"),
+    "amplitude": ("forcing", "amplitude", "wave moment amplitude M"),
+    "frequency": ("forcing", "frequency", "wave frequency W (rad/s)"),
+    "phase": ("forcing", "phase", "wave phase (rad)"),
+}
+_RUN_OPTIONS = {
+    "x0": ("initial", "x0", 0.0, "initial roll angle (rad)"),
+    "v0": ("initial", "v0", 0.0, "initial roll velocity (rad/s)"),
+    "t_end": ("run", "t_end", None, "end time (s)"),
+    "dt": ("run", "dt", None, "RK4 step (s)"),
+    "keep_every": ("run", "keep_every", 1, "keep every n-th step"),
+    "capsize_angle": ("run", "capsize_angle", None, "stop when |x| exceeds this angle (rad)"),
+}
+
+
+def _add_simulate(sub: Any) -> None:
+    p = sub.add_parser(
+        "simulate",
+        help="integrate one roll trajectory with RK4 and write it as CSV",
+        description="Integrates x'' + D(x') + R(x) = F(t) by RK4. Coefficients come from "
+        "--config (a TOML file with tables [damping], [restoring], [forcing], [initial], "
+        "[run]) and/or options, options winning.",
+    )
+    p.add_argument("--config", type=Path, help="TOML file with the model and the run")
+    for name, (_, _, text) in _COEFFICIENT_OPTIONS.items():
+        p.add_argument(f"--{name}", type=float, help=text)
+    for name, (_, _, default, text) in _RUN_OPTIONS.items():
+        kind = int if name == "keep_every" else float
+        shown = f"{text} (default: {default})" if default is not None else text
+        p.add_argument(f"--{name.replace('_', '-')}", dest=name, type=kind, help=shown)
+    p.add_argument("--out", type=Path, help="CSV file to write (default: standard output)")
+    p.set_defaults(run=_simulate)
+
+
+def _read_toml(path: Path) -> dict[str, Any]:
+    import tomllib
+
+    try:
+        with path.open("rb") as handle:
+            data = tomllib.load(handle)
+    except OSError as err:
+        raise CommandError(f"--config {path}: {err.strerror}") from None
+    except tomllib.TOMLDecodeError as err:
+        raise CommandError(f"--config {path}: not valid TOML: {err}") from None
+    known = {"damping", "restoring", "forcing", "initial", "run"}
+    for table, values in data.items():
+        if table not in known or not isinstance(values, dict):
+            raise CommandError(f"--config {path}: unknown table [{table}] "
+                               f"(expected {', '.join(sorted(known))})")  # fmt: skip
+    return data
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    from .models import RollModel
+    from .simulate import simulate
+
+    config = _read_toml(args.config) if args.config else {}
+
+    def pick(option: str, table: str, key: str, default: Any) -> Any:
+        value = getattr(args, option)
+        return value if value is not None else config.get(table, {}).get(key, default)
+
+    coefficients = {}
+    for option, (table, key, _) in _COEFFICIENT_OPTIONS.items():
+        value = pick(option, table, key, None)
+        if value is not None:
+            coefficients[option] = value
+    run = {option: pick(option, t, k, d) for option, (t, k, d, _) in _RUN_OPTIONS.items()}
+    for required in ("t_end", "dt"):
+        if run[required] is None:
+            raise CommandError(f"--{required.replace('_', '-')} is required (or [run] {required})")
+    if "c1" not in coefficients:
+        raise CommandError("--c1 is required (or [restoring] c1)")
+    model = RollModel.from_coefficients(**coefficients)
+    x0, v0 = run.pop("x0"), run.pop("v0")
+    traj = simulate(model, x0, v0, **run)
+    if args.out is None:
+        sys.stdout.write(traj.to_csv_text())
+    else:
+        traj.to_csv(args.out)
+        print(f"wrote {args.out}: {len(traj)} points, status {traj.status.value} "
+              f"at t = {traj.t_status:g} s", file=sys.stderr)  # fmt: skip
+    return 0
+
+
+# -- entry point ----------------------------------------------------------------------------------
+_COMMANDS: tuple[Callable[[Any], None], ...] = (_add_reproduce, _add_simulate)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from ._rollcore import __version__
+
+    parser = _Parser(
+        prog="rollmotion",
+        description="Nonlinear ship roll motion: RK4, HPM series, sweeps, decay analysis.",
+    )
+    parser.add_argument("--version", action="version", version=f"rollmotion {__version__}")
+    sub = parser.add_subparsers(title="commands", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for add in _COMMANDS:
+        add(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line; returns the exit status (0 on success, 1 on a bad value or a
+    failed run, 2 on a usage error, 130 on Ctrl-C)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        status: int = args.run(args)
+        return status
+    except (RollMotionError, ValueError, OSError) as err:
+        print(f"rollmotion: error: {err}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("rollmotion: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,35 @@
+"""The one exception tree of rollmotion, shared by the Python layer and the Rust core.
+
+Every error that rollmotion raises on purpose is a :class:`RollMotionError`; those caused by a bad
+value are also :class:`ValueError`, so ``except ValueError`` keeps working.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ConvergenceError",
+    "InvalidArgumentError",
+    "MissingDependencyError",
+    "OutputTooLargeError",
+    "RollMotionError",
+]
+
+
+class RollMotionError(Exception):
+    """Base class of every error rollmotion raises on purpose."""
+
+
+class InvalidArgumentError(RollMotionError, ValueError):
+    """An argument outside its domain; the message names the argument and the value."""
+
+
+class OutputTooLargeError(InvalidArgumentError):
+    """The output asked for would exceed the memory limit; the message gives the size asked."""
+
+
+class ConvergenceError(RollMotionError):
+    """An iterative method (a fit, a root search) did not converge; the message says why."""
+
+
+class MissingDependencyError(RollMotionError, ImportError):
+    """An optional extra (plots, pandas, dask, progress bars) is not installed."""

@@ -1,0 +1,226 @@
+"""The roll model family, as frozen and validated dataclasses.
+
+.. math::
+
+    x'' + D(x') + R(x) = F(t)
+
+    D(v) = d_1 v + d_2 |v| v + d_3 v^3 + s_2 v^2,\\quad
+    R(x) = c_1 x + c_3 x^3 + c_5 x^5,\\quad
+    F(t) = M \\cos(W t + \\varphi)
+
+normalised by the roll inertia (I + A); angles in radians, time in seconds. ``s2`` is the
+paper's "square" damping v², which is not dissipative (it pushes the same way whatever the sign
+of v); ``d2`` is Bass and Haddara's physical quadratic damping |v|·v.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _rollcore
+from ._validation import finite_float
+from .errors import InvalidArgumentError
+
+__all__ = ["COEFFICIENTS", "Damping", "Harmonic", "Restoring", "RollModel"]
+
+#: The flat names of every coefficient, as used by :meth:`RollModel.coefficients`, sweeps and fits.
+COEFFICIENTS = ("d1", "d2", "d3", "s2", "c1", "c3", "c5", "amplitude", "frequency", "phase")
+
+FloatArray = NDArray[np.float64]
+
+
+def _validate_fields(obj: Any, prefix: str) -> None:
+    for f in dataclasses.fields(obj):
+        value = finite_float(f"{prefix}.{f.name}", getattr(obj, f.name))
+        object.__setattr__(obj, f.name, value)
+
+
+@dataclass(frozen=True)
+class Damping:
+    """Damping moment ``D(v) = linear·v + quadratic·|v|·v + cubic·v³ + square·v²``.
+
+    Parameters
+    ----------
+    linear : float
+        d1, in 1/s (2ζω for a linear oscillator).
+    quadratic : float
+        d2, Bass and Haddara's dissipative quadratic damping ``|v|·v``.
+    cubic : float
+        d3, the cubic term ``v³``.
+    square : float
+        s2, the paper's ``v²`` (not dissipative; kept to reproduce its tables).
+    """
+
+    linear: float = 0.0
+    quadratic: float = 0.0
+    cubic: float = 0.0
+    square: float = 0.0
+
+    def __post_init__(self) -> None:
+        _validate_fields(self, "damping")
+
+    def moment(self, v: ArrayLike) -> FloatArray:
+        """D(v), elementwise."""
+        v = np.asarray(v, dtype=np.float64)
+        return np.asarray(
+            v * (self.linear + self.quadratic * np.abs(v) + v * (self.square + self.cubic * v))
+        )
+
+
+@dataclass(frozen=True)
+class Restoring:
+    """Restoring moment ``R(x) = c1·x + c3·x³ + c5·x⁵`` (c3 < 0: a softening ship)."""
+
+    c1: float
+    c3: float = 0.0
+    c5: float = 0.0
+
+    def __post_init__(self) -> None:
+        _validate_fields(self, "restoring")
+
+    def moment(self, x: ArrayLike) -> FloatArray:
+        """R(x), elementwise."""
+        x = np.asarray(x, dtype=np.float64)
+        x2 = x * x
+        return np.asarray(x * (self.c1 + x2 * (self.c3 + x2 * self.c5)))
+
+
+@dataclass(frozen=True)
+class Harmonic:
+    """Regular beam-sea wave moment ``F(t) = amplitude·cos(frequency·t + phase)``.
+
+    ``frequency`` in rad/s must be >= 0 (0 is a constant heeling moment).
+    """
+
+    amplitude: float
+    frequency: float
+    phase: float = 0.0
+
+    def __post_init__(self) -> None:
+        _validate_fields(self, "forcing")
+        if self.frequency < 0:
+            raise InvalidArgumentError(
+                f"forcing.frequency = {self.frequency}: must be >= 0 (rad/s)"
+            )
+
+    def moment(self, t: ArrayLike) -> FloatArray:
+        """F(t), elementwise."""
+        t = np.asarray(t, dtype=np.float64)
+        return np.asarray(self.amplitude * np.cos(self.frequency * t + self.phase))
+
+
+@dataclass(frozen=True)
+class RollModel:
+    """``x'' + D(x') + R(x) = F(t)``: one degree of freedom, normalised by the roll inertia.
+
+    Examples
+    --------
+    >>> import rollmotion as rm
+    >>> model = rm.RollModel(rm.Damping(linear=0.04, quadratic=0.004),
+    ...                      rm.Restoring(c1=0.3948, c3=-0.2))
+    >>> round(model.angle_of_vanishing_stability, 4)
+    1.405
+    """
+
+    damping: Damping = field(default_factory=Damping)
+    restoring: Restoring = field(default_factory=lambda: Restoring(c1=1.0))
+    forcing: Harmonic | None = None
+
+    def __post_init__(self) -> None:
+        for name, kind in (("damping", Damping), ("restoring", Restoring)):
+            if not isinstance(getattr(self, name), kind):
+                raise InvalidArgumentError(
+                    f"{name} = {getattr(self, name)!r}: must be a rollmotion.{kind.__name__}"
+                )
+        if self.forcing is not None and not isinstance(self.forcing, Harmonic):
+            raise InvalidArgumentError(
+                f"forcing = {self.forcing!r}: must be a rollmotion.Harmonic or None"
+            )
+
+    # -- moments -------------------------------------------------------------------------------
+    def damping_moment(self, v: ArrayLike) -> FloatArray:
+        """D(v)."""
+        return self.damping.moment(v)
+
+    def restoring_moment(self, x: ArrayLike) -> FloatArray:
+        """R(x)."""
+        return self.restoring.moment(x)
+
+    def forcing_moment(self, t: ArrayLike) -> FloatArray:
+        """F(t) (zeros without forcing)."""
+        if self.forcing is None:
+            return np.zeros_like(np.asarray(t, dtype=np.float64))
+        return self.forcing.moment(t)
+
+    def acceleration(self, t: ArrayLike, x: ArrayLike, v: ArrayLike) -> FloatArray:
+        """x'' = F(t) - D(v) - R(x)."""
+        return self.forcing_moment(t) - self.damping_moment(v) - self.restoring_moment(x)
+
+    @property
+    def angle_of_vanishing_stability(self) -> float | None:
+        """The first positive root of R (radians), where the restoring moment returns to zero;
+        None when R > 0 for every x > 0, and 0.0 when c1 <= 0 (no range of stability)."""
+        return self._core.vanishing_stability_angle()
+
+    @property
+    def natural_frequency(self) -> float:
+        """ω0 = √c1 (rad/s) of the linearised model; NaN when c1 <= 0."""
+        c1 = self.restoring.c1
+        return math.sqrt(c1) if c1 > 0 else math.nan
+
+    # -- flat coefficients ---------------------------------------------------------------------
+    def coefficients(self) -> dict[str, float]:
+        """The flat coefficients d1, d2, d3, s2, c1, c3, c5 (and the forcing's, when there is
+        one), the names that sweeps and fits use."""
+        d, r = self.damping, self.restoring
+        out = {
+            "d1": d.linear, "d2": d.quadratic, "d3": d.cubic, "s2": d.square,
+            "c1": r.c1, "c3": r.c3, "c5": r.c5,
+        }  # fmt: skip
+        if self.forcing is not None:
+            f = self.forcing
+            out.update(amplitude=f.amplitude, frequency=f.frequency, phase=f.phase)
+        return out
+
+    @classmethod
+    def from_coefficients(cls, **coefficients: float) -> RollModel:
+        """A model from flat coefficients (see :data:`COEFFICIENTS`); missing ones are zero and
+        a forcing exists when ``amplitude`` or ``frequency`` is given."""
+        unknown = sorted(set(coefficients) - set(COEFFICIENTS))
+        if unknown:
+            raise InvalidArgumentError(
+                f"{unknown[0]} = {coefficients[unknown[0]]!r}: not a coefficient name "
+                f"(expected one of {', '.join(COEFFICIENTS)})"
+            )
+        c = {name: coefficients.get(name, 0.0) for name in COEFFICIENTS}
+        forcing = None
+        if "amplitude" in coefficients or "frequency" in coefficients:
+            forcing = Harmonic(c["amplitude"], c["frequency"], c["phase"])
+        return cls(
+            Damping(c["d1"], c["d2"], c["d3"], c["s2"]),
+            Restoring(c["c1"], c["c3"], c["c5"]),
+            forcing,
+        )
+
+    def replace(self, **coefficients: float) -> RollModel:
+        """A copy with some flat coefficients changed, e.g. ``model.replace(d2=0.01)``."""
+        return RollModel.from_coefficients(**{**self.coefficients(), **coefficients})
+
+    @cached_property
+    def _core(self) -> _rollcore.CoreModel:
+        """The validated description the Rust core takes (built once per model)."""
+        d, r, f = self.damping, self.restoring, self.forcing
+        return _rollcore.CoreModel(
+            d1=d.linear, d2=d.quadratic, d3=d.cubic, s2=d.square,
+            c1=r.c1, c3=r.c3, c5=r.c5,
+            amplitude=None if f is None else f.amplitude,
+            frequency=None if f is None else f.frequency,
+            phase=0.0 if f is None else f.phase,
+        )  # fmt: skip

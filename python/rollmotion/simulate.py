@@ -1,0 +1,195 @@
+"""One trajectory by classical fixed-step RK4, computed in the Rust core."""
+
+from __future__ import annotations
+
+import enum
+import os
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _rollcore
+from ._validation import finite_float, positive_int
+from .errors import InvalidArgumentError
+from .models import RollModel
+
+if TYPE_CHECKING:
+    import pandas
+
+__all__ = ["DEFAULT_MAX_BYTES", "Status", "Trajectory", "simulate"]
+
+#: The default limit of one output, 2 GiB.
+DEFAULT_MAX_BYTES: int = _rollcore.DEFAULT_MAX_BYTES
+
+FloatArray = NDArray[np.float64]
+
+
+class Status(str, enum.Enum):
+    """How a run ended."""
+
+    COMPLETED = "completed"
+    CAPSIZED = "capsized"
+    NON_FINITE = "non_finite"
+
+    def __str__(self) -> str:
+        return self.value
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """The kept points of one run.
+
+    Attributes
+    ----------
+    t, x, v : ndarray
+        Time (s), roll angle (rad) and roll velocity (rad/s).
+    a, restoring, damping : ndarray
+        Acceleration x'', restoring moment R(x) and damping moment D(x') at the same points.
+    status : Status
+        COMPLETED, CAPSIZED (|x| passed ``capsize_angle``) or NON_FINITE (the state overflowed).
+    t_status : float
+        When the run ended: t_end, the capsize time (interpolated within the step), or the end
+        of the step in which the state stopped being finite.
+    """
+
+    t: FloatArray
+    x: FloatArray
+    v: FloatArray
+    a: FloatArray
+    restoring: FloatArray
+    damping: FloatArray
+    status: Status
+    t_status: float
+    model: RollModel
+
+    @property
+    def capsized(self) -> bool:
+        return self.status is Status.CAPSIZED
+
+    @property
+    def t_capsize(self) -> float:
+        """The capsize time, NaN where the ship stayed up."""
+        return self.t_status if self.capsized else float("nan")
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def __repr__(self) -> str:
+        return (
+            f"Trajectory({len(self)} points, t = 0..{self.t[-1]:g} s, status={self.status.value}"
+            f", t_status={self.t_status:g})"
+        )
+
+    def columns(self) -> dict[str, FloatArray]:
+        """The named arrays, in order."""
+        return {
+            "t": self.t,
+            "x": self.x,
+            "v": self.v,
+            "a": self.a,
+            "restoring": self.restoring,
+            "damping": self.damping,
+        }
+
+    def to_csv_text(self) -> str:
+        """The trajectory as CSV text, every float in its shortest exact form."""
+        columns = self.columns()
+        lines = [",".join(columns)]
+        lines += [",".join(map(repr, row)) for row in zip(*(c.tolist() for c in columns.values()))]
+        return "\n".join(lines) + "\n"
+
+    def to_csv(self, path: str | os.PathLike[str]) -> None:
+        """Writes :meth:`to_csv_text` to ``path`` atomically."""
+        from ._files import atomic_write_text
+
+        atomic_write_text(path, self.to_csv_text())
+
+    def to_pandas(self) -> pandas.DataFrame:
+        """A DataFrame indexed by t (needs pandas)."""
+        from ._optional import require
+
+        pd = require("pandas", "pandas")
+        return pd.DataFrame(self.columns()).set_index("t")
+
+
+def simulate(
+    model: RollModel,
+    x0: float,
+    v0: float,
+    *,
+    t_end: float,
+    dt: float,
+    keep_every: int = 1,
+    capsize_angle: float | None = None,
+    max_bytes: int = DEFAULT_MAX_BYTES,
+) -> Trajectory:
+    """Integrates ``x'' + D(x') + R(x) = F(t)`` from ``x(0) = x0, x'(0) = v0`` by RK4.
+
+    Classical fixed-step fourth-order Runge-Kutta, in Rust, with the interpreter released
+    (Ctrl-C still stops it within milliseconds).
+
+    Parameters
+    ----------
+    model : RollModel
+        The equation.
+    x0, v0 : float
+        Initial roll angle (rad) and velocity (rad/s).
+    t_end : float
+        End time (s), finite and >= 0. When it is not a multiple of ``dt`` the run takes
+        ``floor(t_end / dt)`` full steps and then one shorter step that lands exactly on
+        ``t_end``; within 1e-9 of a step it counts as a multiple. Times are ``i·dt``, not
+        accumulated sums.
+    dt : float
+        Step (s), finite and > 0.
+    keep_every : int
+        Keep every n-th step; the start and the end are always kept.
+    capsize_angle : float, optional
+        Stop when |x| exceeds this angle (rad); the status then says CAPSIZED and ``t_status``
+        gives the crossing time.
+    max_bytes : int
+        Refuse, before allocating, an output larger than this (default 2 GiB).
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    InvalidArgumentError
+        A bad argument, named with its value.
+    OutputTooLargeError
+        The output would exceed ``max_bytes``; the message gives the size asked.
+    """
+    if not isinstance(model, RollModel):
+        raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
+    x0 = finite_float("x0", x0)
+    v0 = finite_float("v0", v0)
+    kwargs: dict[str, Any] = {
+        "t_end": _number("t_end", t_end),
+        "dt": _number("dt", dt),
+        "keep_every": positive_int("keep_every", keep_every),
+        "capsize_angle": None if capsize_angle is None else _number("capsize_angle", capsize_angle),
+        "max_bytes": positive_int("max_bytes", max_bytes),
+    }
+    out = _rollcore.simulate(model._core, x0, v0, **kwargs)
+    return Trajectory(
+        t=out["t"],
+        x=out["x"],
+        v=out["v"],
+        a=out["a"],
+        restoring=out["restoring"],
+        damping=out["damping"],
+        status=Status(out["status"]),
+        t_status=out["t_status"],
+        model=model,
+    )
+
+
+def _number(name: str, value: Any) -> float:
+    """A float; finiteness and range are checked by the core, which names the argument."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"{name} = {value!r}: must be a real number") from None

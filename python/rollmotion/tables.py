@@ -1,0 +1,128 @@
+"""A small table type: named numeric columns that print as text, Markdown and CSV."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import InvalidArgumentError
+
+if TYPE_CHECKING:
+    import pandas
+
+__all__ = ["Table"]
+
+
+@dataclass(frozen=True)
+class Table:
+    """Columns of equal length with a title, per-column formats and notes.
+
+    ``formats`` maps a column to a format spec (``".9f"``, ``".2e"``); others print with ``".6g"``.
+    """
+
+    title: str
+    columns: Mapping[str, NDArray[np.float64]]
+    formats: Mapping[str, str] = field(default_factory=dict)
+    notes: Sequence[str] = ()
+
+    def __post_init__(self) -> None:
+        columns = {name: np.asarray(v, dtype=np.float64) for name, v in self.columns.items()}
+        lengths = {name: len(values) for name, values in columns.items()}
+        if len(set(lengths.values())) > 1:
+            raise InvalidArgumentError(f"columns: lengths differ: {lengths}")
+        object.__setattr__(self, "columns", columns)
+
+    @classmethod
+    def from_columns(
+        cls,
+        title: str,
+        columns: Mapping[str, ArrayLike],
+        formats: Mapping[str, str] | None = None,
+        notes: Sequence[str] = (),
+    ) -> Table:
+        return cls(title, {k: np.asarray(v, dtype=np.float64) for k, v in columns.items()},
+                   dict(formats or {}), tuple(notes))  # fmt: skip
+
+    def __getitem__(self, name: str) -> NDArray[np.float64]:
+        return self.columns[name]
+
+    def __len__(self) -> int:
+        return len(next(iter(self.columns.values()), ()))
+
+    @property
+    def names(self) -> list[str]:
+        return list(self.columns)
+
+    def with_columns(self, columns: Mapping[str, ArrayLike],
+                     formats: Mapping[str, str] | None = None,
+                     notes: Sequence[str] = ()) -> Table:  # fmt: skip
+        """A copy with columns added (or replaced)."""
+        return Table.from_columns(
+            self.title, {**self.columns, **columns}, {**self.formats, **(formats or {})},
+            (*self.notes, *notes),
+        )  # fmt: skip
+
+    def _cells(self) -> list[list[str]]:
+        rows = []
+        for i in range(len(self)):
+            rows.append([self._format(name, values[i]) for name, values in self.columns.items()])
+        return rows
+
+    def _format(self, name: str, value: float) -> str:
+        if np.isnan(value):
+            return ""
+        return format(value, self.formats.get(name, ".6g"))
+
+    def to_text(self) -> str:
+        """An aligned plain-text table with the title above and the notes below."""
+        names = self.names
+        cells = self._cells()
+        widths = [max([len(n)] + [len(r[j]) for r in cells]) for j, n in enumerate(names)]
+        line = "  ".join("-" * w for w in widths)
+        out = [self.title, line, "  ".join(n.rjust(w) for n, w in zip(names, widths)), line]
+        out += ["  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in cells]
+        out.append(line)
+        out += [f"note: {note}" for note in self.notes]
+        return "\n".join(out)
+
+    def to_markdown(self) -> str:
+        """A GitHub-flavoured Markdown table, title in bold above."""
+        out = [f"**{self.title}**", "", "| " + " | ".join(self.names) + " |",
+               "|" + "|".join("---:" for _ in self.names) + "|"]  # fmt: skip
+        out += ["| " + " | ".join(row) + " |" for row in self._cells()]
+        out += [""] + [f"- {note}" for note in self.notes] if self.notes else []
+        return "\n".join(out)
+
+    def to_csv(self, path: str | os.PathLike[str] | None = None) -> str:
+        """CSV with full precision (``repr`` of each float); written atomically when ``path``
+        is given. Returns the text."""
+        lines = [",".join(self.names)]
+        for i in range(len(self)):
+            lines.append(",".join(_csv_number(v[i]) for v in self.columns.values()))
+        text = "\n".join(lines) + "\n"
+        if path is not None:
+            from ._files import atomic_write_text
+
+            atomic_write_text(path, text)
+        return text
+
+    def to_pandas(self) -> pandas.DataFrame:
+        """A DataFrame of the columns (needs pandas); title and notes go into ``attrs``."""
+        from ._optional import require
+
+        pd = require("pandas", "pandas")
+        frame = pd.DataFrame(dict(self.columns))
+        frame.attrs.update(title=self.title, notes=list(self.notes))
+        return frame
+
+    def __str__(self) -> str:
+        return self.to_text()
+
+
+def _csv_number(value: float) -> str:
+    return "" if np.isnan(value) else repr(float(value))
