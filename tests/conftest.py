@@ -1,0 +1,23 @@
+"""Shared test fixtures: where the project's shared material (paper, references, data) lives.
+
+CI clones the repository into a fresh folder with a copy of ``shared/`` beside it, so the
+material is always found as the sibling of the repository root; tests that need it skip when it
+is absent (a user's checkout without it).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = ROOT.parent / "shared"
+
+
+def shared_path(*parts: str) -> Path:
+    """A path under shared/, or skip the test when it is not there."""
+    path = SHARED.joinpath(*parts)
+    if not path.exists():
+        pytest.skip(f"{path} is not available")
+    return path
