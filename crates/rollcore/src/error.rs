@@ -20,6 +20,18 @@ pub enum RollError {
         value: String,
         requirement: &'static str,
     },
+    /// One element of an input array that is not finite: `name[index] = value`.
+    NonFiniteElement {
+        name: &'static str,
+        index: usize,
+        value: f64,
+    },
+    /// An input array whose length differs from the others (one value per trajectory).
+    LengthMismatch {
+        name: &'static str,
+        len: usize,
+        expected: usize,
+    },
     /// The output asked for would exceed the memory limit.
     OutputTooLarge { bytes: u128, limit: u64 },
     /// The run was stopped from outside (Ctrl-C).
@@ -44,6 +56,17 @@ impl fmt::Display for RollError {
             } => {
                 write!(f, "{name} = {value}: {requirement}")
             }
+            Self::NonFiniteElement { name, index, value } => {
+                write!(f, "{name}[{index}] = {value}: must be finite")
+            }
+            Self::LengthMismatch {
+                name,
+                len,
+                expected,
+            } => write!(
+                f,
+                "{name} has {len} values: must have one per trajectory, as x0 ({expected})"
+            ),
             Self::OutputTooLarge { bytes, limit } => write!(
                 f,
                 "the output would take {bytes} bytes ({:.3} GiB), more than max_bytes = {limit} \

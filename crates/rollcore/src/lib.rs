@@ -6,8 +6,10 @@
 //!
 //! - [`model`]: the model family (damping, restoring and wave moments);
 //! - [`rk4`]: classical fixed-step RK4 for one trajectory, generic over the state size;
+//! - [`batch`]: RK4 over many trajectories at once (sweeps), with capsize detection;
 //! - [`error`]: the one error type, whose messages name the argument and the value.
 
+pub mod batch;
 pub mod error;
 pub mod model;
 pub mod rk4;

@@ -1,0 +1,608 @@
+//! Batched RK4: many trajectories of one model family at once, with capsize detection.
+//!
+//! ```text
+//! x_j'' + D_j(x_j') + R_j(x_j) = F_j(t),   x_j(0) = x0[j], x_j'(0) = v0[j],   j = 0..n
+//! ```
+//!
+//! Coefficients are the model's, or one value per trajectory for those named in `params`
+//! (Monte-Carlo over uncertain damping, restoring or wave amplitude). The time grid is
+//! [`TimeGrid`]'s, as in [`crate::rk4::simulate`], and each trajectory is bit for bit the one
+//! `simulate` computes from the same state (see [`kernel`]). Per trajectory the sweep returns
+//! max |x|, how it ended (completed, capsized, non-finite), the capsize time (interpolated as by
+//! [`crossing_time`](crate::rk4::crossing_time)), the final state and, on request, the state
+//! every `keep_every` steps.
+//!
+//! Layout: structure of arrays; trajectories are cut into chunks (one rayon task each), chunks
+//! into tiles of [`LANES`] held in local arrays; the kernel copy is chosen per machine
+//! ([`dispatch`]). Outputs are written straight into the caller's slices.
+
+pub mod dispatch;
+pub mod kernel;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use rayon::prelude::*;
+
+use crate::error::{Result, RollError};
+use crate::model::RollModel;
+use crate::rk4::{DEFAULT_MAX_BYTES, TimeGrid};
+
+pub use dispatch::Isa;
+pub use kernel::LANES;
+use kernel::{Setup, TileCoefficients, TileOut};
+
+/// Status codes of a trajectory in [`SweepOutputs::status`].
+pub const COMPLETED: u8 = 0;
+pub const CAPSIZED: u8 = 1;
+pub const NON_FINITE: u8 = 2;
+
+/// A coefficient that may take one value per trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coefficient {
+    D1,
+    D2,
+    D3,
+    S2,
+    C1,
+    C3,
+    C5,
+    Amplitude,
+}
+
+impl Coefficient {
+    pub const ALL: [Coefficient; 8] = [
+        Coefficient::D1,
+        Coefficient::D2,
+        Coefficient::D3,
+        Coefficient::S2,
+        Coefficient::C1,
+        Coefficient::C3,
+        Coefficient::C5,
+        Coefficient::Amplitude,
+    ];
+
+    /// The flat name, as in Python's `RollModel.coefficients()`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Coefficient::D1 => "d1",
+            Coefficient::D2 => "d2",
+            Coefficient::D3 => "d3",
+            Coefficient::S2 => "s2",
+            Coefficient::C1 => "c1",
+            Coefficient::C3 => "c3",
+            Coefficient::C5 => "c5",
+            Coefficient::Amplitude => "amplitude",
+        }
+    }
+
+    /// The argument name used in error messages: `params['d1']`.
+    fn argument(self) -> &'static str {
+        match self {
+            Coefficient::D1 => "params['d1']",
+            Coefficient::D2 => "params['d2']",
+            Coefficient::D3 => "params['d3']",
+            Coefficient::S2 => "params['s2']",
+            Coefficient::C1 => "params['c1']",
+            Coefficient::C3 => "params['c3']",
+            Coefficient::C5 => "params['c5']",
+            Coefficient::Amplitude => "params['amplitude']",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Result<Coefficient> {
+        Coefficient::ALL
+            .into_iter()
+            .find(|c| c.name() == name)
+            .ok_or_else(|| RollError::InvalidArgument {
+                name: "params",
+                value: format!("{name:?}"),
+                requirement: "not a coefficient that can vary per trajectory (one of d1, d2, \
+                              d3, s2, c1, c3, c5, amplitude)",
+            })
+    }
+
+    fn of(self, model: &RollModel) -> f64 {
+        let (d, r) = (&model.damping, &model.restoring);
+        match self {
+            Coefficient::D1 => d.linear,
+            Coefficient::D2 => d.quadratic,
+            Coefficient::D3 => d.cubic,
+            Coefficient::S2 => d.square,
+            Coefficient::C1 => r.c1,
+            Coefficient::C3 => r.c3,
+            Coefficient::C5 => r.c5,
+            Coefficient::Amplitude => model.forcing.map_or(0.0, |h| h.amplitude),
+        }
+    }
+
+    fn lanes(self, c: &mut TileCoefficients) -> &mut [f64; LANES] {
+        match self {
+            Coefficient::D1 => &mut c.d1,
+            Coefficient::D2 => &mut c.d2,
+            Coefficient::D3 => &mut c.d3,
+            Coefficient::S2 => &mut c.s2,
+            Coefficient::C1 => &mut c.c1,
+            Coefficient::C3 => &mut c.c3,
+            Coefficient::C5 => &mut c.c5,
+            Coefficient::Amplitude => &mut c.amplitude,
+        }
+    }
+}
+
+/// The initial states and per-trajectory coefficients of a sweep.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepInputs<'a> {
+    pub x0: &'a [f64],
+    pub v0: &'a [f64],
+    pub params: &'a [(Coefficient, &'a [f64])],
+}
+
+/// What a sweep asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepOptions {
+    pub t_end: f64,
+    pub dt: f64,
+    /// Stop a trajectory when |x| exceeds this angle (finite and > 0).
+    pub capsize_angle: Option<f64>,
+    /// Keep the state every n-th step (and at the start and the end).
+    pub keep_every: Option<u64>,
+    /// Refuse outputs larger than this many bytes in all.
+    pub max_bytes: u64,
+    /// Trajectories per parallel task (>= 1); results do not depend on it.
+    pub chunk_size: usize,
+    /// Threads (None: rayon's global pool, sized by RAYON_NUM_THREADS or the core count).
+    pub threads: Option<usize>,
+    /// Kernel copy (None: the fastest this machine runs).
+    pub isa: Option<Isa>,
+}
+
+/// 256 trajectories: four tiles per task, a few hundred tasks for 1e5 trajectories.
+pub const DEFAULT_CHUNK_SIZE: usize = 256;
+
+impl SweepOptions {
+    pub fn new(t_end: f64, dt: f64) -> Self {
+        Self {
+            t_end,
+            dt,
+            capsize_angle: None,
+            keep_every: None,
+            max_bytes: DEFAULT_MAX_BYTES,
+            chunk_size: DEFAULT_CHUNK_SIZE,
+            threads: None,
+            isa: None,
+        }
+    }
+}
+
+/// A checked sweep: its grid and the sizes of its outputs, known before anything is allocated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPlan {
+    pub grid: TimeGrid,
+    pub n: usize,
+    /// Kept points per trajectory (0 without keep_every).
+    pub kept_points: usize,
+    /// Bytes of every output together.
+    pub bytes: u128,
+    pub isa: Isa,
+}
+
+/// Bytes per trajectory of the summaries: four f64 arrays and the u8 status.
+const SUMMARY_BYTES: u128 = 4 * 8 + 1;
+
+/// Checks the model, the inputs and the options, and sizes the outputs (refusing, before any
+/// allocation, an output beyond `max_bytes`).
+pub fn plan(
+    model: &RollModel,
+    inputs: &SweepInputs<'_>,
+    options: &SweepOptions,
+) -> Result<SweepPlan> {
+    model.validate()?;
+    let grid = TimeGrid::new(options.t_end, options.dt)?;
+    let n = inputs.x0.len();
+    check_array("x0", inputs.x0, n)?;
+    check_array("v0", inputs.v0, n)?;
+    for (i, (c, values)) in inputs.params.iter().enumerate() {
+        if inputs.params[..i].iter().any(|(earlier, _)| earlier == c) {
+            return Err(RollError::InvalidArgument {
+                name: "params",
+                value: format!("{:?}", c.name()),
+                requirement: "is given twice",
+            });
+        }
+        if *c == Coefficient::Amplitude && model.forcing.is_none() {
+            return Err(RollError::InvalidArgument {
+                name: "params['amplitude']",
+                value: format!("{} values", values.len()),
+                requirement: "needs a model with forcing (its frequency and phase)",
+            });
+        }
+        check_array(c.argument(), values, n)?;
+    }
+    if let Some(angle) = options.capsize_angle
+        && !(angle.is_finite() && angle > 0.0)
+    {
+        return Err(RollError::InvalidArgument {
+            name: "capsize_angle",
+            value: angle.to_string(),
+            requirement: "must be finite and > 0 (radians)",
+        });
+    }
+    if options.keep_every == Some(0) {
+        return Err(RollError::InvalidArgument {
+            name: "keep_every",
+            value: "0".into(),
+            requirement: "must be an integer >= 1",
+        });
+    }
+    if options.chunk_size == 0 {
+        return Err(RollError::InvalidArgument {
+            name: "chunk_size",
+            value: "0".into(),
+            requirement: "must be an integer >= 1",
+        });
+    }
+    if options.threads == Some(0) {
+        return Err(RollError::InvalidArgument {
+            name: "threads",
+            value: "0".into(),
+            requirement: "must be an integer >= 1",
+        });
+    }
+    let isa = options.isa.unwrap_or_else(Isa::best);
+    if !isa.is_available() {
+        return Err(RollError::InvalidArgument {
+            name: "isa",
+            value: isa.name().into(),
+            requirement: "this processor cannot run that kernel copy",
+        });
+    }
+    let kept_points = options.keep_every.map_or(0, |k| grid.kept_points(k));
+    let bytes = n as u128 * SUMMARY_BYTES + 2 * n as u128 * u128::from(kept_points) * 8;
+    if bytes > u128::from(options.max_bytes) || kept_points > usize::MAX as u64 {
+        return Err(RollError::OutputTooLarge {
+            bytes,
+            limit: options.max_bytes,
+        });
+    }
+    Ok(SweepPlan {
+        grid,
+        n,
+        kept_points: kept_points as usize,
+        bytes,
+        isa,
+    })
+}
+
+fn check_array(name: &'static str, values: &[f64], expected: usize) -> Result<()> {
+    if values.len() != expected {
+        return Err(RollError::LengthMismatch {
+            name,
+            len: values.len(),
+            expected,
+        });
+    }
+    match values.iter().position(|value| !value.is_finite()) {
+        Some(index) => Err(RollError::NonFiniteElement {
+            name,
+            index,
+            value: values[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The times of the kept points: 0, every keep_every-th step, and t_end.
+pub fn kept_times(grid: &TimeGrid, keep_every: u64) -> Vec<f64> {
+    let steps = grid.steps();
+    let mut times: Vec<f64> = (0..=steps / keep_every)
+        .map(|j| grid.time(j * keep_every))
+        .collect();
+    if steps % keep_every != 0 {
+        times.push(grid.t_end);
+    }
+    times
+}
+
+/// The outputs of a sweep, one value per trajectory; `kept_x`, `kept_v` are `n × kept_points`,
+/// row-major, NaN after a trajectory stopped.
+pub struct SweepOutputs<'a> {
+    pub max_abs_x: &'a mut [f64],
+    pub t_capsize: &'a mut [f64],
+    pub x_end: &'a mut [f64],
+    pub v_end: &'a mut [f64],
+    pub status: &'a mut [u8],
+    pub kept_x: Option<&'a mut [f64]>,
+    pub kept_v: Option<&'a mut [f64]>,
+}
+
+/// The outputs of [`sweep`], owned.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepResult {
+    pub max_abs_x: Vec<f64>,
+    pub t_capsize: Vec<f64>,
+    pub x_end: Vec<f64>,
+    pub v_end: Vec<f64>,
+    pub status: Vec<u8>,
+    pub kept_x: Vec<f64>,
+    pub kept_v: Vec<f64>,
+    pub kept_points: usize,
+}
+
+/// [`sweep_into`] with outputs it allocates itself.
+pub fn sweep(
+    model: &RollModel,
+    inputs: &SweepInputs<'_>,
+    options: &SweepOptions,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<SweepResult> {
+    let plan = plan(model, inputs, options)?;
+    let (n, m) = (plan.n, plan.kept_points);
+    let mut r = SweepResult {
+        max_abs_x: vec![0.0; n],
+        t_capsize: vec![0.0; n],
+        x_end: vec![0.0; n],
+        v_end: vec![0.0; n],
+        status: vec![0; n],
+        kept_x: vec![0.0; n * m],
+        kept_v: vec![0.0; n * m],
+        kept_points: m,
+    };
+    let outputs = SweepOutputs {
+        max_abs_x: &mut r.max_abs_x,
+        t_capsize: &mut r.t_capsize,
+        x_end: &mut r.x_end,
+        v_end: &mut r.v_end,
+        status: &mut r.status,
+        kept_x: (m > 0).then_some(&mut r.kept_x[..]),
+        kept_v: (m > 0).then_some(&mut r.kept_v[..]),
+    };
+    sweep_into(model, inputs, options, outputs, interrupted)?;
+    Ok(r)
+}
+
+/// Runs the sweep into `outputs` (sized by [`plan`]).
+///
+/// `interrupted` is asked every 50 ms from the calling thread, while the work runs on others;
+/// when it answers true every task stops within a few microseconds and the call returns
+/// [`RollError::Interrupted`].
+pub fn sweep_into(
+    model: &RollModel,
+    inputs: &SweepInputs<'_>,
+    options: &SweepOptions,
+    outputs: SweepOutputs<'_>,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<()> {
+    let plan = plan(model, inputs, options)?;
+    check_output_sizes(&plan, &outputs)?;
+    if plan.n == 0 {
+        return Ok(());
+    }
+    let setup = Setup {
+        grid: plan.grid,
+        steps: plan.grid.steps(),
+        angle: options.capsize_angle.unwrap_or(f64::MAX),
+        keep_every: options.keep_every.unwrap_or(1),
+        kept_points: plan.kept_points,
+        frequency: model.forcing.map_or(0.0, |h| h.frequency),
+        phase: model.forcing.map_or(0.0, |h| h.phase),
+    };
+    let general = !damping_is_simple(model, inputs.params);
+    let tile = dispatch::tile_fn(
+        plan.isa,
+        !inputs.params.is_empty(),
+        general,
+        model.forcing.is_some(),
+    );
+    let chunks = split(inputs, outputs, options.chunk_size, plan.kept_points);
+    let stop = AtomicBool::new(false);
+    let run = || -> Result<()> {
+        let work = || {
+            chunks
+                .into_par_iter()
+                .try_for_each(|chunk| run_chunk(model, &setup, tile, chunk, &stop))
+        };
+        match options.threads {
+            None => work(),
+            Some(k) => rayon::ThreadPoolBuilder::new()
+                .num_threads(k)
+                .build()
+                .map_err(|err| RollError::InvalidArgument {
+                    name: "threads",
+                    value: format!("{k} ({err})"),
+                    requirement: "a thread pool of that size could not be started",
+                })?
+                .install(work),
+        }
+    };
+    // The work runs on another thread so that this one can answer Ctrl-C.
+    std::thread::scope(|scope| {
+        let (done, finished) = mpsc::channel::<()>();
+        let worker = scope.spawn(move || {
+            let result = run();
+            let _ = done.send(());
+            result
+        });
+        while let Err(mpsc::RecvTimeoutError::Timeout) =
+            finished.recv_timeout(Duration::from_millis(50))
+        {
+            if !stop.load(Ordering::Relaxed) && interrupted() {
+                stop.store(true, Ordering::Relaxed);
+            }
+        }
+        worker
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+    })
+}
+
+/// Whether D(v) = d1·v + d2·|v|·v gives the same bits as the full Horner form
+/// v·(d2·|v| + (d3·v + s2)·v + d1): when d3 = s2 = 0 the inner product is ±0 and adding it to
+/// d1 changes nothing, unless d1 is itself a zero whose sign could flip (then: all +0).
+fn damping_is_simple(model: &RollModel, params: &[(Coefficient, &[f64])]) -> bool {
+    let varies = |c: Coefficient| params.iter().any(|(p, _)| *p == c);
+    if varies(Coefficient::D1) || varies(Coefficient::D3) || varies(Coefficient::S2) {
+        return false;
+    }
+    let d = &model.damping;
+    let positive_zero = |value: f64| value.to_bits() == 0;
+    d.cubic == 0.0
+        && d.square == 0.0
+        && (d.linear != 0.0
+            || (positive_zero(d.linear) && positive_zero(d.cubic) && positive_zero(d.square)))
+}
+
+fn check_output_sizes(plan: &SweepPlan, out: &SweepOutputs<'_>) -> Result<()> {
+    let n = plan.n;
+    let kept = plan.kept_points * n;
+    let summaries_ok = [
+        out.max_abs_x.len(),
+        out.t_capsize.len(),
+        out.x_end.len(),
+        out.v_end.len(),
+        out.status.len(),
+    ]
+    .iter()
+    .all(|&len| len == n);
+    let kept_ok = match (&out.kept_x, &out.kept_v) {
+        (None, None) => plan.kept_points == 0,
+        (Some(x), Some(v)) => x.len() == kept && v.len() == kept && plan.kept_points > 0,
+        _ => false,
+    };
+    if summaries_ok && kept_ok {
+        Ok(())
+    } else {
+        Err(RollError::InvalidArgument {
+            name: "outputs",
+            value: format!("for {n} trajectories of {} kept points", plan.kept_points),
+            requirement: "output slices must match the plan of the sweep",
+        })
+    }
+}
+
+/// One parallel task: a run of consecutive trajectories and their outputs.
+struct Chunk<'a> {
+    x0: &'a [f64],
+    v0: &'a [f64],
+    params: Vec<(Coefficient, &'a [f64])>,
+    out: TileOut<'a>,
+}
+
+fn split<'a>(
+    inputs: &SweepInputs<'a>,
+    outputs: SweepOutputs<'a>,
+    chunk_size: usize,
+    m: usize,
+) -> Vec<Chunk<'a>> {
+    let SweepOutputs {
+        mut max_abs_x,
+        mut t_capsize,
+        mut x_end,
+        mut v_end,
+        mut status,
+        mut kept_x,
+        mut kept_v,
+    } = outputs;
+    let n = inputs.x0.len();
+    let mut chunks = Vec::with_capacity(n.div_ceil(chunk_size));
+    let mut start = 0;
+    while start < n {
+        let len = chunk_size.min(n - start);
+        let end = start + len;
+        let take = |slice: &mut &'a mut [f64], count: usize| {
+            let (head, tail) = std::mem::take(slice).split_at_mut(count);
+            *slice = tail;
+            head
+        };
+        let (status_head, status_tail) = std::mem::take(&mut status).split_at_mut(len);
+        status = status_tail;
+        let kept = match (kept_x.as_mut(), kept_v.as_mut()) {
+            (Some(kx), Some(kv)) => Some((take(kx, len * m), take(kv, len * m))),
+            _ => None,
+        };
+        chunks.push(Chunk {
+            x0: &inputs.x0[start..end],
+            v0: &inputs.v0[start..end],
+            params: inputs
+                .params
+                .iter()
+                .map(|(c, values)| (*c, &values[start..end]))
+                .collect(),
+            out: TileOut {
+                max_abs_x: take(&mut max_abs_x, len),
+                t_capsize: take(&mut t_capsize, len),
+                x_end: take(&mut x_end, len),
+                v_end: take(&mut v_end, len),
+                status: status_head,
+                kept,
+            },
+        });
+        start = end;
+    }
+    chunks
+}
+
+/// Runs one chunk tile by tile; padding lanes repeat the tile's first trajectory.
+fn run_chunk(
+    model: &RollModel,
+    setup: &Setup,
+    tile: dispatch::TileFn,
+    chunk: Chunk<'_>,
+    stop: &AtomicBool,
+) -> Result<()> {
+    let uniform = |c: Coefficient| [c.of(model); LANES];
+    let base = TileCoefficients {
+        d1: uniform(Coefficient::D1),
+        d2: uniform(Coefficient::D2),
+        d3: uniform(Coefficient::D3),
+        s2: uniform(Coefficient::S2),
+        c1: uniform(Coefficient::C1),
+        c3: uniform(Coefficient::C3),
+        c5: uniform(Coefficient::C5),
+        amplitude: uniform(Coefficient::Amplitude),
+    };
+    let m = setup.kept_points;
+    let Chunk {
+        x0,
+        v0,
+        params,
+        mut out,
+    } = chunk;
+    let n = x0.len();
+    let mut start = 0;
+    while start < n {
+        let len = LANES.min(n - start);
+        let range = start..start + len;
+        let mut coefficients = base;
+        for (c, values) in &params {
+            let lanes = c.lanes(&mut coefficients);
+            lanes.fill(values[start]);
+            lanes[..len].copy_from_slice(&values[range.clone()]);
+        }
+        let mut x = [x0[start]; LANES];
+        let mut v = [v0[start]; LANES];
+        x[..len].copy_from_slice(&x0[range.clone()]);
+        v[..len].copy_from_slice(&v0[range.clone()]);
+        let tile_out = TileOut {
+            max_abs_x: &mut out.max_abs_x[range.clone()],
+            t_capsize: &mut out.t_capsize[range.clone()],
+            x_end: &mut out.x_end[range.clone()],
+            v_end: &mut out.v_end[range.clone()],
+            status: &mut out.status[range.clone()],
+            kept: out.kept.as_mut().map(|(kx, kv)| {
+                (
+                    &mut kx[start * m..(start + len) * m],
+                    &mut kv[start * m..(start + len) * m],
+                )
+            }),
+        };
+        // SAFETY: `plan` accepted this isa only if the processor runs it.
+        unsafe { tile(setup, &coefficients, x, v, len, tile_out, stop)? };
+        start += len;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;
