@@ -2,6 +2,9 @@
 
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 __version__: str
 DEFAULT_MAX_BYTES: int
 
@@ -33,3 +36,28 @@ def simulate(
     capsize_angle: float | None = None,
     max_bytes: int = ...,
 ) -> dict[str, Any]: ...
+
+def sweep(
+    model: CoreModel,
+    x0: NDArray[np.float64],
+    v0: NDArray[np.float64],
+    *,
+    t_end: float,
+    dt: float,
+    capsize_angle: float | None = None,
+    params: list[tuple[str, NDArray[np.float64]]] | None = None,
+    keep_every: int | None = None,
+    max_bytes: int = ...,
+    chunk_size: int = 256,
+    threads: int | None = None,
+    isa: str | None = None,
+) -> dict[str, Any]: ...
+def available_isas() -> list[str]: ...
+def sweep_size(
+    n: int,
+    *,
+    t_end: float,
+    dt: float,
+    keep_every: int | None = None,
+    max_bytes: int = ...,
+) -> tuple[int, int]: ...

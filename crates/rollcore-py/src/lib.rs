@@ -6,11 +6,15 @@ use pyo3::prelude::*;
 mod errors;
 mod model;
 mod simulate;
+mod sweep;
 
 #[pymodule]
 fn _rollcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::CoreModel>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate_py, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_py, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::available_isas, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_size, m)?)?;
     m.add("DEFAULT_MAX_BYTES", rollcore::rk4::DEFAULT_MAX_BYTES)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -25,6 +25,9 @@ use super::{CAPSIZED, COMPLETED, NON_FINITE};
 /// small enough (a few KiB) to stay in L1.
 pub const LANES: usize = 64;
 
+/// Lanes advanced side by side in one iteration of the lane loop.
+const INTERLEAVE: usize = 2;
+
 /// How often (in steps) a tile asks whether the sweep was stopped: a few microseconds of work.
 const STOP_EVERY: u64 = 256;
 
@@ -177,7 +180,7 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
         };
         let mut events = false;
         let mut stopped = [false; LANES];
-        for l in 0..LANES {
+        let mut advance = |l: usize| {
             let (xn, vn) = step_lane::<PER_LANE, GENERAL, FORCED>(c, l, x[l], v[l], h, f0, fh, f1);
             let ax = xn.abs();
             // false for NaN and infinities too (angle <= f64::MAX)
@@ -188,6 +191,13 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
             x[l] = if ok { xn } else { x[l] };
             v[l] = if ok { vn } else { v[l] };
             max_abs[l] = if grows { ax } else { max_abs[l] };
+        };
+        // INTERLEAVE independent lanes per iteration: after vectorisation, as many independent
+        // dependency chains, so that the FMA units are not left waiting on latency
+        for l in 0..LANES / INTERLEAVE {
+            for k in 0..INTERLEAVE {
+                advance(l + k * (LANES / INTERLEAVE));
+            }
         }
         let column = kept_column(setup, i);
         if events {

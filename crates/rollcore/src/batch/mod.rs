@@ -199,7 +199,7 @@ pub fn plan(
     options: &SweepOptions,
 ) -> Result<SweepPlan> {
     model.validate()?;
-    let grid = TimeGrid::new(options.t_end, options.dt)?;
+    TimeGrid::new(options.t_end, options.dt)?;
     let n = inputs.x0.len();
     check_array("x0", inputs.x0, n)?;
     check_array("v0", inputs.v0, n)?;
@@ -229,13 +229,6 @@ pub fn plan(
             requirement: "must be finite and > 0 (radians)",
         });
     }
-    if options.keep_every == Some(0) {
-        return Err(RollError::InvalidArgument {
-            name: "keep_every",
-            value: "0".into(),
-            requirement: "must be an integer >= 1",
-        });
-    }
     if options.chunk_size == 0 {
         return Err(RollError::InvalidArgument {
             name: "chunk_size",
@@ -258,6 +251,27 @@ pub fn plan(
             requirement: "this processor cannot run that kernel copy",
         });
     }
+    let (grid, kept_points, bytes) = output_size(n, options)?;
+    Ok(SweepPlan {
+        grid,
+        n,
+        kept_points,
+        bytes,
+        isa,
+    })
+}
+
+/// The grid, the kept points per trajectory and the bytes of every output of a sweep of `n`
+/// trajectories, or [`RollError::OutputTooLarge`] beyond `max_bytes`.
+pub fn output_size(n: usize, options: &SweepOptions) -> Result<(TimeGrid, usize, u128)> {
+    let grid = TimeGrid::new(options.t_end, options.dt)?;
+    if options.keep_every == Some(0) {
+        return Err(RollError::InvalidArgument {
+            name: "keep_every",
+            value: "0".into(),
+            requirement: "must be an integer >= 1",
+        });
+    }
     let kept_points = options.keep_every.map_or(0, |k| grid.kept_points(k));
     let bytes = n as u128 * SUMMARY_BYTES + 2 * n as u128 * u128::from(kept_points) * 8;
     if bytes > u128::from(options.max_bytes) || kept_points > usize::MAX as u64 {
@@ -266,13 +280,7 @@ pub fn plan(
             limit: options.max_bytes,
         });
     }
-    Ok(SweepPlan {
-        grid,
-        n,
-        kept_points: kept_points as usize,
-        bytes,
-        isa,
-    })
+    Ok((grid, kept_points as usize, bytes))
 }
 
 fn check_array(name: &'static str, values: &[f64], expected: usize) -> Result<()> {

@@ -77,7 +77,7 @@ fn each_trajectory_is_simulate_bit_for_bit() {
             cubic: 0.01,
             square: 0.004,
         },
-        ..softening(wave(0.2))
+        ..softening(wave(0.05))
     };
     for model in [softening(None), softening(wave(0.2)), general] {
         let mut options = SweepOptions::new(30.05, 0.01);

@@ -1,0 +1,141 @@
+//! `sweep`: batched RK4 over many initial states (and per-trajectory coefficients), outputs
+//! written by the kernel straight into numpy arrays allocated here.
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rollcore::batch::{
+    Coefficient, DEFAULT_CHUNK_SIZE, Isa, SweepInputs, SweepOptions, SweepOutputs, kept_times,
+    output_size, plan, sweep_into,
+};
+use rollcore::rk4::DEFAULT_MAX_BYTES;
+
+use crate::errors::{interrupted, to_pyerr};
+use crate::model::CoreModel;
+
+/// RK4 for every (x0[j], v0[j]) from t = 0 to t_end, the interpreter released.
+///
+/// Returns a dict of numpy arrays: max_abs_x, t_capsize (NaN where the ship stayed up), x_end,
+/// v_end, status (uint8: 0 completed, 1 capsized, 2 non-finite) and, with keep_every, t (m,),
+/// x and v (n, m), NaN after a trajectory stopped; and "isa", the kernel copy that ran.
+#[pyfunction(name = "sweep")]
+#[pyo3(signature = (model, x0, v0, *, t_end, dt, capsize_angle=None, params=None,
+                    keep_every=None, max_bytes=DEFAULT_MAX_BYTES,
+                    chunk_size=DEFAULT_CHUNK_SIZE, threads=None, isa=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_py<'py>(
+    py: Python<'py>,
+    model: &CoreModel,
+    x0: PyReadonlyArray1<'py, f64>,
+    v0: PyReadonlyArray1<'py, f64>,
+    t_end: f64,
+    dt: f64,
+    capsize_angle: Option<f64>,
+    params: Option<Vec<(String, PyReadonlyArray1<'py, f64>)>>,
+    keep_every: Option<u64>,
+    max_bytes: u64,
+    chunk_size: usize,
+    threads: Option<usize>,
+    isa: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let roll = model.inner;
+    let options = SweepOptions {
+        t_end,
+        dt,
+        capsize_angle,
+        keep_every,
+        max_bytes,
+        chunk_size,
+        threads,
+        isa: isa.map(Isa::from_name).transpose().map_err(to_pyerr)?,
+    };
+    let params = params.unwrap_or_default();
+    let mut named = Vec::with_capacity(params.len());
+    for (name, values) in &params {
+        named.push((
+            Coefficient::from_name(name).map_err(to_pyerr)?,
+            values.as_slice()?,
+        ));
+    }
+    let inputs = SweepInputs {
+        x0: x0.as_slice()?,
+        v0: v0.as_slice()?,
+        params: &named,
+    };
+    // every check, and the size refused, before anything is allocated
+    let plan = plan(&roll, &inputs, &options).map_err(to_pyerr)?;
+    let (n, m) = (plan.n, plan.kept_points);
+    // SAFETY (uninitialised arrays): the kernel writes every element of every output.
+    let summaries: [Bound<'py, PyArray1<f64>>; 4] =
+        std::array::from_fn(|_| unsafe { PyArray1::new(py, n, false) });
+    let status = unsafe { PyArray1::<u8>::new(py, n, false) };
+    let kept = (m > 0).then(|| unsafe {
+        (
+            PyArray2::<f64>::new(py, [n, m], false),
+            PyArray2::<f64>::new(py, [n, m], false),
+        )
+    });
+    {
+        let mut guards: Vec<_> = summaries.iter().map(|a| a.readwrite()).collect();
+        let mut status_guard = status.readwrite();
+        let mut kept_guards = kept.as_ref().map(|(x, v)| (x.readwrite(), v.readwrite()));
+        let [max_abs_x, t_capsize, x_end, v_end] = &mut guards[..] else {
+            unreachable!()
+        };
+        let (kept_x, kept_v) = match kept_guards.as_mut() {
+            Some((x, v)) => (Some(x.as_slice_mut()?), Some(v.as_slice_mut()?)),
+            None => (None, None),
+        };
+        let outputs = SweepOutputs {
+            max_abs_x: max_abs_x.as_slice_mut()?,
+            t_capsize: t_capsize.as_slice_mut()?,
+            x_end: x_end.as_slice_mut()?,
+            v_end: v_end.as_slice_mut()?,
+            status: status_guard.as_slice_mut()?,
+            kept_x,
+            kept_v,
+        };
+        py.detach(|| sweep_into(&roll, &inputs, &options, outputs, &interrupted))
+            .map_err(to_pyerr)?;
+    }
+    let out = PyDict::new(py);
+    let [max_abs_x, t_capsize, x_end, v_end] = summaries;
+    out.set_item("max_abs_x", max_abs_x)?;
+    out.set_item("t_capsize", t_capsize)?;
+    out.set_item("x_end", x_end)?;
+    out.set_item("v_end", v_end)?;
+    out.set_item("status", status)?;
+    if let Some((x, v)) = kept {
+        let times = kept_times(&plan.grid, keep_every.unwrap_or(1));
+        debug_assert_eq!(times.len(), x.shape()[1]);
+        out.set_item("t", PyArray1::from_vec(py, times))?;
+        out.set_item("x", x)?;
+        out.set_item("v", v)?;
+    }
+    out.set_item("isa", plan.isa.name())?;
+    Ok(out)
+}
+
+/// The kernel copies this processor can run, fastest first.
+#[pyfunction]
+pub fn available_isas() -> Vec<&'static str> {
+    Isa::available().into_iter().map(Isa::name).collect()
+}
+
+/// (bytes, kept points per trajectory) of a sweep of n trajectories; raises as `sweep` would
+/// for a bad grid or an output beyond max_bytes.
+#[pyfunction]
+#[pyo3(signature = (n, *, t_end, dt, keep_every=None, max_bytes=DEFAULT_MAX_BYTES))]
+pub fn sweep_size(
+    n: usize,
+    t_end: f64,
+    dt: f64,
+    keep_every: Option<u64>,
+    max_bytes: u64,
+) -> PyResult<(u128, usize)> {
+    let mut options = SweepOptions::new(t_end, dt);
+    options.keep_every = keep_every;
+    options.max_bytes = max_bytes;
+    let (_, kept, bytes) = output_size(n, &options).map_err(to_pyerr)?;
+    Ok((bytes, kept))
+}

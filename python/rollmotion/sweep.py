@@ -1,0 +1,421 @@
+"""Monte-Carlo sweeps: RK4 over many initial states (and uncertain coefficients) at once.
+
+.. math:: x_j'' + D_j(x_j') + R_j(x_j) = F_j(t), \\quad x_j(0) = x0_j,\\ x_j'(0) = v0_j
+
+The Rust kernel (``rollcore::batch``) integrates tiles of 64 trajectories side by side with
+fused multiply-adds, on every core, with the interpreter released; each trajectory is bit for
+bit what :func:`rollmotion.simulate` computes from the same state, so results do not depend on
+the number of threads, the chunk size, or whether the sweep runs here or on a dask cluster.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _rollcore
+from ._validation import finite_array, positive_int
+from .errors import InvalidArgumentError
+from .models import RollModel
+from .simulate import DEFAULT_MAX_BYTES, _number
+
+__all__ = ["SWEEP_PARAMS", "SweepResult", "sweep", "sweep_isas"]
+
+#: Coefficients that may take one value per trajectory in ``params``.
+SWEEP_PARAMS = ("d1", "d2", "d3", "s2", "c1", "c3", "c5", "amplitude")
+
+#: Status codes in :attr:`SweepResult.status`.
+COMPLETED, CAPSIZED, NON_FINITE = 0, 1, 2
+
+FloatArray = NDArray[np.float64]
+_SUMMARIES = ("max_abs_x", "t_capsize", "x_end", "v_end", "status")
+# one block of a split sweep: about 0.2 s of work at 1e9 trajectory-steps/s
+_BLOCK_STEPS = 2e8
+
+
+def sweep_isas() -> list[str]:
+    """The kernel copies this processor runs, fastest first (the first is used)."""
+    return list(_rollcore.available_isas())
+
+
+@dataclass(frozen=True, eq=False)
+class SweepResult:
+    """Per-trajectory outcome of :func:`sweep`.
+
+    Attributes
+    ----------
+    max_abs_x : ndarray (n,)
+        max |x| over the run (up to the stop).
+    t_capsize : ndarray (n,)
+        When |x| passed ``capsize_angle`` (interpolated within the step); NaN where the ship
+        stayed up.
+    x_end, v_end : ndarray (n,)
+        The final state: at t_end, just past the capsize angle, or the last finite state.
+    status : ndarray (n,) of uint8
+        0 completed, 1 capsized, 2 the state stopped being finite (see :attr:`non_finite`).
+    t, x, v : ndarray or None
+        With ``keep_every``: kept times (m,) and states (n, m), NaN after a trajectory stopped.
+    """
+
+    max_abs_x: FloatArray
+    t_capsize: FloatArray
+    x_end: FloatArray
+    v_end: FloatArray
+    status: NDArray[np.uint8]
+    t: FloatArray | None = None
+    x: FloatArray | None = None
+    v: FloatArray | None = None
+    isa: str = ""
+    model: RollModel | None = field(default=None, repr=False)
+
+    @property
+    def capsized(self) -> NDArray[np.bool_]:
+        return np.asarray(self.status == CAPSIZED)
+
+    @property
+    def non_finite(self) -> NDArray[np.bool_]:
+        """Trajectories whose state overflowed (they keep their last finite state)."""
+        return np.asarray(self.status == NON_FINITE)
+
+    @property
+    def capsize_fraction(self) -> float:
+        return float(self.capsized.mean()) if len(self) else math.nan
+
+    def __len__(self) -> int:
+        return len(self.status)
+
+    def __repr__(self) -> str:
+        kept = "" if self.x is None else f", kept {self.x.shape[1]} points"
+        return (
+            f"SweepResult({len(self)} trajectories, {int(self.capsized.sum())} capsized, "
+            f"{int(self.non_finite.sum())} non-finite{kept})"
+        )
+
+    def arrays(self) -> dict[str, NDArray[Any]]:
+        """The per-trajectory arrays by name (and t, x, v when kept)."""
+        out: dict[str, NDArray[Any]] = {name: getattr(self, name) for name in _SUMMARIES}
+        for name in ("t", "x", "v"):
+            value = getattr(self, name)
+            if value is not None:
+                out[name] = value
+        return out
+
+
+def sweep(
+    model: RollModel,
+    x0: ArrayLike,
+    v0: ArrayLike,
+    *,
+    t_end: float,
+    dt: float,
+    capsize_angle: float | None = None,
+    params: Mapping[str, ArrayLike] | None = None,
+    keep_every: int | None = None,
+    client: Any = None,
+    store: str | os.PathLike[str] | None = None,
+    progress: bool | None = None,
+    max_bytes: int = DEFAULT_MAX_BYTES,
+    chunk_size: int = 256,
+    threads: int | None = None,
+    block_size: int | None = None,
+) -> SweepResult:
+    """RK4 from every ``(x0[j], v0[j])``, with one set of coefficients per trajectory if asked.
+
+    Parameters
+    ----------
+    model : RollModel
+        The equation; coefficients named in ``params`` are replaced per trajectory.
+    x0, v0 : array_like (n,)
+        Initial angles (rad) and velocities (rad/s); a scalar is repeated.
+    t_end, dt : float
+        As for :func:`rollmotion.simulate` (same grid, same partial last step).
+    capsize_angle : float, optional
+        A trajectory stops when |x| exceeds it (rad) and keeps that state.
+    params : mapping of str to array_like (n,), optional
+        One value per trajectory for any of d1, d2, d3, s2, c1, c3, c5, amplitude
+        (``amplitude`` needs a model with forcing).
+    keep_every : int, optional
+        Also keep the state every n-th step (and at the end): arrays ``x``, ``v`` of shape (n, m).
+    client : dask.distributed.Client, optional
+        Split the sweep into blocks, one task each, over the cluster (extra ``[dask]``).
+    store : path, optional
+        A folder that keeps finished blocks (npz files written atomically): a sweep cut off
+        half-way resumes with only the missing blocks. It refuses a folder of another sweep.
+    progress : bool, optional
+        A tqdm progress bar over blocks; by default one is shown when tqdm is installed and the
+        sweep should take more than a few seconds.
+    max_bytes : int
+        Refuse, before allocating, outputs larger than this (default 2 GiB).
+    chunk_size, threads, block_size : int, optional
+        Trajectories per parallel task, threads (default: all cores, or RAYON_NUM_THREADS) and
+        trajectories per block when the sweep is split. None of them changes a single bit.
+
+    Returns
+    -------
+    SweepResult
+
+    Raises
+    ------
+    InvalidArgumentError
+        Arrays of different lengths, a non-finite value (the first bad index is named), a bad
+        grid, an unknown coefficient name.
+    OutputTooLargeError
+        Outputs beyond ``max_bytes``, with the size asked.
+    """
+    if not isinstance(model, RollModel):
+        raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
+    x0_arr, v0_arr, param_arrays = _inputs(x0, v0, params)
+    kwargs: dict[str, Any] = {
+        "t_end": _number("t_end", t_end),
+        "dt": _number("dt", dt),
+        "capsize_angle": None if capsize_angle is None else _number("capsize_angle", capsize_angle),
+        "keep_every": None if keep_every is None else positive_int("keep_every", keep_every),
+        "max_bytes": positive_int("max_bytes", max_bytes),
+        "chunk_size": positive_int("chunk_size", chunk_size),
+        "threads": None if threads is None else positive_int("threads", threads),
+    }
+    n = len(x0_arr)
+    # the size is refused here, before any block runs
+    size = {k: kwargs[k] for k in ("t_end", "dt", "keep_every", "max_bytes")}
+    _rollcore.sweep_size(n, **size)
+    steps = max(1.0, math.ceil(kwargs["t_end"] / kwargs["dt"]))
+    show = _want_progress(progress, n * steps)
+    if client is None and store is None and not show:
+        out = _rollcore.sweep(model._core, x0_arr, v0_arr, params=param_arrays, **kwargs)
+        return _result(out, model)
+    if block_size is None:
+        block = max(1024, int(_BLOCK_STEPS // steps))
+        if client is not None:
+            workers = max(1, len(client.scheduler_info().get("workers", {})))
+            block = min(block, max(64, -(-n // (4 * workers))))
+    else:
+        block = positive_int("block_size", block_size)
+    blocks = [(s, min(s + block, n)) for s in range(0, n, block)]
+    chunks = _Blocks(model, x0_arr, v0_arr, param_arrays, kwargs, blocks, store)
+    done = chunks.run(client, show)
+    return _assemble(done, model, n)
+
+
+def _inputs(
+    x0: ArrayLike, v0: ArrayLike, params: Mapping[str, ArrayLike] | None
+) -> tuple[FloatArray, FloatArray, list[tuple[str, FloatArray]]]:
+    x = finite_array("x0", x0)
+    v = finite_array("v0", v0)
+    raw_x, raw_v = np.ndim(x0) == 0, np.ndim(v0) == 0
+    if raw_x and not raw_v:
+        x = np.full(len(v), x[0])
+    elif raw_v and not raw_x:
+        v = np.full(len(x), v[0])
+    if len(x) != len(v):
+        raise InvalidArgumentError(
+            f"v0 has {len(v)} values: must have one per trajectory, as x0 ({len(x)})"
+        )
+    arrays: list[tuple[str, FloatArray]] = []
+    if params is not None:
+        if not isinstance(params, Mapping):
+            raise InvalidArgumentError(f"params = {params!r}: must map coefficient names to arrays")
+        for name, values in params.items():
+            if name not in SWEEP_PARAMS:
+                raise InvalidArgumentError(
+                    f"params[{name!r}]: not a coefficient that can vary per trajectory "
+                    f"(one of {', '.join(SWEEP_PARAMS)})"
+                )
+            array = finite_array(f"params[{name!r}]", values)
+            if len(array) != len(x):
+                raise InvalidArgumentError(
+                    f"params[{name!r}] has {len(array)} values: must have one per trajectory, "
+                    f"as x0 ({len(x)})"
+                )
+            arrays.append((name, array))
+    return x, v, arrays
+
+
+def _want_progress(progress: bool | None, work: float) -> bool:
+    if progress is not None:
+        if progress:
+            from ._optional import require
+
+            require("tqdm", "progress")
+        return bool(progress)
+    if work < 5e9:  # a few seconds at about 1e9 trajectory-steps/s
+        return False
+    try:
+        import tqdm  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _result(out: Mapping[str, Any], model: RollModel | None) -> SweepResult:
+    return SweepResult(
+        max_abs_x=out["max_abs_x"],
+        t_capsize=out["t_capsize"],
+        x_end=out["x_end"],
+        v_end=out["v_end"],
+        status=out["status"],
+        t=out.get("t"),
+        x=out.get("x"),
+        v=out.get("v"),
+        isa=str(out.get("isa", "")),
+        model=model,
+    )
+
+
+def _run_block(
+    coefficients: dict[str, float],
+    x0: FloatArray,
+    v0: FloatArray,
+    params: list[tuple[str, FloatArray]],
+    kwargs: dict[str, Any],
+) -> dict[str, Any]:
+    """One block, on whichever process runs it (a dask worker or this one)."""
+    model = RollModel.from_coefficients(**coefficients)
+    return dict(_rollcore.sweep(model._core, x0, v0, params=params, **kwargs))
+
+
+class _Blocks:
+    """The blocks of a split sweep, with the store that keeps the finished ones."""
+
+    def __init__(
+        self,
+        model: RollModel,
+        x0: FloatArray,
+        v0: FloatArray,
+        params: list[tuple[str, FloatArray]],
+        kwargs: dict[str, Any],
+        blocks: list[tuple[int, int]],
+        store: str | os.PathLike[str] | None,
+    ) -> None:
+        self.coefficients = model.coefficients()
+        self.x0, self.v0, self.params, self.kwargs = x0, v0, params, kwargs
+        self.blocks = blocks
+        self.folder = None if store is None else Path(store)
+        if self.folder is not None:
+            self._open_store()
+
+    def _fingerprint(self) -> str:
+        """A hash of everything that decides the results (not threads or chunk sizes)."""
+        digest = hashlib.sha256()
+        exact = {k: self.kwargs[k] for k in ("t_end", "dt", "capsize_angle", "keep_every")}
+        meta = {"coefficients": self.coefficients, "run": exact, "blocks": self.blocks}
+        digest.update(json.dumps(meta, sort_keys=True).encode())
+        for array in (self.x0, self.v0, *(a for _, a in self.params)):
+            digest.update(array.tobytes())
+        digest.update(json.dumps([name for name, _ in self.params]).encode())
+        return digest.hexdigest()
+
+    def _open_store(self) -> None:
+        from ._files import atomic_write_text
+
+        assert self.folder is not None
+        manifest = self.folder / "sweep.json"
+        fingerprint = self._fingerprint()
+        if manifest.exists():
+            try:
+                found = json.loads(manifest.read_text())["fingerprint"]
+            except (OSError, ValueError, KeyError):
+                found = None
+            if found != fingerprint:
+                raise InvalidArgumentError(
+                    f"store = {os.fspath(self.folder)!r}: holds another sweep (different inputs, "
+                    "model, grid or blocks); use an empty folder"
+                )
+        else:
+            meta = {"fingerprint": fingerprint, "blocks": len(self.blocks), "format": 1}
+            atomic_write_text(manifest, json.dumps(meta) + "\n")
+
+    def _path(self, index: int) -> Path:
+        assert self.folder is not None
+        return self.folder / f"block-{index:06d}.npz"
+
+    def _load(self, index: int) -> dict[str, Any] | None:
+        if self.folder is None or not self._path(index).exists():
+            return None
+        start, end = self.blocks[index]
+        try:
+            with np.load(self._path(index)) as data:
+                out = {name: data[name] for name in data.files}
+        except (OSError, ValueError):
+            return None  # unreadable: computed again
+        if len(out.get("status", ())) != end - start:
+            return None
+        return out
+
+    def _save(self, index: int, out: dict[str, Any]) -> None:
+        if self.folder is None:
+            return
+        import io
+
+        from ._files import atomic_write_bytes
+
+        buffer = io.BytesIO()
+        np.savez(buffer, **{k: v for k, v in out.items() if isinstance(v, np.ndarray)})
+        atomic_write_bytes(self._path(index), buffer.getvalue())
+
+    def _args(self, index: int) -> tuple[Any, ...]:
+        start, end = self.blocks[index]
+        params = [(name, a[start:end]) for name, a in self.params]
+        return (self.coefficients, self.x0[start:end], self.v0[start:end], params, self.kwargs)
+
+    def run(self, client: Any, show: bool) -> list[dict[str, Any]]:
+        done: dict[int, dict[str, Any]] = {}
+        for index in range(len(self.blocks)):
+            loaded = self._load(index)
+            if loaded is not None:
+                done[index] = loaded
+        missing = [i for i in range(len(self.blocks)) if i not in done]
+        bar = None
+        if show:
+            from ._optional import require
+
+            tqdm = require("tqdm", "progress")
+            bar = tqdm.tqdm(total=len(self.blocks), initial=len(done), unit="block",
+                            desc="sweep", leave=False)  # fmt: skip
+        try:
+            if client is None:
+                for index in missing:
+                    out = _run_block(*self._args(index))
+                    self._save(index, out)
+                    done[index] = out
+                    if bar is not None:
+                        bar.update(1)
+            else:
+                from ._optional import require
+
+                distributed = require("dask.distributed", "dask")
+                futures = {client.submit(_run_block, *self._args(i), pure=False): i
+                           for i in missing}  # fmt: skip
+                for future in distributed.as_completed(list(futures)):
+                    index = futures[future]
+                    out = future.result()
+                    self._save(index, out)
+                    done[index] = out
+                    if bar is not None:
+                        bar.update(1)
+        finally:
+            if bar is not None:
+                bar.close()
+        return [done[i] for i in range(len(self.blocks))]
+
+
+def _assemble(parts: list[dict[str, Any]], model: RollModel, n: int) -> SweepResult:
+    out: dict[str, Any] = {}
+    for name in _SUMMARIES:
+        dtype = np.uint8 if name == "status" else np.float64
+        out[name] = np.concatenate([p[name] for p in parts]) if parts else np.empty(0, dtype)
+    if parts and "x" in parts[0]:
+        out["t"] = parts[0]["t"]
+        out["x"] = np.concatenate([p["x"] for p in parts], axis=0)
+        out["v"] = np.concatenate([p["v"] for p in parts], axis=0)
+    out["isa"] = str(parts[0].get("isa", "")) if parts else ""
+    assert len(out["status"]) == n
+    return _result(out, model)
