@@ -146,8 +146,163 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+# -- sweep and basin ------------------------------------------------------------------------------
+def _add_model_options(p: Any) -> None:
+    p.add_argument("--config", type=Path, help="TOML file with [damping], [restoring], [forcing]")
+    for name, (_, _, text) in _COEFFICIENT_OPTIONS.items():
+        p.add_argument(f"--{name}", type=float, help=text)
+
+
+def _model_from(args: argparse.Namespace) -> Any:
+    from .models import RollModel
+
+    config = _read_toml(args.config) if args.config else {}
+    coefficients = {}
+    for option, (table, key, _) in _COEFFICIENT_OPTIONS.items():
+        value = getattr(args, option)
+        value = value if value is not None else config.get(table, {}).get(key)
+        if value is not None:
+            coefficients[option] = value
+    if "c1" not in coefficients:
+        raise CommandError("--c1 is required (or [restoring] c1)")
+    return RollModel.from_coefficients(**coefficients)
+
+
+def _add_grid_options(p: Any, default_n: int) -> None:
+    p.add_argument("--x-range", nargs=2, type=float, metavar=("LOW", "HIGH"),
+                   help="initial angles of the grid (rad; default: +-1.2 x the angle of "
+                   "vanishing stability)")  # fmt: skip
+    p.add_argument("--v-range", nargs=2, type=float, metavar=("LOW", "HIGH"),
+                   help="initial velocities of the grid (rad/s; default: +-1.2 x the well's)")
+    p.add_argument("--n", nargs=2, type=int, default=(default_n, default_n), metavar=("NX", "NV"),
+                   help=f"grid points along x and v (default: {default_n} {default_n})")
+    p.add_argument("--t-end", dest="t_end", type=float, required=True, help="end time (s)")
+    p.add_argument("--dt", type=float, required=True, help="RK4 step (s)")
+    p.add_argument("--capsize-angle", dest="capsize_angle", type=float,
+                   help="capsize when |x| exceeds this (rad; default: angle of vanishing "
+                   "stability)")  # fmt: skip
+
+
+def _grid_ranges(args: argparse.Namespace, model: Any) -> tuple[Any, Any]:
+    import math
+
+    if args.x_range is not None and args.v_range is not None:
+        return tuple(args.x_range), tuple(args.v_range)
+    angle = model.angle_of_vanishing_stability
+    if angle is None or angle <= 0:
+        raise CommandError("--x-range and --v-range are required: the model has no angle of "
+                           "vanishing stability")  # fmt: skip
+    r = model.restoring
+    hill = angle**2 * (r.c1 / 2 + angle**2 * (r.c3 / 4 + angle**2 * r.c5 / 6))
+    vmax = math.sqrt(2 * max(hill, 0.0)) or angle
+    x_range = tuple(args.x_range) if args.x_range else (-1.2 * angle, 1.2 * angle)
+    v_range = tuple(args.v_range) if args.v_range else (-1.2 * vmax, 1.2 * vmax)
+    return x_range, v_range
+
+
+def _add_sweep(sub: Any) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="integrate many initial states at once and write per-trajectory summaries",
+        description="RK4 from every initial state of a grid (--x-range, --v-range, --n) or of a "
+        "CSV file (--initial, columns x0, v0 and optionally coefficients d1, d2, d3, s2, c1, c3, "
+        "c5, amplitude varying per trajectory); writes max |x|, status, capsize time and final "
+        "state per trajectory as CSV.",
+    )
+    _add_model_options(p)
+    p.add_argument("--initial", type=Path, help="CSV file of initial states (and coefficients)")
+    _add_grid_options(p, 101)
+    p.add_argument("--store", type=Path, help="folder keeping finished blocks (resumable)")
+    p.add_argument("--out", type=Path, help="CSV file to write (default: summary only)")
+    p.set_defaults(run=_sweep)
+
+
+def _read_initial(path: Path) -> dict[str, Any]:
+    import numpy as np
+
+    try:
+        data = np.genfromtxt(path, delimiter=",", names=True, dtype=np.float64)
+    except (OSError, ValueError) as err:
+        raise CommandError(f"--initial {path}: {err}") from None
+    names = data.dtype.names or ()
+    if "x0" not in names or "v0" not in names:
+        raise CommandError(f"--initial {path}: needs columns x0 and v0 (has {', '.join(names)})")
+    return {name: np.atleast_1d(data[name]) for name in names}
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    import time
+
+    import numpy as np
+
+    from .sweep import sweep
+
+    model = _model_from(args)
+    if args.initial is not None:
+        columns = _read_initial(args.initial)
+        x0, v0 = columns.pop("x0"), columns.pop("v0")
+        params = columns or None
+    else:
+        x_range, v_range = _grid_ranges(args, model)
+        xx, vv = np.meshgrid(np.linspace(*x_range, args.n[0]), np.linspace(*v_range, args.n[1]))
+        x0, v0, params = xx.ravel(), vv.ravel(), None
+    angle = args.capsize_angle
+    if angle is None:
+        angle = model.angle_of_vanishing_stability or None
+    start = time.perf_counter()
+    r = sweep(model, x0, v0, t_end=args.t_end, dt=args.dt, capsize_angle=angle, params=params,
+              store=args.store)  # fmt: skip
+    seconds = time.perf_counter() - start
+    steps = len(r) * max(1.0, np.ceil(args.t_end / args.dt))
+    print(f"{len(r)} trajectories, {int(r.capsized.sum())} capsized "
+          f"({r.capsize_fraction:.1%}), {int(r.non_finite.sum())} non-finite; "
+          f"{seconds:.2f} s, {steps / max(seconds, 1e-9) / 1e9:.2f}e9 trajectory-steps/s "
+          f"({r.isa})", file=sys.stderr)  # fmt: skip
+    if args.out is not None:
+        from ._files import atomic_write_text
+
+        rows = [("x0", "v0", "status", "max_abs_x", "t_capsize", "x_end", "v_end")]
+        rows += zip(x0.tolist(), v0.tolist(), r.status.tolist(), r.max_abs_x.tolist(),
+                    r.t_capsize.tolist(), r.x_end.tolist(), r.v_end.tolist())  # fmt: skip
+        atomic_write_text(args.out, "\n".join(",".join(map(str, row)) for row in rows) + "\n")
+        print(f"wrote {args.out}", file=sys.stderr)
+    return 0
+
+
+def _add_basin(sub: Any) -> None:
+    p = sub.add_parser(
+        "basin",
+        help="compute the safe basin of a (forced) ship on a grid of initial states",
+        description="Safe or not for each initial state of an NX x NV grid; prints the safe "
+        "share and the integrity (safe share of the unforced safe well) and plots the basin.",
+    )
+    _add_model_options(p)
+    _add_grid_options(p, 201)
+    p.add_argument("--plot", type=Path, help="image file of the basin (PNG, PDF or SVG)")
+    p.set_defaults(run=_basin)
+
+
+def _basin(args: argparse.Namespace) -> int:
+    from .basin import safe_basin
+
+    model = _model_from(args)
+    x_range, v_range = _grid_ranges(args, model)
+    basin = safe_basin(model, x_range, v_range, n=tuple(args.n), t_end=args.t_end, dt=args.dt,
+                       capsize_angle=args.capsize_angle)  # fmt: skip
+    print(f"{basin!r}; integrity {basin.integrity:.4f}")
+    if args.plot is not None:
+        basin.plot(args.plot)
+        print(f"wrote {args.plot}", file=sys.stderr)
+    return 0
+
+
 # -- entry point ----------------------------------------------------------------------------------
-_COMMANDS: tuple[Callable[[Any], None], ...] = (_add_reproduce, _add_simulate)
+_COMMANDS: tuple[Callable[[Any], None], ...] = (
+    _add_reproduce,
+    _add_simulate,
+    _add_sweep,
+    _add_basin,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

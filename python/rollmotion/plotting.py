@@ -60,8 +60,9 @@ def plot_safe_basin(
     figure, ax = _figure_and_axes(ax)
     extent = (basin.x[0], basin.x[-1], basin.v[0], basin.v[-1])
     shown = np.where(basin.safe, np.nan, basin.t_capsize)
+    latest = float(np.nanmax(shown)) if np.isfinite(shown).any() else basin.t_end
     image = ax.imshow(shown, origin="lower", extent=extent, aspect="auto", cmap="magma",
-                      vmin=0.0, vmax=basin.t_end, interpolation="nearest")  # fmt: skip
+                      vmin=0.0, vmax=max(latest, 1e-9), interpolation="nearest")  # fmt: skip
     try:
         from .basin import in_safe_well
 

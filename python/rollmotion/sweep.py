@@ -279,7 +279,13 @@ def _run_block(
 ) -> dict[str, Any]:
     """One block, on whichever process runs it (a dask worker or this one)."""
     model = RollModel.from_coefficients(**coefficients)
-    return dict(_rollcore.sweep(model._core, x0, v0, params=params, **kwargs))
+
+    def aligned(a: FloatArray) -> FloatArray:
+        # arrays unpickled from a message may sit at any offset of its buffer
+        return np.require(a, dtype=np.float64, requirements=["C", "A"])
+
+    named = [(name, aligned(a)) for name, a in params]
+    return dict(_rollcore.sweep(model._core, aligned(x0), aligned(v0), params=named, **kwargs))
 
 
 class _Blocks:

@@ -1,0 +1,191 @@
+"""rm.sweep: each trajectory equals rm.simulate bit for bit; capsizing, non-finite states,
+per-trajectory coefficients, determinism, bad input."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import rollmotion as rm
+from rollmotion import _rollcore
+
+SOFT = rm.RollModel(rm.Damping(linear=0.1, quadratic=0.05), rm.Restoring(c1=1.0, c3=-1.0))
+WAVE = SOFT.replace(amplitude=0.12, frequency=0.85, phase=0.3)
+
+
+def grid(n: int = 12) -> tuple[np.ndarray, np.ndarray]:
+    xx, vv = np.meshgrid(np.linspace(-1.1, 1.1, n), np.linspace(-0.8, 0.8, n))
+    return xx.ravel(), vv.ravel()
+
+
+def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
+    return a.shape == b.shape and bool(np.all(a.view(np.uint64) == b.view(np.uint64)))
+
+
+def assert_identical(a: rm.SweepResult, b: rm.SweepResult) -> None:
+    for name, value in a.arrays().items():
+        other = b.arrays()[name]
+        if value.dtype == np.uint8:
+            assert np.array_equal(value, other), name
+        else:
+            assert same_bits(value, other), name
+
+
+@pytest.mark.parametrize("model", [SOFT, WAVE, WAVE.replace(d3=0.02, s2=0.004)],
+                         ids=["free", "forced", "general damping"])  # fmt: skip
+def test_each_trajectory_is_simulate_bit_for_bit(model: rm.RollModel) -> None:
+    x0, v0 = grid(9)
+    # t_end not a multiple of dt: the partial last step too
+    r = rm.sweep(model, x0, v0, t_end=25.03, dt=0.02, capsize_angle=1.0, keep_every=5)
+    assert r.capsized.sum() > 5 and (r.status == 0).sum() > 5
+    for j in range(len(x0)):
+        traj = rm.simulate(model, x0[j], v0[j], t_end=25.03, dt=0.02, capsize_angle=1.0)
+        assert r.x_end[j] == traj.x[-1] and r.v_end[j] == traj.v[-1]
+        assert r.max_abs_x[j] == np.abs(traj.x).max()
+        if traj.capsized:
+            assert r.capsized[j] and r.t_capsize[j] == traj.t_capsize
+            assert np.isnan(r.x[j, -1])
+        else:
+            assert not r.capsized[j] and np.isnan(r.t_capsize[j])
+            kept = rm.simulate(model, x0[j], v0[j], t_end=25.03, dt=0.02, keep_every=5)
+            assert same_bits(r.x[j], kept.x) and same_bits(r.v[j], kept.v)
+            assert same_bits(r.t, kept.t)
+
+
+def test_capsized_trajectory_keeps_its_state_and_time() -> None:
+    # from rest at x0 = 0.5 with F = 0 the softening ship stays up; from v0 = 1 it goes over
+    r = rm.sweep(SOFT.replace(d2=0.0, d1=0.0), [0.5, 0.0], [0.0, 1.0], t_end=50.0, dt=0.01,
+                 capsize_angle=1.0)  # fmt: skip
+    assert list(r.status) == [0, 1]
+    assert 0 < r.t_capsize[1] < 50 and np.isnan(r.t_capsize[0])
+    assert 1.0 < abs(r.x_end[1]) < 1.1
+    # energy is conserved: max |x| from rest is the turning point 0.5 (to RK4 accuracy 1e-8)
+    assert abs(r.max_abs_x[0] - 0.5) < 1e-8
+
+
+def test_non_finite_trajectory_is_flagged_and_harms_no_other() -> None:
+    hard = rm.RollModel(restoring=rm.Restoring(c1=1.0, c3=1.0))
+    r = rm.sweep(hard, [0.3, 1e100, 0.2], [0.0, 0.0, 0.0], t_end=5.0, dt=0.01)
+    assert list(r.status) == [0, 2, 0]
+    assert r.non_finite.tolist() == [False, True, False]
+    assert r.x_end[1] == 1e100
+    alone = rm.sweep(hard, [0.3, 0.2], [0.0, 0.0], t_end=5.0, dt=0.01)
+    assert same_bits(r.x_end[[0, 2]], alone.x_end)
+
+
+def test_params_vary_per_trajectory() -> None:
+    x0, v0 = grid(6)
+    rng = np.random.default_rng(3)
+    d1 = rng.uniform(0.05, 0.2, x0.size)
+    amp = rng.uniform(0.0, 0.2, x0.size)
+    c3 = rng.uniform(-1.2, -0.8, x0.size)
+    r = rm.sweep(WAVE, x0, v0, t_end=20.0, dt=0.02, capsize_angle=1.0,
+                 params={"d1": d1, "amplitude": amp, "c3": c3})  # fmt: skip
+    for j in range(0, x0.size, 5):
+        m = WAVE.replace(d1=d1[j], amplitude=amp[j], c3=c3[j])
+        one = rm.simulate(m, x0[j], v0[j], t_end=20.0, dt=0.02, capsize_angle=1.0)
+        assert r.x_end[j] == one.x[-1] and r.capsized[j] == one.capsized
+
+
+def test_results_do_not_depend_on_threads_chunks_or_kernel_copy() -> None:
+    x0, v0 = grid(20)
+    ref = rm.sweep(WAVE, x0, v0, t_end=30.0, dt=0.05, capsize_angle=1.0, keep_every=20)
+    for threads, chunk in [(1, 1), (2, 7), (3, 64), (None, 10_000)]:
+        r = rm.sweep(WAVE, x0, v0, t_end=30.0, dt=0.05, capsize_angle=1.0, keep_every=20,
+                     threads=threads, chunk_size=chunk)  # fmt: skip
+        assert_identical(r, ref)
+    for block in (1, 33, 400):
+        assert_identical(rm.sweep(WAVE, x0, v0, t_end=30.0, dt=0.05, capsize_angle=1.0,
+                                  keep_every=20, block_size=block, progress=True), ref)  # fmt: skip
+    for isa in rm.sweep_isas():  # AVX-512, AVX2 + FMA, baseline (libm fma): the same bits
+        out = _rollcore.sweep(WAVE._core, x0[:130], v0[:130], t_end=30.0, dt=0.05,
+                              capsize_angle=1.0, isa=isa)  # fmt: skip
+        assert out["isa"] == isa
+        assert same_bits(out["x_end"], ref.x_end[:130]), isa
+        assert same_bits(out["t_capsize"], ref.t_capsize[:130]), isa
+
+
+def test_rayon_num_threads_does_not_change_a_bit(tmp_path: os.PathLike[str]) -> None:
+    code = (
+        "import numpy as np, rollmotion as rm, sys\n"
+        "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1, c3=-1), rm.Harmonic(0.1, 0.85))\n"
+        "x = np.linspace(-1, 1, 999)\n"
+        "r = rm.sweep(m, x, -x, t_end=20, dt=0.05, capsize_angle=1.0)\n"
+        "sys.stdout.write(r.x_end.tobytes().hex() + r.t_capsize.tobytes().hex())\n"
+    )  # fmt: skip
+    outputs = set()
+    for threads in ("1", "2", "5"):
+        env = {**os.environ, "RAYON_NUM_THREADS": threads}
+        done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                              text=True, check=True)  # fmt: skip
+        outputs.add(done.stdout)
+    assert len(outputs) == 1
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    x0=st.floats(-1.5, 1.5), v0=st.floats(-1.5, 1.5), d1=st.floats(0.0, 0.5),
+    amplitude=st.floats(0.0, 0.5), dt=st.floats(0.005, 0.2), t_end=st.floats(0.0, 15.0),
+)  # fmt: skip
+def test_property_single_trajectory_equals_simulate(
+    x0: float, v0: float, d1: float, amplitude: float, dt: float, t_end: float
+) -> None:
+    model = WAVE.replace(d1=d1, amplitude=amplitude)
+    r = rm.sweep(model, [x0], [v0], t_end=t_end, dt=dt, capsize_angle=1.0)
+    traj = rm.simulate(model, x0, v0, t_end=t_end, dt=dt, capsize_angle=1.0)
+    assert r.x_end[0] == traj.x[-1] and r.v_end[0] == traj.v[-1]
+    assert r.capsized[0] == traj.capsized
+    assert r.max_abs_x[0] == np.abs(traj.x).max()
+
+
+def test_empty_batch_gives_an_empty_result() -> None:
+    r = rm.sweep(SOFT, [], [], t_end=1.0, dt=0.1, keep_every=2)
+    assert len(r) == 0 and r.x_end.shape == (0,) and r.x is not None and r.x.shape == (0, 6)
+    assert "0 trajectories" in repr(r)
+
+
+def test_scalar_state_is_repeated() -> None:
+    r = rm.sweep(SOFT, 0.2, [0.0, 0.1, 0.2], t_end=1.0, dt=0.1)
+    assert len(r) == 3
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"x0": [0.0, 1.0], "v0": [0.0]}, "v0 has 1 values: must have one per trajectory, as x0 (2)"),
+        ({"x0": [0.0, 0.1, np.nan], "v0": [0, 0, 0]}, "x0[2] = nan: must be finite"),
+        ({"v0": [0.0, np.inf]}, "v0[1] = inf: must be finite"),
+        ({"params": {"d1": [0.1]}}, "params['d1'] has 1 values: must have one per trajectory, as x0 (2)"),
+        ({"params": {"c3": [0.1, np.nan]}}, "params['c3'][1] = nan: must be finite"),
+        ({"params": {"frequency": [1.0, 1.0]}}, "params['frequency']: not a coefficient"),
+        ({"params": {"amplitude": [1.0, 1.0]}}, "params['amplitude'] = 2 values: needs a model with forcing"),
+        ({"dt": 0.0}, "dt = 0: the step must be finite and > 0"),
+        ({"dt": float("nan")}, "dt = NaN: the step must be finite and > 0"),
+        ({"t_end": -1.0}, "t_end = -1: the duration must be finite and >= 0"),
+        ({"capsize_angle": -0.5}, "capsize_angle = -0.5: must be finite and > 0"),
+        ({"keep_every": 0}, "keep_every = 0: must be an integer >= 1"),
+        ({"threads": 0}, "threads = 0: must be an integer >= 1"),
+    ],
+)  # fmt: skip
+def test_bad_input_is_refused_with_its_name(kwargs: dict[str, object], message: str) -> None:
+    args: dict[str, object] = {"x0": [0.0, 0.1], "v0": [0.0, 0.0], "t_end": 1.0, "dt": 0.1}
+    args.update(kwargs)
+    with pytest.raises(rm.InvalidArgumentError) as info:
+        rm.sweep(SOFT, **args)  # type: ignore[arg-type]
+    assert str(info.value).startswith(message)
+
+
+def test_output_beyond_max_bytes_is_refused_before_allocating() -> None:
+    n = 1_000_000
+    x0 = np.zeros(n)
+    with pytest.raises(rm.OutputTooLargeError, match=r"would take 1600049000000 bytes"):
+        # 2 * 1e6 * 100001 * 8 + 33e6 bytes: refused at once, nothing is integrated
+        rm.sweep(SOFT, x0, x0, t_end=1e4, dt=0.1, keep_every=1)
+    with pytest.raises(rm.OutputTooLargeError, match="max_bytes = 1000"):
+        rm.sweep(SOFT, x0[:100], x0[:100], t_end=1.0, dt=0.1, max_bytes=1000)

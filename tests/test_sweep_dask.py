@@ -1,0 +1,95 @@
+"""rm.sweep split into blocks: on a dask LocalCluster (worker processes), with a resumable chunk
+store, with a progress bar; every path gives the local result bit for bit."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rollmotion as rm
+
+WAVE = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1.0, c3=-1.0),
+                    rm.Harmonic(0.1, 0.85))  # fmt: skip
+X0 = np.linspace(-1.0, 1.0, 1500)
+V0 = np.cos(7 * X0) * 0.6
+RUN = {"t_end": 40.0, "dt": 0.05, "capsize_angle": 1.0, "keep_every": 40}
+
+
+def identical(a: rm.SweepResult, b: rm.SweepResult) -> bool:
+    arrays_a, arrays_b = a.arrays(), b.arrays()
+    return arrays_a.keys() == arrays_b.keys() and all(
+        arrays_a[k].tobytes() == arrays_b[k].tobytes() for k in arrays_a
+    )
+
+
+@pytest.fixture(scope="module")
+def local() -> rm.SweepResult:
+    params = {"amplitude": np.linspace(0.0, 0.2, X0.size)}
+    return rm.sweep(WAVE, X0, V0, params=params, **RUN)  # type: ignore[arg-type]
+
+
+def test_dask_local_cluster_gives_the_local_result(local: rm.SweepResult) -> None:
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(processes=True, n_workers=2, threads_per_worker=1,
+                                  dashboard_address=None, silence_logs=40) as cluster, \
+            distributed.Client(cluster) as client:  # fmt: skip
+        params = {"amplitude": np.linspace(0.0, 0.2, X0.size)}
+        r = rm.sweep(WAVE, X0, V0, params=params, client=client, block_size=200,
+                     **RUN)  # type: ignore[arg-type]  # fmt: skip
+        workers = client.run(lambda: __import__("os").getpid())
+    assert len(set(workers.values())) == 2, "two worker processes"
+    assert identical(r, local)
+    assert r.capsized.sum() > 100 and (~r.capsized).sum() > 100
+
+
+def test_store_resumes_with_only_the_missing_blocks(local: rm.SweepResult, tmp_path: Path,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    import importlib
+
+    sweep_module = importlib.import_module("rollmotion.sweep")  # rm.sweep is the function
+
+    params = {"amplitude": np.linspace(0.0, 0.2, X0.size)}
+    store = tmp_path / "store"
+    calls: list[int] = []
+    real = sweep_module._run_block
+
+    def cut_off(*args: object) -> dict[str, object]:
+        if len(calls) == 4:
+            raise KeyboardInterrupt  # the sweep is cut off after four blocks
+        calls.append(1)
+        return real(*args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(sweep_module, "_run_block", cut_off)
+    with pytest.raises(KeyboardInterrupt):
+        rm.sweep(WAVE, X0, V0, params=params, store=store, block_size=100,
+                 **RUN)  # type: ignore[arg-type]  # fmt: skip
+    assert len(list(store.glob("block-*.npz"))) == 4
+    assert not list(store.glob(".*tmp")), "no half-written file"
+
+    calls.clear()
+    monkeypatch.setattr(sweep_module, "_run_block", lambda *a: calls.append(1) or real(*a))
+    r = rm.sweep(WAVE, X0, V0, params=params, store=store, block_size=100,
+                 **RUN)  # type: ignore[arg-type]  # fmt: skip
+    assert len(calls) == 15 - 4, "only the missing blocks ran"
+    assert identical(r, local)
+    calls.clear()
+    again = rm.sweep(WAVE, X0, V0, params=params, store=store, block_size=100,
+                     **RUN)  # type: ignore[arg-type]  # fmt: skip
+    assert calls == [] and identical(again, local)
+
+
+def test_store_of_another_sweep_is_refused(tmp_path: Path) -> None:
+    rm.sweep(WAVE, X0[:300], V0[:300], store=tmp_path, block_size=100, t_end=1.0, dt=0.1)
+    with pytest.raises(rm.InvalidArgumentError, match="holds another sweep"):
+        rm.sweep(WAVE, X0[:300], V0[:300], store=tmp_path, block_size=100, t_end=2.0, dt=0.1)
+
+
+def test_progress_bar_shows_blocks(local: rm.SweepResult, capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("tqdm")
+    params = {"amplitude": np.linspace(0.0, 0.2, X0.size)}
+    r = rm.sweep(WAVE, X0, V0, params=params, progress=True, block_size=500,
+                 **RUN)  # type: ignore[arg-type]  # fmt: skip
+    assert identical(r, local)
+    assert "/3 [" in capsys.readouterr().err  # a bar over the three blocks
