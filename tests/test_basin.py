@@ -65,7 +65,7 @@ def test_bad_basin_arguments() -> None:
         rm.safe_basin(SHIP, (1.0, -1.0), (-1, 1), t_end=1.0, dt=0.1)
     with pytest.raises(rm.InvalidArgumentError, match="n = "):
         rm.safe_basin(SHIP, (-1, 1), (-1, 1), n=(1, 5), t_end=1.0, dt=0.1)
-    with pytest.raises(rm.InvalidArgumentError, match="model.forcing = None"):
+    with pytest.raises(rm.InvalidArgumentError, match=r"model\.forcing = None"):
         rm.integrity_curve(rm.RollModel(restoring=rm.Restoring(1.0, -1.0)), [0.1], t_end=1.0,
                            dt=0.1)  # fmt: skip
     hard = rm.RollModel(restoring=rm.Restoring(1.0, 1.0))

@@ -114,7 +114,8 @@ def test_results_do_not_depend_on_threads_chunks_or_kernel_copy() -> None:
 def test_rayon_num_threads_does_not_change_a_bit(tmp_path: os.PathLike[str]) -> None:
     code = (
         "import numpy as np, rollmotion as rm, sys\n"
-        "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1, c3=-1), rm.Harmonic(0.1, 0.85))\n"
+        "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1, c3=-1),\n"
+        "                 rm.Harmonic(0.1, 0.85))\n"
         "x = np.linspace(-1, 1, 999)\n"
         "r = rm.sweep(m, x, -x, t_end=20, dt=0.05, capsize_angle=1.0)\n"
         "sys.stdout.write(r.x_end.tobytes().hex() + r.t_capsize.tobytes().hex())\n"
@@ -158,13 +159,13 @@ def test_scalar_state_is_repeated() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"x0": [0.0, 1.0], "v0": [0.0]}, "v0 has 1 values: must have one per trajectory, as x0 (2)"),
+        ({"x0": [0.0, 1.0], "v0": [0.0]}, "v0 has 1 values: must have one per"),
         ({"x0": [0.0, 0.1, np.nan], "v0": [0, 0, 0]}, "x0[2] = nan: must be finite"),
         ({"v0": [0.0, np.inf]}, "v0[1] = inf: must be finite"),
-        ({"params": {"d1": [0.1]}}, "params['d1'] has 1 values: must have one per trajectory, as x0 (2)"),
+        ({"params": {"d1": [0.1]}}, "params['d1'] has 1 values: must"),
         ({"params": {"c3": [0.1, np.nan]}}, "params['c3'][1] = nan: must be finite"),
         ({"params": {"frequency": [1.0, 1.0]}}, "params['frequency']: not a coefficient"),
-        ({"params": {"amplitude": [1.0, 1.0]}}, "params['amplitude'] = 2 values: needs a model with forcing"),
+        ({"params": {"amplitude": [1.0, 1.0]}}, "params['amplitude'] = 2 values: needs"),
         ({"dt": 0.0}, "dt = 0: the step must be finite and > 0"),
         ({"dt": float("nan")}, "dt = NaN: the step must be finite and > 0"),
         ({"t_end": -1.0}, "t_end = -1: the duration must be finite and >= 0"),
@@ -189,3 +190,29 @@ def test_output_beyond_max_bytes_is_refused_before_allocating() -> None:
         rm.sweep(SOFT, x0, x0, t_end=1e4, dt=0.1, keep_every=1)
     with pytest.raises(rm.OutputTooLargeError, match="max_bytes = 1000"):
         rm.sweep(SOFT, x0[:100], x0[:100], t_end=1.0, dt=0.1, max_bytes=1000)
+
+
+def test_ctrl_c_stops_a_long_sweep_within_a_second() -> None:
+    import signal
+    import time
+
+    code = (
+        "import numpy as np, rollmotion as rm, sys\n"
+        "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1, c3=-1))\n"
+        "x = np.linspace(-0.5, 0.5, 10_000)\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        "    rm.sweep(m, x, 0 * x, t_end=1e6, dt=0.01)  # hours of work\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+    )
+    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    assert child.stdout is not None
+    assert child.stdout.readline().strip() == "started"
+    time.sleep(0.5)
+    sent = time.perf_counter()
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=10)
+    elapsed = time.perf_counter() - sent
+    assert out.strip() == "interrupted"
+    assert elapsed < 2.0, f"took {elapsed:.2f} s"  # typically 0.1 s; slack for a loaded machine

@@ -44,8 +44,9 @@ def test_dask_local_cluster_gives_the_local_result(local: rm.SweepResult) -> Non
     assert r.capsized.sum() > 100 and (~r.capsized).sum() > 100
 
 
-def test_store_resumes_with_only_the_missing_blocks(local: rm.SweepResult, tmp_path: Path,
-                                                    monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+def test_store_resumes_with_only_the_missing_blocks(
+    local: rm.SweepResult, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     import importlib
 
     sweep_module = importlib.import_module("rollmotion.sweep")  # rm.sweep is the function
@@ -86,7 +87,9 @@ def test_store_of_another_sweep_is_refused(tmp_path: Path) -> None:
         rm.sweep(WAVE, X0[:300], V0[:300], store=tmp_path, block_size=100, t_end=2.0, dt=0.1)
 
 
-def test_progress_bar_shows_blocks(local: rm.SweepResult, capsys: pytest.CaptureFixture[str]) -> None:
+def test_progress_bar_shows_blocks(
+    local: rm.SweepResult, capsys: pytest.CaptureFixture[str]
+) -> None:
     pytest.importorskip("tqdm")
     params = {"amplitude": np.linspace(0.0, 0.2, X0.size)}
     r = rm.sweep(WAVE, X0, V0, params=params, progress=True, block_size=500,

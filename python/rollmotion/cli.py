@@ -224,10 +224,11 @@ def _read_initial(path: Path) -> dict[str, Any]:
         data = np.genfromtxt(path, delimiter=",", names=True, dtype=np.float64)
     except (OSError, ValueError) as err:
         raise CommandError(f"--initial {path}: {err}") from None
-    names = data.dtype.names or ()
+    names: tuple[str, ...] = data.dtype.names or ()
     if "x0" not in names or "v0" not in names:
         raise CommandError(f"--initial {path}: needs columns x0 and v0 (has {', '.join(names)})")
-    return {name: np.atleast_1d(data[name]) for name in names}
+    table: Any = data
+    return {name: np.atleast_1d(table[name]) for name in names}
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -244,7 +245,9 @@ def _sweep(args: argparse.Namespace) -> int:
         params = columns or None
     else:
         x_range, v_range = _grid_ranges(args, model)
-        xx, vv = np.meshgrid(np.linspace(*x_range, args.n[0]), np.linspace(*v_range, args.n[1]))
+        (x_low, x_high), (v_low, v_high) = x_range, v_range
+        xx, vv = np.meshgrid(np.linspace(x_low, x_high, args.n[0]),
+                             np.linspace(v_low, v_high, args.n[1]))  # fmt: skip
         x0, v0, params = xx.ravel(), vv.ravel(), None
     angle = args.capsize_angle
     if angle is None:

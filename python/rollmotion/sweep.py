@@ -248,11 +248,9 @@ def _want_progress(progress: bool | None, work: float) -> bool:
         return bool(progress)
     if work < 5e9:  # a few seconds at about 1e9 trajectory-steps/s
         return False
-    try:
-        import tqdm  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    import importlib.util
+
+    return importlib.util.find_spec("tqdm") is not None
 
 
 def _result(out: Mapping[str, Any], model: RollModel | None) -> SweepResult:
@@ -364,7 +362,8 @@ class _Blocks:
         from ._files import atomic_write_bytes
 
         buffer = io.BytesIO()
-        np.savez(buffer, **{k: v for k, v in out.items() if isinstance(v, np.ndarray)})
+        arrays: dict[str, Any] = {k: v for k, v in out.items() if isinstance(v, np.ndarray)}
+        np.savez(buffer, **arrays)
         atomic_write_bytes(self._path(index), buffer.getvalue())
 
     def _args(self, index: int) -> tuple[Any, ...]:
