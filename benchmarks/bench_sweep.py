@@ -156,9 +156,11 @@ def main() -> None:
         lambda: rm.sweep(model, x0, v0, t_end=t_end, dt=DT, keep_every=keep_every), repeats
     )
     rows[f"rm.sweep, keep_every={keep_every}"] = rate(t_kept)
-    t_all = best_time(lambda: rm.sweep(model, x0, v0, t_end=t_end, dt=DT, keep_every=1), 2)
     all_bytes = 2 * n * (steps + 1) * 8
+    t_all = best_time(lambda: rm.sweep(model, x0, v0, t_end=t_end, dt=DT, keep_every=1), 2)
     rows["rm.sweep, keep_every=1"] = rate(t_all)
+    # the reference for output speed: numpy filling fresh memory of the same size
+    t_fill = best_time(lambda: np.full(all_bytes // 8, 1.0), 2)
     rows["rm.sweep, 1 thread"] = rate(
         best_time(lambda: rm.sweep(model, x0, v0, t_end=t_end, dt=DT, threads=1), repeats)
     )
@@ -191,8 +193,10 @@ def main() -> None:
     print(f"  forced / free decay time:          {base / rows['rm.sweep, forced']:8.2f}"
           "  (goal <= 1.3)")  # fmt: skip
     print(f"  absolute:                          {base / 1e9:8.3f} e9/s (goal >= 1.3 on 2 cores)")
+    fill = all_bytes / t_fill
     print(f"  keep_every={keep_every}: {kept_bytes / t_kept / 1e9:.2f} GB/s of output; "
-          f"keep_every=1: {all_bytes / t_all / 1e9:.2f} GB/s")
+          f"keep_every=1: {all_bytes / t_all / 1e9:.2f} GB/s, {all_bytes / t_all / fill:.0%} of "
+          f"np.full into fresh memory ({fill / 1e9:.2f} GB/s)")
 
 
 if __name__ == "__main__":

@@ -99,7 +99,7 @@ impl Isa {
 
 /// A compiled copy of the tile kernel. Unsafe to call unless its instruction set is available.
 pub(crate) type TileFn = unsafe fn(
-    &Setup,
+    &Setup<'_>,
     &TileCoefficients,
     [f64; LANES],
     [f64; LANES],
@@ -113,7 +113,7 @@ macro_rules! kernel_copy {
         $(#[$attr])*
         #[allow(clippy::too_many_arguments)]
         unsafe fn $name<const P: bool, const G: bool, const F: bool>(
-            setup: &Setup,
+            setup: &Setup<'_>,
             c: &TileCoefficients,
             x: [f64; LANES],
             v: [f64; LANES],

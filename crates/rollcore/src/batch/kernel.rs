@@ -47,7 +47,7 @@ pub struct TileCoefficients {
 
 /// What every tile of a sweep shares: the grid, the capsize test and the forcing's phase.
 #[derive(Debug, Clone, Copy)]
-pub struct Setup {
+pub struct Setup<'a> {
     pub grid: TimeGrid,
     pub steps: u64,
     /// The capsize angle, or f64::MAX without one (then only non-finite states stop a lane).
@@ -57,6 +57,10 @@ pub struct Setup {
     pub kept_points: usize,
     pub frequency: f64,
     pub phase: f64,
+    /// cos(W·t + phase) at t0, t0 + h/2, t0 + h of every step, computed once per sweep (the
+    /// same calls, so the same bits) so that tiles do not repeat them; empty when the sweep is
+    /// too long for a table, and the kernel then calls cos itself.
+    pub forcing_cos: &'a [[f64; 3]],
 }
 
 /// The outputs of one tile: `len` trajectories, kept rows `len × kept_points`, row-major.
@@ -120,9 +124,45 @@ fn step_lane<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
     (xn, vn)
 }
 
+/// Kept points buffered per lane before they are written out, so that each row of the output
+/// receives whole cache lines rather than one value per step.
+const KEPT_BUFFER: usize = 8;
+
+/// The last few kept columns of every lane, columns `start..start + count`.
+struct KeptBuffer {
+    x: [[f64; KEPT_BUFFER]; LANES],
+    v: [[f64; KEPT_BUFFER]; LANES],
+    start: usize,
+    count: usize,
+}
+
+impl KeptBuffer {
+    /// Writes lane l's buffered columns into its rows of `kx`, `kv` (m columns a row).
+    #[inline(always)]
+    fn flush_lane(&self, l: usize, kx: &mut [f64], kv: &mut [f64], m: usize) {
+        let at = l * m + self.start;
+        if self.count == KEPT_BUFFER {
+            // a fixed length: one vector store each, no memcpy call
+            kx[at..at + KEPT_BUFFER].copy_from_slice(&self.x[l]);
+            kv[at..at + KEPT_BUFFER].copy_from_slice(&self.v[l]);
+        } else {
+            kx[at..at + self.count].copy_from_slice(&self.x[l][..self.count]);
+            kv[at..at + self.count].copy_from_slice(&self.v[l][..self.count]);
+        }
+    }
+}
+
+/// cos(W·t + phase) at the three stage times of the step from t0 of length h, as
+/// `RollModel::forcing_moment` evaluates them.
+#[inline(always)]
+pub fn forcing_cos(frequency: f64, phase: f64, t0: f64, h: f64) -> [f64; 3] {
+    let cos = |t: f64| frequency.mul_add(t, phase).cos();
+    [cos(t0), cos(t0 + 0.5 * h), cos(t0 + h)]
+}
+
 /// The kept column of step i, if it is kept: every keep_every-th step, and the last.
 #[inline(always)]
-fn kept_column(setup: &Setup, i: u64) -> Option<usize> {
+fn kept_column(setup: &Setup<'_>, i: u64) -> Option<usize> {
     if setup.kept_points == 0 {
         None
     } else if i % setup.keep_every == 0 {
@@ -138,7 +178,7 @@ fn kept_column(setup: &Setup, i: u64) -> Option<usize> {
 /// its outputs. Lanes `len..LANES` are padding: integrated, never written.
 #[inline(always)]
 pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
-    setup: &Setup,
+    setup: &Setup<'_>,
     c: &TileCoefficients,
     mut x: [f64; LANES],
     mut v: [f64; LANES],
@@ -162,21 +202,27 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
             kv[l * m] = v[l];
         }
     }
-    let forcing_cos = |t: f64| setup.frequency.mul_add(t, setup.phase).cos();
+    let mut buffer = KeptBuffer {
+        x: [[0.0; KEPT_BUFFER]; LANES],
+        v: [[0.0; KEPT_BUFFER]; LANES],
+        start: 1,
+        count: 0,
+    };
+    let table = setup.forcing_cos;
     for i in 1..=setup.steps {
         if i % STOP_EVERY == 0 && stop.load(Ordering::Relaxed) {
             return Err(RollError::Interrupted);
         }
         let t0 = grid.time(i - 1);
         let h = grid.step_length(i);
-        let (f0, fh, f1) = if FORCED {
-            (
-                forcing_cos(t0),
-                forcing_cos(t0 + 0.5 * h),
-                forcing_cos(t0 + h),
-            )
-        } else {
+        let (f0, fh, f1) = if !FORCED {
             (0.0, 0.0, 0.0)
+        } else {
+            let [a, b, c] = match table.get((i - 1) as usize) {
+                Some(&values) => values,
+                None => forcing_cos(setup.frequency, setup.phase, t0, h),
+            };
+            (a, b, c)
         };
         let mut events = false;
         let mut stopped = [false; LANES];
@@ -225,7 +271,9 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
                     out.x_end[l] = xe;
                     out.v_end[l] = ve;
                     if let Some((kx, kv)) = out.kept.as_mut() {
-                        // the capsize state where it falls on a kept point, NaN after the stop
+                        // what was kept so far, the capsize state where it falls on a kept
+                        // point, NaN after the stop
+                        buffer.flush_lane(l, kx, kv, m);
                         let row = l * m;
                         let first_nan = match column {
                             Some(col) if finite => {
@@ -249,16 +297,27 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
             }
         }
         if let (Some(col), Some((kx, kv))) = (column, out.kept.as_mut()) {
+            debug_assert_eq!(col, buffer.start + buffer.count);
+            let k = buffer.count;
             for l in 0..len {
-                if live[l] {
-                    kx[l * m + col] = x[l];
-                    kv[l * m + col] = v[l];
+                buffer.x[l][k] = x[l];
+                buffer.v[l][k] = v[l];
+            }
+            buffer.count += 1;
+            if buffer.count == KEPT_BUFFER {
+                for l in (0..len).filter(|&l| live[l]) {
+                    buffer.flush_lane(l, kx, kv, m);
                 }
+                buffer.start += KEPT_BUFFER;
+                buffer.count = 0;
             }
         }
     }
     for l in 0..len {
         if live[l] {
+            if let Some((kx, kv)) = out.kept.as_mut() {
+                buffer.flush_lane(l, kx, kv, m);
+            }
             out.status[l] = COMPLETED;
             out.t_capsize[l] = f64::NAN;
             out.max_abs_x[l] = max_abs[l];

@@ -33,6 +33,10 @@ pub use dispatch::Isa;
 pub use kernel::LANES;
 use kernel::{Setup, TileCoefficients, TileOut};
 
+/// The longest sweep (in steps) whose forcing is tabulated once (24 bytes a step, 48 MiB);
+/// short in unit tests, so that they cover both paths.
+const MAX_FORCING_TABLE: u64 = if cfg!(test) { 1000 } else { 1 << 21 };
+
 /// Status codes of a trajectory in [`SweepOutputs::status`].
 pub const COMPLETED: u8 = 0;
 pub const CAPSIZED: u8 = 1;
@@ -387,14 +391,25 @@ pub fn sweep_into(
     if plan.n == 0 {
         return Ok(());
     }
+    let steps = plan.grid.steps();
+    let table: Vec<[f64; 3]> = match model.forcing {
+        Some(h) if steps <= MAX_FORCING_TABLE => (1..=steps)
+            .map(|i| {
+                let (t0, dt) = (plan.grid.time(i - 1), plan.grid.step_length(i));
+                kernel::forcing_cos(h.frequency, h.phase, t0, dt)
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
     let setup = Setup {
         grid: plan.grid,
-        steps: plan.grid.steps(),
+        steps,
         angle: options.capsize_angle.unwrap_or(f64::MAX),
         keep_every: options.keep_every.unwrap_or(1),
         kept_points: plan.kept_points,
         frequency: model.forcing.map_or(0.0, |h| h.frequency),
         phase: model.forcing.map_or(0.0, |h| h.phase),
+        forcing_cos: &table,
     };
     let general = !damping_is_simple(model, inputs.params);
     let tile = dispatch::tile_fn(
@@ -554,7 +569,7 @@ fn split<'a>(
 /// Runs one chunk tile by tile; padding lanes repeat the tile's first trajectory.
 fn run_chunk(
     model: &RollModel,
-    setup: &Setup,
+    setup: &Setup<'_>,
     tile: dispatch::TileFn,
     chunk: Chunk<'_>,
     stop: &AtomicBool,
