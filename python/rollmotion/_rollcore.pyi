@@ -1,10 +1,13 @@
 """Type stubs of the private extension module rollmotion._rollcore (crates/rollcore-py)."""
 
-from typing import Any
+from typing import Any, final
+
+__all__ = ["DEFAULT_MAX_BYTES", "CoreModel", "__version__", "simulate"]
 
 __version__: str
 DEFAULT_MAX_BYTES: int
 
+@final
 class CoreModel:
     def __new__(
         cls,

@@ -8,9 +8,7 @@ documentation and the docstrings below).
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
-from importlib import resources
 from typing import Literal
 
 import numpy as np
@@ -105,6 +103,9 @@ def published_table(
 ) -> dict[str, NDArray[np.float64]]:
     """The paper's Table 1 or 2 as transcribed (package data), with the errata applied unless
     ``corrected=False``."""
+    import csv  # here, not at the top: they are slow to import and rarely needed
+    from importlib import resources
+
     if number not in (1, 2):
         raise InvalidArgumentError(f"number = {number!r}: the paper has Tables 1 and 2")
     text = resources.files("rollmotion").joinpath(f"data/table{number}_published.csv").read_text()
@@ -121,7 +122,7 @@ def _rk4_at(example: Example, dt: float) -> NDArray[np.float64]:
     times = example.table_times
     traj = simulate(example.model, example.x0, example.v0, t_end=float(times[-1]), dt=dt)
     index = np.rint(times / dt).astype(int)
-    return traj.x[index]
+    return np.asarray(traj.x[index], dtype=np.float64)
 
 
 def table1(dt: float = 0.01) -> Table:

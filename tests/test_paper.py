@@ -1,0 +1,74 @@
+"""The paper's examples and Tables 1 and 2, rebuilt with our RK4."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import rollmotion as rm
+from conftest import shared_path
+
+
+def test_examples_carry_the_corrected_coefficients():
+    e1 = rm.paper.example1()
+    assert e1.model.restoring == rm.Restoring(0.3948, 0.3948e-2, 0.3948e-4)
+    assert e1.model.damping == rm.Damping(linear=0.04, square=0.004)
+    assert (e1.x0, e1.v0) == (1.0, 0.0)
+    assert rm.paper.example1("physical").model.damping == rm.Damping(linear=0.04, quadratic=0.004)
+    e2 = rm.paper.example2()
+    assert e2.model.restoring == rm.Restoring(25.0, 12.5)
+    assert e2.model.damping == rm.Damping(linear=0.2, square=0.2)
+    assert (e2.x0, e2.v0) == (0.25, 0.0)
+    assert "0.3948e-2" in (rm.paper.example1.__doc__ or "")
+    assert "x'²" in (rm.paper.example2.__doc__ or "")
+
+
+def test_unknown_damping_kind():
+    with pytest.raises(ValueError, match="damping = 'linear'"):
+        rm.paper.example1("linear")  # type: ignore[arg-type]
+
+
+def test_table1_numerical_column_to_1e7():
+    table = rm.paper.table1(dt=0.01)
+    assert np.max(table["err_rk4"]) < 1e-7
+    np.testing.assert_allclose(table["t"], np.arange(11) * 0.1, atol=1e-12)
+
+
+def test_table2_numerical_column_to_2e7_with_the_corrected_row():
+    table = rm.paper.table2(dt=0.001)
+    assert np.max(table["err_rk4"]) < 2e-7
+    row = np.isclose(table["t"], 0.6)
+    assert table["numerical_published"][row] == pytest.approx(-0.249683043)
+    # As printed, the row is off by 3e-2: the erratum is needed.
+    printed = rm.paper.published_table(2, corrected=False)["numerical"][row]
+    assert abs(printed - table["rk4"][row])[0] > 0.02
+
+
+def test_published_data_is_the_papers_transcription():
+    for number in (1, 2):
+        packaged = rm.paper.published_table(number, corrected=False)
+        original = np.genfromtxt(shared_path("paper", f"table{number}_published.csv"),
+                                 delimiter=",", names=True)  # fmt: skip
+        for name in packaged:
+            np.testing.assert_array_equal(packaged[name], original[name])
+
+
+def test_published_cwm_errors_are_reproduced():
+    """The paper's CWM error column is |CWM - RK4| to its printed rounding."""
+    table = rm.paper.table1()
+    published = rm.paper.published_table(1)
+    np.testing.assert_allclose(table["err_cwm_published"], published["abs_err_cwm"], atol=1e-7)
+
+
+def test_table_formats(tmp_path):
+    table = rm.paper.table1()
+    text = table.to_text()
+    assert "0.809739454" in text and "Table 1" in text
+    markdown = table.to_markdown()
+    assert markdown.splitlines()[2].startswith("| t | numerical_published | rk4 |")
+    csv_text = table.to_csv(tmp_path / "t1.csv")
+    data = np.genfromtxt(tmp_path / "t1.csv", delimiter=",", names=True)
+    np.testing.assert_array_equal(data["rk4"], table["rk4"])
+    assert csv_text == (tmp_path / "t1.csv").read_text()
+    frame = table.to_pandas()
+    assert frame.shape == (11, len(table.names)) and frame.attrs["title"] == table.title

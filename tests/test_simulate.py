@@ -1,0 +1,171 @@
+"""rm.simulate: RK4 against closed forms and references, statuses, and bad input."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import rollmotion as rm
+from conftest import shared_path
+
+
+def linear_model(d1: float, c1: float) -> rm.RollModel:
+    return rm.RollModel(rm.Damping(linear=d1), rm.Restoring(c1=c1))
+
+
+def test_linear_oscillator_closed_form():
+    """x'' + 2a x' + w0² x = 0, x(0)=1, x'(0)=0: x = e^(-at)(cos wt + a/w sin wt)."""
+    d1, c1 = 0.2, 2.0
+    traj = rm.simulate(linear_model(d1, c1), 1.0, 0.0, t_end=30.0, dt=1e-3)
+    a, w = d1 / 2, math.sqrt(c1 - d1**2 / 4)
+    exact = np.exp(-a * traj.t) * (np.cos(w * traj.t) + a / w * np.sin(w * traj.t))
+    np.testing.assert_allclose(traj.x, exact, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(traj.a, -d1 * traj.v - c1 * traj.x, atol=1e-14)
+    assert traj.status is rm.Status.COMPLETED and traj.t_status == 30.0
+
+
+def test_forced_linear_oscillator_steady_state():
+    """x'' + d x' + x = M cos(Wt): after the transient, amplitude M / sqrt((1-W²)² + (dW)²)."""
+    d, m, w = 0.5, 0.3, 1.7
+    model = rm.RollModel(rm.Damping(linear=d), rm.Restoring(c1=1.0), rm.Harmonic(m, w))
+    traj = rm.simulate(model, 0.0, 0.0, t_end=200.0, dt=0.005)
+    late = traj.x[traj.t > 150]
+    assert np.abs(late).max() == pytest.approx(m / math.hypot(1 - w**2, d * w), rel=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("example", "reference", "dt", "tol_x", "tol_a"),
+    [
+        (lambda: rm.paper.example1("paper"), "example1_square.csv", 0.01, 1e-9, 1e-9),
+        (lambda: rm.paper.example1("physical"), "example1_absquad.csv", 0.01, 1e-9, 1e-9),
+        (lambda: rm.paper.example2("paper"), "example2_square.csv", 1e-3, 1e-9, 5e-9),
+        (lambda: rm.paper.example2("physical"), "example2_absquad.csv", 1e-3, 1e-9, 5e-9),
+    ],
+)
+def test_reference_solutions(example, reference, dt, tol_x, tol_a):
+    ref = np.loadtxt(shared_path("reference", reference), delimiter=",", skiprows=1)
+    ex = example()
+    traj = rm.simulate(ex.model, ex.x0, ex.v0, t_end=float(ref[-1, 0]), dt=dt)
+    index = np.rint(ref[:, 0] / dt).astype(int)
+    np.testing.assert_allclose(traj.t[index], ref[:, 0], atol=1e-12)
+    np.testing.assert_allclose(traj.x[index], ref[:, 1], atol=tol_x, rtol=0)
+    np.testing.assert_allclose(traj.v[index], ref[:, 2], atol=tol_x, rtol=0)
+    np.testing.assert_allclose(traj.a[index], ref[:, 3], atol=tol_a, rtol=0)
+
+
+def test_fourth_order_convergence():
+    ex = rm.paper.example2("paper")
+    ref = rm.simulate(ex.model, ex.x0, ex.v0, t_end=2.0, dt=1e-4).x[-1]
+    errors = [abs(rm.simulate(ex.model, ex.x0, ex.v0, t_end=2.0, dt=dt).x[-1] - ref)
+              for dt in (0.02, 0.01)]  # fmt: skip
+    assert math.log2(errors[0] / errors[1]) == pytest.approx(4.0, abs=0.15)
+
+
+def test_partial_last_step_lands_on_t_end():
+    traj = rm.simulate(linear_model(0.1, 1.0), 1.0, 0.0, t_end=1.05, dt=0.1)
+    assert len(traj) == 12
+    assert traj.t[-1] == 1.05
+    np.testing.assert_allclose(np.diff(traj.t)[:-1], 0.1, atol=1e-15)
+    # Ten steps, not ten and a sliver, when t_end is a multiple up to rounding.
+    assert len(rm.simulate(linear_model(0.1, 1.0), 1.0, 0.0, t_end=0.3, dt=0.1)) == 4
+
+
+def test_keep_every_keeps_start_multiples_and_end():
+    model = linear_model(0.1, 1.0)
+    full = rm.simulate(model, 1.0, 0.0, t_end=1.0, dt=0.01)
+    thin = rm.simulate(model, 1.0, 0.0, t_end=1.0, dt=0.01, keep_every=30)
+    np.testing.assert_allclose(thin.t, [0.0, 0.3, 0.6, 0.9, 1.0], atol=1e-12)
+    np.testing.assert_array_equal(thin.x, full.x[[0, 30, 60, 90, 100]])
+
+
+def test_zero_duration_is_the_initial_state():
+    traj = rm.simulate(linear_model(0.1, 1.0), 0.3, -0.2, t_end=0.0, dt=0.01)
+    assert (traj.t.tolist(), traj.x.tolist(), traj.v.tolist()) == ([0.0], [0.3], [-0.2])
+
+
+def test_capsize_stops_and_reports_the_crossing_time():
+    soft = rm.RollModel(rm.Damping(linear=0.0), rm.Restoring(c1=1.0, c3=-1.0))
+    # Energy above the hilltop (1/4): it goes over.
+    traj = rm.simulate(soft, 0.0, 0.8, t_end=100.0, dt=0.01, capsize_angle=1.2)
+    assert traj.status is rm.Status.CAPSIZED and traj.capsized
+    assert abs(traj.x[-1]) > 1.2 >= abs(traj.x[-2])
+    assert traj.t[-2] <= traj.t_capsize <= traj.t[-1]
+    # Below the hilltop it stays up.
+    safe = rm.simulate(soft, 0.0, 0.6, t_end=100.0, dt=0.01, capsize_angle=1.2)
+    assert safe.status is rm.Status.COMPLETED and math.isnan(safe.t_capsize)
+
+
+def test_non_finite_state_ends_the_run_with_the_last_finite_point():
+    blowup = rm.RollModel(rm.Damping(), rm.Restoring(c1=1.0, c5=-1e6))
+    traj = rm.simulate(blowup, 0.0, 50.0, t_end=10.0, dt=0.01)
+    assert traj.status is rm.Status.NON_FINITE
+    assert np.all(np.isfinite(traj.x)) and np.all(np.isfinite(traj.v))
+    assert traj.t[-1] < traj.t_status <= 10.0
+
+
+@settings(max_examples=30, deadline=None)
+@given(x0=st.floats(-0.5, 0.5), v0=st.floats(-0.5, 0.5), d1=st.floats(0.0, 1.0))
+def test_energy_never_grows_with_dissipative_damping(x0, v0, d1):
+    """E = v²/2 + c1 x²/2 + c3 x⁴/4 is non-increasing when D(v)·v >= 0 (up to RK4 error)."""
+    model = rm.RollModel(rm.Damping(linear=d1, quadratic=0.1), rm.Restoring(c1=1.0, c3=0.2))
+    traj = rm.simulate(model, x0, v0, t_end=20.0, dt=0.01)
+    energy = traj.v**2 / 2 + traj.x**2 / 2 + 0.2 * traj.x**4 / 4
+    assert np.all(np.diff(energy) <= 1e-12)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"dt": 0.0}, "dt = 0: the step must be finite and > 0"),
+        ({"dt": -0.1}, "dt = -0.1: the step must be finite and > 0"),
+        ({"dt": math.nan}, "dt = NaN"),
+        ({"dt": math.inf}, "dt = inf"),
+        ({"t_end": -1.0}, "t_end = -1: the duration must be finite and >= 0"),
+        ({"t_end": math.inf}, "t_end = inf"),
+        ({"x0": math.nan}, "x0 = nan: must be finite"),
+        ({"v0": math.inf}, "v0 = inf: must be finite"),
+        ({"keep_every": 0}, "keep_every = 0: must be an integer >= 1"),
+        ({"keep_every": 1.5}, "keep_every = 1.5"),
+        ({"capsize_angle": -0.1}, "capsize_angle = -0.1: must be finite and > 0"),
+        ({"capsize_angle": math.nan}, "capsize_angle = NaN"),
+        ({"dt": "fast"}, "dt = 'fast': must be a real number"),
+    ],
+)
+def test_bad_input_names_the_argument(kwargs, message):
+    args = {"x0": 1.0, "v0": 0.0, "t_end": 1.0, "dt": 0.01, **kwargs}
+    x0, v0 = args.pop("x0"), args.pop("v0")
+    with pytest.raises(rm.InvalidArgumentError) as info:
+        rm.simulate(linear_model(0.1, 1.0), x0, v0, **args)
+    assert message in str(info.value)
+    assert isinstance(info.value, ValueError)
+
+
+def test_output_beyond_the_memory_limit_is_refused_with_the_size():
+    model = linear_model(0.1, 1.0)
+    with pytest.raises(rm.OutputTooLargeError, match=r"would take 48000048 bytes.*max_bytes"):
+        rm.simulate(model, 1.0, 0.0, t_end=1e4, dt=1e-2, max_bytes=10**6)
+    # The default limit (2 GiB) refuses 1e9 points at once, before allocating.
+    with pytest.raises(rm.OutputTooLargeError, match=r"44\.703 GiB"):
+        rm.simulate(model, 1.0, 0.0, t_end=1e7, dt=1e-2)
+    # A decimated output of the same run fits.
+    assert len(rm.simulate(model, 1.0, 0.0, t_end=1e3, dt=1e-2, keep_every=10**4)) == 11
+
+
+def test_model_must_be_a_roll_model():
+    with pytest.raises(rm.InvalidArgumentError, match="model = "):
+        rm.simulate("ship", 1.0, 0.0, t_end=1.0, dt=0.1)  # type: ignore[arg-type]
+
+
+def test_trajectory_csv_round_trip(tmp_path):
+    traj = rm.simulate(linear_model(0.1, 1.0), 1.0, 0.0, t_end=1.0, dt=0.1)
+    path = tmp_path / "out" / "traj.csv"
+    traj.to_csv(path)
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(data[:, 1], traj.x)
+    assert path.read_text().splitlines()[0] == "t,x,v,a,restoring,damping"
+    frame = traj.to_pandas()
+    assert list(frame.columns) == ["x", "v", "a", "restoring", "damping"]
