@@ -3,14 +3,16 @@
 .. math:: x'' + D(x') + R(x) = F(t)
 
 Models (:class:`RollModel`, :class:`Damping`, :class:`Restoring`, :class:`Harmonic`), fast
-fixed-step RK4 (:func:`simulate`), and the paper's examples and tables (:mod:`rollmotion.paper`).
+fixed-step RK4 (:func:`simulate`), the paper's examples and tables (:mod:`rollmotion.paper`),
+roll-decay analysis (:mod:`rollmotion.decay`) and identification (:func:`identify`).
 Heavy optional dependencies (matplotlib, pandas, dask, tqdm) are imported only when used.
 """
 
 from __future__ import annotations
 
-from . import paper
+from . import decay, io, paper
 from ._rollcore import __version__
+from .decay import DecayAnalysis
 from .errors import (
     ConvergenceError,
     InvalidArgumentError,
@@ -18,6 +20,8 @@ from .errors import (
     OutputTooLargeError,
     RollMotionError,
 )
+from .identify import DecayFit, identify
+from .io import DecayRecord
 from .models import Damping, Harmonic, Restoring, RollModel
 from .simulate import Status, Trajectory, simulate
 from .tables import Table
@@ -25,6 +29,9 @@ from .tables import Table
 __all__ = [
     "ConvergenceError",
     "Damping",
+    "DecayAnalysis",
+    "DecayFit",
+    "DecayRecord",
     "Harmonic",
     "InvalidArgumentError",
     "MissingDependencyError",
@@ -36,6 +43,9 @@ __all__ = [
     "Table",
     "Trajectory",
     "__version__",
+    "decay",
+    "identify",
+    "io",
     "paper",
     "simulate",
 ]

@@ -1,0 +1,91 @@
+"""Reading decay records: ``read_decay`` for CSV files with a time column and an angle column."""
+
+from __future__ import annotations
+
+import csv
+import os
+from typing import Literal, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import InvalidArgumentError
+
+__all__ = ["DecayRecord", "read_decay"]
+
+FloatArray = NDArray[np.float64]
+
+
+class DecayRecord(NamedTuple):
+    """A decay record: times (s) and roll angles (rad); unpacks as ``t, x = record``."""
+
+    t: FloatArray
+    x: FloatArray
+
+
+def read_decay(
+    path: str | os.PathLike[str],
+    time: str = "time",
+    angle: str = "phi",
+    units: Literal["rad", "deg"] = "rad",
+    *,
+    delimiter: str = ",",
+) -> DecayRecord:
+    """Reads the time and roll-angle columns of a CSV file with a header row.
+
+    Parameters
+    ----------
+    path : path-like
+        The CSV file.
+    time, angle : str
+        The names of the time column (s) and of the roll-angle column.
+    units : "rad" or "deg"
+        The unit of the angle column; the record returned is always in radians.
+    delimiter : str
+        The column separator (default ",").
+
+    Returns
+    -------
+    DecayRecord
+        ``(t, x)`` as float arrays, x in radians.
+
+    Raises
+    ------
+    InvalidArgumentError
+        A missing column (the message lists those present), a value that is not a number (with
+        its line), fewer than two rows, or an unknown unit.
+    OSError
+        The file cannot be read.
+    """
+    if units not in ("rad", "deg"):
+        raise InvalidArgumentError(f"units = {units!r}: must be 'rad' or 'deg'")
+    with open(path, newline="", encoding="utf-8-sig") as handle:
+        reader = csv.reader(handle, delimiter=delimiter)
+        header = [name.strip() for name in next(reader, [])]
+        columns = []
+        for option, name in (("time", time), ("angle", angle)):
+            if name not in header:
+                raise InvalidArgumentError(
+                    f"{option} = {name!r}: no such column in {os.fspath(path)} "
+                    f"(columns: {', '.join(header) or 'none'})"
+                )
+            columns.append(header.index(name))
+        values: list[tuple[float, float]] = []
+        for line, row in enumerate(reader, start=2):
+            if not row or all(not cell.strip() for cell in row):
+                continue
+            try:
+                values.append((float(row[columns[0]]), float(row[columns[1]])))
+            except (IndexError, ValueError):
+                shown = [row[c] if c < len(row) else "" for c in columns]
+                raise InvalidArgumentError(
+                    f"{os.fspath(path)}, line {line}: {time} = {shown[0]!r}, {angle} = "
+                    f"{shown[1]!r}: not numbers"
+                ) from None
+    if len(values) < 2:
+        raise InvalidArgumentError(
+            f"{os.fspath(path)}: {len(values)} data row(s); a decay record needs more"
+        )
+    data = np.asarray(values, dtype=np.float64)
+    x = np.radians(data[:, 1]) if units == "deg" else data[:, 1]
+    return DecayRecord(np.ascontiguousarray(data[:, 0]), np.ascontiguousarray(x))
