@@ -173,8 +173,7 @@ def _terms(name: str, value: str | Iterable[str], known: dict[str, str]) -> tupl
     for item in items:
         if item not in known:
             raise InvalidArgumentError(
-                f"{name} = {value!r}: {item!r} is not a term (expected some of "
-                f"{', '.join(known)})"
+                f"{name} = {value!r}: {item!r} is not a term (expected some of {', '.join(known)})"
             )
     if len(set(items)) != len(items):
         raise InvalidArgumentError(f"{name} = {value!r}: a term is repeated")
@@ -234,8 +233,8 @@ def _start_values(
 
 def _lstsq(columns: list[FloatArray], target: FloatArray) -> FloatArray | None:
     matrix = np.column_stack(columns)
-    solution, _, rank, _ = np.linalg.lstsq(matrix, target, rcond=None)
-    solution = np.asarray(solution, dtype=np.float64)
+    raw, _, rank, _ = np.linalg.lstsq(matrix, target, rcond=None)
+    solution: FloatArray = np.asarray(raw, dtype=np.float64)
     return solution if rank == matrix.shape[1] and np.all(np.isfinite(solution)) else None
 
 
