@@ -196,14 +196,17 @@ def estimate_noise(x: FloatArray) -> float:
 
 
 def find_release(t: FloatArray, x: FloatArray, noise: float | None = None) -> int:
-    """The index of the release: the largest excursion from the record's median, moved forward
-    to the last sample that stays within a small band of it (the end of a hold), after which
-    the free decay begins."""
+    """The index of the release: the largest excursion from the median of the record's second
+    half (where a decay has settled towards its mean, and a hold or a quiet start before the
+    release weighs nothing), moved forward to the last sample that stays within a small band of
+    it (the end of a hold), after which the free decay begins."""
     noise = estimate_noise(x) if noise is None else noise
-    deviation = x - np.median(x)
+    deviation = x - np.median(x[x.size // 2 :])
     peak = int(np.argmax(np.abs(deviation)))
-    band = max(4.0 * noise, 2e-3 * abs(deviation[peak]))
-    departed = np.flatnonzero(np.abs(x[peak:] - x[peak]) > band)
+    # Departing means moving back towards the mean by more than the noise can: the extreme
+    # of a noisy hold is itself a few sigma out, so the band is wide and one-sided.
+    band = max(8.0 * noise, 2e-3 * abs(deviation[peak]))
+    departed = np.flatnonzero(np.sign(deviation[peak]) * (x[peak:] - x[peak]) < -band)
     return peak if departed.size == 0 else peak + max(int(departed[0]) - 1, 0)
 
 

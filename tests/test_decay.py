@@ -1,0 +1,229 @@
+"""rm.decay.analyze: peaks, decrement, damping ratio and periods against exact linear decays,
+with noise and an offset, the release, the errors, and the KVLCC2 model test."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import rollmotion as rm
+from conftest import shared_path
+
+
+def linear_decay(zeta: float, omega_n: float, amplitude: float, t: np.ndarray) -> np.ndarray:
+    """x = A·e^(-ζω_n·t)·cos(ω_d·t), exact: its same-sign peaks are T_d apart, ratio e^δ."""
+    omega_d = omega_n * math.sqrt(1.0 - zeta**2)
+    return amplitude * np.exp(-zeta * omega_n * t) * np.cos(omega_d * t)
+
+
+def periods(zeta: float, omega_n: float) -> tuple[float, float]:
+    return 2 * math.pi / (omega_n * math.sqrt(1 - zeta**2)), 2 * math.pi / omega_n
+
+
+LINEAR_CASES = [  # zeta, omega_n (rad/s), amplitude (rad), dt (s), duration (s)
+    (0.025, 2.0, 0.2, 0.01, 60.0),
+    (0.005, 0.6283, 0.35, 0.05, 300.0),
+    (0.1, 2.5, 0.15, 0.01, 30.0),
+    (0.2, 6.0, 0.3, 0.005, 8.0),
+]
+
+
+@pytest.mark.parametrize(("zeta", "omega_n", "amplitude", "dt", "duration"), LINEAR_CASES)
+def test_linear_decay_exact(zeta, omega_n, amplitude, dt, duration):
+    t = np.arange(0.0, duration, dt)
+    result = rm.decay.analyze(t, linear_decay(zeta, omega_n, amplitude, t))
+    t_d, t_n = periods(zeta, omega_n)
+    assert result.damping_ratio == pytest.approx(zeta, rel=1e-3)
+    assert result.damped_period == pytest.approx(t_d, rel=1e-4)
+    assert result.natural_period == pytest.approx(t_n, rel=1e-4)
+    # Every cycle, not only the mean.
+    np.testing.assert_allclose(result.damping_ratios, zeta, rtol=1e-3)
+    np.testing.assert_allclose(result.damped_periods, t_d, rtol=1e-4)
+    assert result.zeta_coefficients[1] == pytest.approx(0.0, abs=1e-3 * zeta / amplitude)
+
+
+@pytest.mark.parametrize(("zeta", "omega_n", "amplitude", "dt", "duration"), LINEAR_CASES)
+def test_linear_decay_with_noise_and_offset(zeta, omega_n, amplitude, dt, duration):
+    rng = np.random.default_rng(7)
+    t = np.arange(0.0, duration, dt)
+    offset = 0.01
+    x = linear_decay(zeta, omega_n, amplitude, t) + offset + 1e-4 * rng.standard_normal(t.size)
+    result = rm.decay.analyze(t, x)
+    t_d, t_n = periods(zeta, omega_n)
+    assert result.damping_ratio == pytest.approx(zeta, rel=1e-3)
+    assert result.damped_period == pytest.approx(t_d, rel=1e-4)
+    assert result.natural_period == pytest.approx(t_n, rel=1e-4)
+    assert result.offset == pytest.approx(offset, abs=5e-5)
+    assert result.noise == pytest.approx(1e-4, rel=0.15)
+
+
+def test_noise_makes_no_spurious_peaks():
+    rng = np.random.default_rng(3)
+    t = np.arange(0.0, 120.0, 0.01)
+    x = linear_decay(0.02, 1.0, 0.2, t) + 0.005 + 1e-3 * rng.standard_normal(t.size)
+    result = rm.decay.analyze(t, x)
+    signs = np.sign(result.peak_values - result.offset)
+    assert np.all(signs[1:] == -signs[:-1]), "peaks alternate in sign"
+    half = np.diff(result.peak_times)
+    t_d = periods(0.02, 1.0)[0]
+    np.testing.assert_allclose(half, t_d / 2, rtol=0.05)  # a spurious peak would halve one
+    # Peaks stop where the decay sinks into the noise (25 sigma), not before 0.2·e^-... does.
+    assert result.amplitudes.min() >= 25 * result.noise
+    expected = 2 * math.log(0.2 / (25 * 1e-3)) / (0.02 * 1.0) / t_d  # half-cycles above floor
+    assert abs(len(result.peak_times) - expected) <= 3
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    zeta=st.floats(0.003, 0.25),
+    omega_n=st.floats(0.4, 8.0),
+    amplitude=st.floats(0.01, 0.8),
+    offset=st.floats(-0.05, 0.05),
+    phase=st.floats(-0.3, 0.3),
+)
+def test_linear_decay_property(zeta, omega_n, amplitude, offset, phase):
+    # 40 samples per period, 12 cycles (or until the amplitude falls by 1e3).
+    t_d = periods(zeta, omega_n)[0]
+    cycles = min(12.0, math.log(1e3) / (zeta * omega_n * t_d))
+    t = np.arange(0.0, max(cycles, 2.5) * t_d, t_d / 40)
+    omega_d = 2 * math.pi / t_d
+    x = offset + amplitude * np.exp(-zeta * omega_n * t) * np.cos(omega_d * t + phase)
+    result = rm.decay.analyze(t, x, t_start=None)
+    assert result.damping_ratio == pytest.approx(zeta, rel=2e-3)
+    assert result.damped_period == pytest.approx(t_d, rel=2e-4)
+    assert result.offset == pytest.approx(offset, abs=1e-6 * amplitude + 1e-12)
+    assert np.all(np.diff(result.peak_times) > 0)
+    signs = np.sign(result.peak_values - result.offset)
+    assert np.all(signs[1:] == -signs[:-1])
+
+
+def test_envelopes():
+    zeta, omega_n, amplitude = 0.05, 2.0, 0.3
+    t = np.arange(0.0, 40.0, 0.01)
+    result = rm.decay.analyze(t, linear_decay(zeta, omega_n, amplitude, t), t_start=None)
+    # The envelope passes through the peaks.
+    np.testing.assert_allclose(result.envelope(result.peak_times), result.amplitudes, rtol=1e-12)
+    # Eq. (25): x(0)·e^(-d·t/2) with d = 2ζω_n; the peaks of a linear decay lie on it times
+    # cos(atan(ζ/√(1-ζ²))) = √(1-ζ²).
+    np.testing.assert_allclose(
+        result.paper_envelope(t), amplitude * np.exp(-zeta * omega_n * t), rtol=2e-3
+    )
+    np.testing.assert_allclose(
+        result.amplitudes, math.sqrt(1 - zeta**2) * result.paper_envelope(result.peak_times),
+        rtol=1e-4,
+    )  # fmt: skip
+
+
+def test_peak_refinement_below_the_sampling_step():
+    # A coarse grid (25 samples per period): the refined peaks are far better than the samples.
+    t_d = 2 * math.pi / math.sqrt(1 - 0.03**2)
+    t = np.arange(0.0, 20 * t_d, t_d / 25)
+    result = rm.decay.analyze(t, linear_decay(0.03, 1.0, 0.2, t), t_start=None)
+    exact_times = (np.arange(1, len(result.peak_times) + 1) * math.pi - math.atan(0.03 /
+                   math.sqrt(1 - 0.03**2))) / (2 * math.pi / t_d)  # fmt: skip
+    # Peaks of e^-at·cos(wt): tan(wt) = -a/w, so t_k = (kπ - atan(a/w))/w.
+    np.testing.assert_allclose(result.peak_times, exact_times, atol=1e-3 * (t_d / 25))
+
+
+def test_release_after_a_hold_is_found():
+    rng = np.random.default_rng(11)
+    dt = 0.01
+    t = np.arange(0.0, 70.0, dt)
+    release = 10.0
+    x = np.where(t < release, 0.2, linear_decay(0.03, 2.0, 0.2, np.maximum(t - release, 0.0)))
+    x = x + 1e-4 * rng.standard_normal(t.size)
+    x[: int(3.0 / dt)] = 1e-4 * rng.standard_normal(int(3.0 / dt))  # upright before the heel
+    result = rm.decay.analyze(t, x)
+    assert result.t_start == pytest.approx(release, abs=10 * dt)  # the walk out of the noise band
+    assert result.damping_ratio == pytest.approx(0.03, rel=2e-3)
+
+
+def test_pandas_series_with_a_time_index():
+    pd = pytest.importorskip("pandas")
+    t = np.arange(0.0, 40.0, 0.01)
+    x = linear_decay(0.04, 1.5, 0.2, t)
+    from_series = rm.decay.analyze(pd.Series(x, index=t))
+    from_arrays = rm.decay.analyze(pd.Series(t), pd.Series(x))
+    np.testing.assert_array_equal(from_series.peak_times, rm.decay.analyze(t, x).peak_times)
+    np.testing.assert_array_equal(from_arrays.amplitudes, from_series.amplitudes)
+
+
+@pytest.mark.parametrize(
+    ("t", "x", "message"),
+    [
+        (np.arange(0, 3.0, 0.01), None, "x is missing"),
+        (np.arange(0, 10.0, 0.01), np.zeros(5), "same length"),
+        (np.array([0.0, 1.0, 1.0, 2.0] * 10), np.zeros(40), "increase strictly"),
+        (np.arange(0, 10.0, 0.01), np.full(1000, np.nan), r"x\[0\] = nan"),
+        (np.arange(0, 0.1, 0.01), np.zeros(10), "too short"),
+    ],
+)
+def test_bad_records(t, x, message):
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.decay.analyze(t, x)
+
+
+def test_too_short_and_not_a_decay():
+    t = np.arange(0.0, 4.0, 0.01)  # less than one cycle of a 6.3 s period
+    with pytest.raises(rm.InvalidArgumentError, match="too short or not a decay"):
+        rm.decay.analyze(t, linear_decay(0.02, 1.0, 0.2, t))
+    t = np.arange(0.0, 60.0, 0.01)
+    growing = 0.01 * np.exp(0.03 * t) * np.cos(t)
+    with pytest.raises(rm.InvalidArgumentError, match="amplitudes grow"):
+        rm.decay.analyze(t, growing, t_start=None)
+    noise = 1e-3 * np.random.default_rng(0).standard_normal(t.size)
+    with pytest.raises(rm.InvalidArgumentError, match="not a decay"):
+        rm.decay.analyze(t, noise)
+    with pytest.raises(rm.InvalidArgumentError, match="not a decay"):
+        rm.decay.analyze(t, np.full(t.size, 0.1))
+    ramp = np.linspace(0.0, 1.0, t.size)
+    with pytest.raises(rm.InvalidArgumentError, match="too short or not a decay"):
+        rm.decay.analyze(t, ramp, t_start=None)
+
+
+def test_coarse_sampling_and_bad_options():
+    t = np.arange(0.0, 200.0, 0.7)  # 9 samples per 6.3 s period
+    with pytest.raises(rm.InvalidArgumentError, match="sampled too coarsely"):
+        rm.decay.analyze(t, linear_decay(0.02, 1.0, 0.2, t), t_start=None)
+    t = np.arange(0.0, 60.0, 0.01)
+    x = linear_decay(0.02, 1.0, 0.2, t)
+    with pytest.raises(rm.InvalidArgumentError, match="t_start = 'first'"):
+        rm.decay.analyze(t, x, t_start="first")
+    with pytest.raises(rm.InvalidArgumentError, match=r"t_start = 100\.0: outside the record"):
+        rm.decay.analyze(t, x, t_start=100.0)
+    with pytest.raises(rm.InvalidArgumentError, match="min_amplitude"):
+        rm.decay.analyze(t, x, min_amplitude=math.nan)
+
+
+def test_explicit_start_and_min_amplitude():
+    t = np.arange(0.0, 120.0, 0.01)
+    x = linear_decay(0.02, 1.0, 0.2, t)
+    late = rm.decay.analyze(t, x, t_start=30.0)
+    assert late.t_start == pytest.approx(30.0)
+    assert late.peak_times[0] > 30.0
+    few = rm.decay.analyze(t, x, min_amplitude=0.1)
+    assert few.amplitudes.min() >= 0.1
+    assert len(few.peak_times) < len(late.peak_times)
+
+
+# -- the real KVLCC2 model test (not in the repository) ------------------------------------------
+def kvlcc2():
+    path = shared_path("data", "kvlcc2-roll-decay", "model_test_21337.csv")
+    return rm.io.read_decay(path, time="time", angle="phi")
+
+
+def test_kvlcc2_decay_analysis():
+    t, x = kvlcc2()
+    result = rm.decay.analyze(t, x)
+    assert result.t_start == pytest.approx(24.92, abs=0.05)  # released near 24.9 s
+    assert result.damped_period == pytest.approx(2.54, abs=0.01)
+    assert abs(math.degrees(result.offset)) < 0.05
+    # ζ falls with amplitude: about 0.009 near 9 degrees, 0.005 near 5 degrees.
+    assert result.damping_ratio_at(math.radians(9.0)) == pytest.approx(0.0085, abs=0.001)
+    assert result.damping_ratio_at(math.radians(5.0)) == pytest.approx(0.005, abs=0.001)
+    assert result.zeta_coefficients[1] > 0
+    assert 40 <= result.n_cycles <= 60
