@@ -227,3 +227,16 @@ def test_kvlcc2_decay_analysis():
     assert result.damping_ratio_at(math.radians(5.0)) == pytest.approx(0.005, abs=0.001)
     assert result.zeta_coefficients[1] > 0
     assert 40 <= result.n_cycles <= 60
+
+
+def test_decay_analysis_figure(tmp_path):
+    pytest.importorskip("matplotlib")
+    from rollmotion.plotting import decay_analysis
+
+    t = np.arange(0.0, 40.0, 0.01)
+    x = linear_decay(0.04, 1.5, 0.2, t)
+    result = rm.decay.analyze(t, x)
+    figure = decay_analysis(result, t, x, tmp_path / "decay.png")
+    assert (tmp_path / "decay.png").stat().st_size > 10_000
+    top, bottom = figure.axes
+    assert len(bottom.lines[0].get_xdata()) == result.n_cycles

@@ -1,0 +1,66 @@
+"""rm.io.read_decay: columns, units, bad files, and the KVLCC2 record."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import rollmotion as rm
+from conftest import shared_path
+
+
+def write(path, text):
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_reads_named_columns_in_radians_and_degrees(tmp_path):
+    path = write(tmp_path / "d.csv", "x,time,phi\n9,0.0,1.5\n9,0.01,-3.0\n9,0.02,0.25\n")
+    t, x = rm.io.read_decay(path)
+    np.testing.assert_array_equal(t, [0.0, 0.01, 0.02])
+    np.testing.assert_array_equal(x, [1.5, -3.0, 0.25])
+    record = rm.io.read_decay(path, units="deg")
+    assert isinstance(record, rm.DecayRecord)
+    np.testing.assert_allclose(record.x, np.radians([1.5, -3.0, 0.25]), rtol=1e-15)
+    assert record.t.dtype == np.float64 and record.x.flags.c_contiguous
+
+
+def test_other_names_delimiter_bom_and_blank_lines(tmp_path):
+    path = tmp_path / "d.csv"
+    path.write_bytes("\ufeffseconds; roll \n0;1\n\n1;2\n2;3\n".encode())
+    t, x = rm.io.read_decay(path, time="seconds", angle="roll", delimiter=";")
+    np.testing.assert_array_equal(t, [0, 1, 2])
+    np.testing.assert_array_equal(x, [1, 2, 3])
+
+
+@pytest.mark.parametrize(
+    ("text", "kwargs", "message"),
+    [
+        ("time,roll\n0,1\n1,2\n", {}, r"angle = 'phi': no such column .*columns: time, roll"),
+        ("t,phi\n0,1\n1,2\n", {}, "time = 'time': no such column"),
+        ("time,phi\n0,1\n1,abc\n", {}, r"line 3: time = '1', phi = 'abc': not numbers"),
+        ("time,phi\n0,1\n1\n", {}, "line 3"),
+        ("time,phi\n0,1\n", {}, "1 data row"),
+        ("", {}, "columns: none"),
+        ("time,phi\n0,1\n1,2\n", {"units": "grad"}, "units = 'grad'"),
+    ],
+)
+def test_bad_files(tmp_path, text, kwargs, message):
+    path = write(tmp_path / "d.csv", text)
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.io.read_decay(path, **kwargs)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        rm.io.read_decay(tmp_path / "absent.csv")
+
+
+def test_kvlcc2_record():
+    path = shared_path("data", "kvlcc2-roll-decay", "model_test_21337.csv")
+    t, x = rm.io.read_decay(path, time="time", angle="phi", units="rad")
+    assert t.size == x.size == 9166
+    assert np.median(np.diff(t)) == pytest.approx(0.01, rel=1e-3)
+    assert math.degrees(x.min()) == pytest.approx(-9.56, abs=0.01)
