@@ -238,5 +238,5 @@ def test_decay_analysis_figure(tmp_path):
     result = rm.decay.analyze(t, x)
     figure = decay_analysis(result, t, x, tmp_path / "decay.png")
     assert (tmp_path / "decay.png").stat().st_size > 10_000
-    top, bottom = figure.axes
+    _, bottom = figure.axes
     assert len(bottom.lines[0].get_xdata()) == result.n_cycles
