@@ -174,13 +174,14 @@ def simulate(
         "max_bytes": positive_int("max_bytes", max_bytes),
     }
     out = _rollcore.simulate(model._core, x0, v0, **kwargs)
+    t, x, v, a, restoring, damping = out["rows"][:, : out["len"]]
     return Trajectory(
-        t=out["t"],
-        x=out["x"],
-        v=out["v"],
-        a=out["a"],
-        restoring=out["restoring"],
-        damping=out["damping"],
+        t=t,
+        x=x,
+        v=v,
+        a=a,
+        restoring=restoring,
+        damping=damping,
         status=Status(out["status"]),
         t_status=out["t_status"],
         model=model,

@@ -1,17 +1,19 @@
-//! `simulate`: one RK4 trajectory with full output.
+//! `simulate`: one RK4 trajectory with full output, written straight into one numpy array.
 
-use numpy::IntoPyArray;
+use numpy::{PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rollcore::rk4::{RunOptions, Status, simulate};
+use rollcore::rk4::{RunOptions, Status, TrajectoryRows, simulate_into};
 
 use crate::errors::{interrupted, to_pyerr};
 use crate::model::CoreModel;
 
 /// RK4 from (x0, v0) at t = 0 to t_end with step dt, the interpreter released.
 ///
-/// Returns a dict of numpy arrays t, x, v, a, restoring, damping and the status
-/// ("completed", "capsized" or "non_finite") with the time at which it ended.
+/// Returns a dict with `rows`, a (6, capacity) float64 array whose rows t, x, v, a, restoring,
+/// damping hold `len` points, and the status ("completed", "capsized" or "non_finite") with
+/// the time `t_status` at which the run ended. One array, not six: numpy backs a large array
+/// with huge pages, which spares thousands of page faults on a long output.
 #[pyfunction(name = "simulate")]
 #[pyo3(signature = (model, x0, v0, *, t_end, dt, keep_every=1, capsize_angle=None,
                     max_bytes=rollcore::rk4::DEFAULT_MAX_BYTES))]
@@ -35,38 +37,29 @@ pub fn simulate_py<'py>(
         capsize_angle,
         max_bytes,
     };
-    let (traj, derived) = py
-        .detach(|| {
-            simulate(&roll, x0, v0, &options, &interrupted).map(|traj| {
-                let n = traj.t.len();
-                let mut derived = [
-                    Vec::with_capacity(n),
-                    Vec::with_capacity(n),
-                    Vec::with_capacity(n),
-                ];
-                for i in 0..n {
-                    let (t, x, v) = (traj.t[i], traj.x[i], traj.v[i]);
-                    derived[0].push(roll.acceleration(t, x, v));
-                    derived[1].push(roll.restoring.moment(x));
-                    derived[2].push(roll.damping.moment(v));
-                }
-                (traj, derived)
-            })
-        })
-        .map_err(to_pyerr)?;
-    let (status, t_status) = match traj.status {
-        Status::Completed => ("completed", traj.t.last().copied().unwrap_or(0.0)),
+    // Validated before allocating, so that an output too large is refused at once.
+    let capacity = options
+        .validate()
+        .map_err(to_pyerr)?
+        .kept_points(keep_every) as usize;
+    let buffer = PyArray2::<f64>::zeros(py, [6, capacity], false);
+    let summary = {
+        let mut guard = buffer.readwrite();
+        let data = guard.as_slice_mut()?;
+        let mut chunks = data.chunks_exact_mut(capacity.max(1));
+        let rows = std::array::from_fn(|_| chunks.next().unwrap_or_default());
+        let mut rows = TrajectoryRows { rows };
+        py.detach(|| simulate_into(&roll, x0, v0, &options, &mut rows, &interrupted))
+            .map_err(to_pyerr)?
+    };
+    let (status, t_status) = match summary.status {
+        Status::Completed => ("completed", t_end),
         Status::Capsized { t } => ("capsized", t),
         Status::NonFinite { t } => ("non_finite", t),
     };
     let out = PyDict::new(py);
-    let [a, restoring, damping] = derived;
-    out.set_item("t", traj.t.into_pyarray(py))?;
-    out.set_item("x", traj.x.into_pyarray(py))?;
-    out.set_item("v", traj.v.into_pyarray(py))?;
-    out.set_item("a", a.into_pyarray(py))?;
-    out.set_item("restoring", restoring.into_pyarray(py))?;
-    out.set_item("damping", damping.into_pyarray(py))?;
+    out.set_item("rows", buffer)?;
+    out.set_item("len", summary.len)?;
     out.set_item("status", status)?;
     out.set_item("t_status", t_status)?;
     Ok(out)

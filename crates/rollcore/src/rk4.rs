@@ -51,7 +51,7 @@ impl<const N: usize> Default for Rk4<N> {
 
 impl<const N: usize> Rk4<N> {
     /// Advances `y` from t to t + h in place.
-    #[inline]
+    #[inline(always)]
     pub fn step<S: OdeSystem<N>>(&mut self, system: &S, t: f64, y: &mut SVector<f64, N>, h: f64) {
         let half = 0.5 * h;
         let [k1, k2, k3, k4] = &mut self.k;
@@ -247,22 +247,41 @@ impl RunOptions {
     }
 }
 
-/// A run's kept points and how it ended.
+/// A run's kept points, the moments at those points, and how it ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
     pub t: Vec<f64>,
     pub x: Vec<f64>,
     pub v: Vec<f64>,
+    /// x'' = F(t) - D(v) - R(x).
+    pub a: Vec<f64>,
+    /// R(x).
+    pub restoring: Vec<f64>,
+    /// D(v).
+    pub damping: Vec<f64>,
+    pub status: Status,
+}
+
+/// Caller-owned output of [`simulate_into`]: six rows t, x, v, a, R(x), D(v), each at least
+/// [`TimeGrid::kept_points`] long (the Python layer passes rows of one numpy array).
+pub struct TrajectoryRows<'a> {
+    pub rows: [&'a mut [f64]; ARRAYS_PER_POINT as usize],
+}
+
+/// How many points a run kept, and how it ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSummary {
+    pub len: usize,
     pub status: Status,
 }
 
 /// How often a long run asks whether it should stop (in steps).
 const INTERRUPT_EVERY: u64 = 1 << 20;
 
-/// Integrates the roll model from (x0, v0) at t = 0 with RK4.
+/// Integrates the roll model from (x0, v0) at t = 0 with RK4 into new vectors.
 ///
 /// `interrupted` is asked every 2^20 steps (a few milliseconds) and ends the run with
-/// [`RollError::Interrupted`] when it answers true; pass `|| false` where nothing can interrupt.
+/// [`RollError::Interrupted`] when it answers true; pass `&|| false` where nothing can interrupt.
 pub fn simulate(
     model: &RollModel,
     x0: f64,
@@ -270,28 +289,112 @@ pub fn simulate(
     options: &RunOptions,
     interrupted: &dyn Fn() -> bool,
 ) -> Result<Trajectory> {
+    let capacity = options.validate()?.kept_points(options.keep_every) as usize;
+    let mut columns: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; capacity]);
+    let summary = {
+        let [t, x, v, a, r, d] = &mut columns;
+        let mut rows = TrajectoryRows {
+            rows: [t, x, v, a, r, d],
+        };
+        simulate_into(model, x0, v0, options, &mut rows, interrupted)?
+    };
+    columns.iter_mut().for_each(|c| c.truncate(summary.len));
+    let [t, x, v, a, restoring, damping] = columns;
+    Ok(Trajectory {
+        t,
+        x,
+        v,
+        a,
+        restoring,
+        damping,
+        status: summary.status,
+    })
+}
+
+/// [`simulate`] into caller-owned rows; returns how many points were written.
+///
+/// The loop runs in a copy compiled for FMA where the processor has it: without that target
+/// feature every `mul_add` is a library call, 20 to 100 times slower. Fused and library
+/// `mul_add` round identically, so the result does not depend on the copy.
+pub fn simulate_into(
+    model: &RollModel,
+    x0: f64,
+    v0: f64,
+    options: &RunOptions,
+    out: &mut TrajectoryRows<'_>,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<RunSummary> {
     model.validate()?;
     crate::error::require_finite("x0", x0)?;
     crate::error::require_finite("v0", v0)?;
     let grid = options.validate()?;
-    let capacity = grid.kept_points(options.keep_every) as usize;
-    let mut out = Trajectory {
-        t: Vec::with_capacity(capacity),
-        x: Vec::with_capacity(capacity),
-        v: Vec::with_capacity(capacity),
-        status: Status::Completed,
-    };
-    let push = |out: &mut Trajectory, t: f64, y: &SVector<f64, 2>| {
-        out.t.push(t);
-        out.x.push(y[0]);
-        out.v.push(y[1]);
+    let needed = grid.kept_points(options.keep_every) as usize;
+    if let Some(short) = out
+        .rows
+        .iter()
+        .map(|row| row.len())
+        .find(|&len| len < needed)
+    {
+        return Err(RollError::InvalidArgument {
+            name: "output rows",
+            value: short.to_string(),
+            requirement: "each row must hold every kept point",
+        });
+    }
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("fma") {
+        // SAFETY: the processor has the FMA instructions that this copy is compiled for.
+        return unsafe { integrate_fma(model, x0, v0, options, &grid, out, interrupted) };
+    }
+    integrate(model, x0, v0, options, &grid, out, interrupted)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+fn integrate_fma(
+    model: &RollModel,
+    x0: f64,
+    v0: f64,
+    options: &RunOptions,
+    grid: &TimeGrid,
+    out: &mut TrajectoryRows<'_>,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<RunSummary> {
+    integrate(model, x0, v0, options, grid, out, interrupted)
+}
+
+#[inline(always)]
+fn integrate(
+    model: &RollModel,
+    x0: f64,
+    v0: f64,
+    options: &RunOptions,
+    grid: &TimeGrid,
+    out: &mut TrajectoryRows<'_>,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<RunSummary> {
+    let mut len = 0usize;
+    // The moments of a kept point are computed as it is kept: off the step's dependency chain,
+    // so they cost almost nothing in a loop whose speed is bound by that chain's latency.
+    let mut keep = |t: f64, y: &SVector<f64, 2>| {
+        let (restoring, damping) = (model.restoring.moment(y[0]), model.damping.moment(y[1]));
+        let a = model.forcing_moment(t) - damping - restoring;
+        for (row, value) in out
+            .rows
+            .iter_mut()
+            .zip([t, y[0], y[1], a, restoring, damping])
+        {
+            row[len] = value;
+        }
+        len += 1;
     };
 
     let mut y = SVector::<f64, 2>::new(x0, v0);
     let mut stepper = Rk4::<2>::default();
-    push(&mut out, 0.0, &y);
+    keep(0.0, &y);
     let steps = grid.steps();
     let mut kept_last = true;
+    let mut status = Status::Completed;
     for i in 1..=steps {
         if i % INTERRUPT_EVERY == 0 && interrupted() {
             return Err(RollError::Interrupted);
@@ -302,26 +405,26 @@ pub fn simulate(
         let t1 = grid.time(i);
         if !(y[0].is_finite() && y[1].is_finite()) {
             if !kept_last {
-                push(&mut out, t0, &previous);
+                keep(t0, &previous);
             }
-            out.status = Status::NonFinite { t: t1 };
-            return Ok(out);
+            status = Status::NonFinite { t: t1 };
+            break;
         }
         if let Some(angle) = options.capsize_angle
             && y[0].abs() > angle
         {
-            push(&mut out, t1, &y);
-            out.status = Status::Capsized {
+            keep(t1, &y);
+            status = Status::Capsized {
                 t: crossing_time(t0, previous[0], t1, y[0], angle),
             };
-            return Ok(out);
+            break;
         }
         kept_last = i % options.keep_every == 0 || i == steps;
         if kept_last {
-            push(&mut out, t1, &y);
+            keep(t1, &y);
         }
     }
-    Ok(out)
+    Ok(RunSummary { len, status })
 }
 
 #[cfg(test)]
