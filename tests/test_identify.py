@@ -69,6 +69,14 @@ def test_equivalent_damping_ratio_follows_the_cycles():
     np.testing.assert_allclose(fit.damping_ratio_at(a.cycle_amplitudes[big]),
                                a.damping_ratios[big], rtol=0.05)  # fmt: skip
     assert fit.natural_frequency_at(0.0) == pytest.approx(1.0, rel=1e-3)
+    # The fitted decay, simulated again, is what the fit compared with the record.
+    again = fit.simulate()
+    np.testing.assert_allclose(again.x + fit.offset, fit.fitted, atol=1e-12)
+    assert again.t[-1] == pytest.approx(fit.t[-1] - fit.t_start)
+    summary = fit.summary()
+    for name in ("d1", "d2", "c1", "c3", "x0", "v0", "offset", "rms", "damped period"):
+        assert name in summary
+    assert repr(fit).startswith("DecayFit(d1=")
 
 
 def test_release_after_a_hold_and_explicit_window():

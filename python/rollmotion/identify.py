@@ -84,7 +84,11 @@ class DecayFit:
     start : dict
         The starting values of the parameters (the energy method).
     nfev : int
-        Simulations made by the least squares.
+        Simulations made by the least squares (the Jacobian's included).
+    fitted_names : tuple of str
+        The flat names of the fitted coefficients, in order.
+    substeps : int
+        RK4 steps per sampling step (more than one only for records sampled coarsely).
     notes : tuple of str
         Anything the caller should know (resampling, fallbacks of the start).
     """
@@ -107,6 +111,7 @@ class DecayFit:
     nfev: int
     fitted_names: tuple[str, ...] = field(default=())
     notes: tuple[str, ...] = field(default=())
+    substeps: int = 1
 
     @property
     def coefficients(self) -> dict[str, float]:
@@ -143,7 +148,8 @@ class DecayFit:
     def simulate(self, t_end: float | None = None) -> Trajectory:
         """The fitted decay from the release (time 0 is ``t_start``; angles about the offset)."""
         duration = float(self.t[-1] - self.t[0]) if t_end is None else t_end
-        return simulate(self.model, self.x0, self.v0, t_end=duration, dt=self.sample_step)
+        return simulate(self.model, self.x0, self.v0, t_end=duration,
+                        dt=self.sample_step / self.substeps, keep_every=self.substeps)  # fmt: skip
 
     def summary(self) -> str:
         """The coefficients with their standard errors, the periods and the rms."""
@@ -412,6 +418,7 @@ def identify(
         nfev=int(solution.nfev + solution.njev * len(p0) if solution.njev else solution.nfev),
         fitted_names=names,
         notes=tuple(notes),
+        substeps=substeps,
     )
 
 
