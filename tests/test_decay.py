@@ -61,6 +61,18 @@ def test_linear_decay_with_noise_and_offset(zeta, omega_n, amplitude, dt, durati
     assert result.noise == pytest.approx(1e-4, rel=0.15)
 
 
+def test_offset_removed_half_cycle_decrements_do_not_alternate():
+    zeta, omega_n = 0.02, 2.0
+    t = np.arange(0.0, 60.0, 0.01)
+    result = rm.decay.analyze(t, 0.02 + linear_decay(zeta, omega_n, 0.15, t))
+    delta = 2 * math.pi * zeta / math.sqrt(1 - zeta**2)
+    np.testing.assert_allclose(result.half_cycle_decrements, delta / 2, rtol=1e-4)
+    # About zero instead of the offset, they alternate strongly.
+    raw = np.abs(result.peak_values)
+    alternating = np.log(raw[:-1] / raw[1:])
+    assert np.all(np.abs(alternating - delta / 2) > 0.1 * delta)
+
+
 def test_noise_makes_no_spurious_peaks():
     rng = np.random.default_rng(3)
     t = np.arange(0.0, 120.0, 0.01)
@@ -150,6 +162,11 @@ def test_pandas_series_with_a_time_index():
     from_arrays = rm.decay.analyze(pd.Series(t), pd.Series(x))
     np.testing.assert_array_equal(from_series.peak_times, rm.decay.analyze(t, x).peak_times)
     np.testing.assert_array_equal(from_arrays.amplitudes, from_series.amplitudes)
+    table = from_series.to_pandas()
+    assert list(table.columns) == ["amplitude", "log_decrement", "damping_ratio",
+                                   "damped_period", "natural_period"]  # fmt: skip
+    assert len(table) == from_series.n_cycles
+    np.testing.assert_allclose(table["damping_ratio"], 0.04, rtol=1e-3)
 
 
 @pytest.mark.parametrize(

@@ -30,7 +30,7 @@ import functools
 import itertools
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.polynomial import polynomial as P
@@ -38,6 +38,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._validation import finite_array, finite_float
 from .errors import InvalidArgumentError
+
+if TYPE_CHECKING:
+    import pandas
 
 __all__ = ["DecayAnalysis", "analyze", "find_release"]
 
@@ -109,6 +112,30 @@ class DecayAnalysis:
     @property
     def n_cycles(self) -> int:
         return len(self.log_decrements)
+
+    @property
+    def half_cycle_decrements(self) -> FloatArray:
+        """ln(A_i / A_{i+1}) between successive peaks of opposite sign, about the offset; an
+        offset left in the record would make them alternate (large, small, large...)."""
+        return np.asarray(np.log(self.amplitudes[:-1] / self.amplitudes[1:]))
+
+    def cycles(self) -> dict[str, FloatArray]:
+        """The per-cycle arrays, by name, in order (one row per cycle)."""
+        return {
+            "t": self.cycle_times,
+            "amplitude": self.cycle_amplitudes,
+            "log_decrement": self.log_decrements,
+            "damping_ratio": self.damping_ratios,
+            "damped_period": self.damped_periods,
+            "natural_period": self.natural_periods,
+        }
+
+    def to_pandas(self) -> pandas.DataFrame:
+        """The cycles as a DataFrame indexed by their middle time (needs pandas)."""
+        from ._optional import require
+
+        pd = require("pandas", "pandas")
+        return pd.DataFrame(self.cycles()).set_index("t")
 
     def damping_ratio_at(self, amplitude: ArrayLike) -> FloatArray:
         """The equivalent linear damping ratio ζ0 + ζ1·A at the given amplitudes."""
