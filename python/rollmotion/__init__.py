@@ -3,17 +3,19 @@
 .. math:: x'' + D(x') + R(x) = F(t)
 
 Models (:class:`RollModel`, :class:`Damping`, :class:`Restoring`, :class:`Harmonic`), fast
-fixed-step RK4 (:func:`simulate`), Monte-Carlo sweeps with capsize detection (:func:`sweep`),
-safe basins and integrity curves (:func:`safe_basin`, :func:`integrity_curve`), and the paper's
-examples and tables (:mod:`rollmotion.paper`).
+fixed-step RK4 (:func:`simulate`), the paper's examples and tables (:mod:`rollmotion.paper`),
+roll-decay analysis (:mod:`rollmotion.decay`) and identification (:func:`identify`),
+Monte-Carlo sweeps with capsize detection (:func:`sweep`), safe basins and integrity curves
+(:func:`safe_basin`, :func:`integrity_curve`).
 Heavy optional dependencies (matplotlib, pandas, dask, tqdm) are imported only when used.
 """
 
 from __future__ import annotations
 
-from . import paper
+from . import decay, io, paper
 from ._rollcore import __version__
 from .basin import IntegrityCurve, SafeBasin, integrity_curve, safe_basin
+from .decay import DecayAnalysis
 from .errors import (
     ConvergenceError,
     InvalidArgumentError,
@@ -21,6 +23,8 @@ from .errors import (
     OutputTooLargeError,
     RollMotionError,
 )
+from .identify import DecayFit, identify
+from .io import DecayRecord
 from .models import Damping, Harmonic, Restoring, RollModel
 from .simulate import Status, Trajectory, simulate
 from .sweep import SweepResult, sweep, sweep_isas
@@ -29,6 +33,9 @@ from .tables import Table
 __all__ = [
     "ConvergenceError",
     "Damping",
+    "DecayAnalysis",
+    "DecayFit",
+    "DecayRecord",
     "Harmonic",
     "IntegrityCurve",
     "InvalidArgumentError",
@@ -43,7 +50,10 @@ __all__ = [
     "Table",
     "Trajectory",
     "__version__",
+    "decay",
+    "identify",
     "integrity_curve",
+    "io",
     "paper",
     "safe_basin",
     "simulate",

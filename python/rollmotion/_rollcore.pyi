@@ -1,6 +1,16 @@
 """Type stubs of the private extension module rollmotion._rollcore (crates/rollcore-py)."""
 
-from typing import Any
+from typing import Any, final
+
+__all__ = [
+    "DEFAULT_MAX_BYTES",
+    "CoreModel",
+    "__version__",
+    "available_isas",
+    "simulate",
+    "sweep",
+    "sweep_size",
+]
 
 import numpy as np
 from numpy.typing import NDArray
@@ -8,6 +18,7 @@ from numpy.typing import NDArray
 __version__: str
 DEFAULT_MAX_BYTES: int
 
+@final
 class CoreModel:
     def __new__(
         cls,
@@ -48,7 +59,7 @@ def sweep(
     params: list[tuple[str, NDArray[np.float64]]] | None = None,
     keep_every: int | None = None,
     max_bytes: int = ...,
-    chunk_size: int = 256,
+    chunk_size: int = ...,
     threads: int | None = None,
     isa: str | None = None,
 ) -> dict[str, Any]: ...
