@@ -156,9 +156,12 @@ def main() -> None:
         lambda: rm.sweep(model, x0, v0, t_end=t_end, dt=DT, keep_every=keep_every), repeats
     )
     rows[f"rm.sweep, keep_every={keep_every}"] = rate(t_kept)
-    all_bytes = 2 * n * (steps + 1) * 8
-    t_all = best_time(lambda: rm.sweep(model, x0, v0, t_end=t_end, dt=DT, keep_every=1), 2)
-    rows["rm.sweep, keep_every=1"] = rate(t_all)
+    # every step kept: 16 bytes a trajectory-step, so on a fifth of the batch (640 MB at most)
+    n_all = min(n, 20_000)
+    all_bytes = 2 * n_all * (steps + 1) * 8
+    x_all, v_all = x0[:n_all], v0[:n_all]
+    t_all = best_time(lambda: rm.sweep(model, x_all, v_all, t_end=t_end, dt=DT, keep_every=1), 2)
+    rows[f"rm.sweep, keep_every=1 ({n_all} traj.)"] = n_all * steps / t_all
     # the reference for output speed: numpy filling fresh memory of the same size
     t_fill = best_time(lambda: np.full(all_bytes // 8, 1.0), 2)
     rows["rm.sweep, 1 thread"] = rate(

@@ -117,10 +117,10 @@ class SafeBasin:
                 f"t_end = {self.t_end:g} s, capsize_angle = {self.capsize_angle:g})")  # fmt: skip
 
     def plot(self, path: str | os.PathLike[str] | None = None, ax: Axes | None = None) -> Figure:
-        """The basin as an image (see :func:`rollmotion.plotting.plot_safe_basin`)."""
-        from .plotting import plot_safe_basin
+        """The basin as an image (see :func:`rollmotion.plotting.safe_basin`)."""
+        from . import plotting
 
-        return plot_safe_basin(self, path=path, ax=ax)
+        return plotting.safe_basin(self, path=path, ax=ax)
 
 
 def _grid_axis(name: str, value: Any, count: int) -> FloatArray:
@@ -193,10 +193,10 @@ class IntegrityCurve:
     model: RollModel = field(repr=False)
 
     def plot(self, path: str | os.PathLike[str] | None = None, ax: Axes | None = None) -> Figure:
-        """The curve (see :func:`rollmotion.plotting.plot_integrity_curve`)."""
-        from .plotting import plot_integrity_curve
+        """The curve (see :func:`rollmotion.plotting.integrity_curve`)."""
+        from . import plotting
 
-        return plot_integrity_curve(self, path=path, ax=ax)
+        return plotting.integrity_curve(self, path=path, ax=ax)
 
 
 def integrity_curve(

@@ -25,8 +25,8 @@ if TYPE_CHECKING:
 __all__ = [
     "decay_analysis",
     "decay_fit",
-    "plot_integrity_curve",
-    "plot_safe_basin",
+    "integrity_curve",
+    "safe_basin",
     "save_figure",
 ]
 
@@ -59,7 +59,7 @@ def _figure_and_axes(ax: Axes | None) -> tuple[Figure, Axes]:
     return ax.figure, ax  # type: ignore[return-value]
 
 
-def plot_safe_basin(
+def safe_basin(
     basin: SafeBasin, path: str | os.PathLike[str] | None = None, ax: Axes | None = None
 ) -> Figure:
     """The safe basin in the (x0, v0) plane: safe states white, the others shaded by the time
@@ -92,7 +92,7 @@ def plot_safe_basin(
     return figure
 
 
-def plot_integrity_curve(
+def integrity_curve(
     curve: IntegrityCurve, path: str | os.PathLike[str] | None = None, ax: Axes | None = None
 ) -> Figure:
     """Integrity (safe share of the unforced safe well) against wave amplitude."""
