@@ -28,11 +28,18 @@ DT = 0.05
 
 def best_time(run: Callable[[], Any], repeats: int) -> float:
     """The fastest of ``repeats`` runs, in seconds (the least disturbed by other processes)."""
-    best = float("inf")
+    return best_times({"run": run}, repeats)["run"]
+
+
+def best_times(runs: dict[str, Callable[[], Any]], repeats: int) -> dict[str, float]:
+    """The fastest of ``repeats`` runs of each, taken in turns (round-robin), so that a change
+    of load on a shared machine falls on all of them alike."""
+    best = dict.fromkeys(runs, float("inf"))
     for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        best = min(best, time.perf_counter() - start)
+        for name, run in runs.items():
+            start = time.perf_counter()
+            run()
+            best[name] = min(best[name], time.perf_counter() - start)
     return best
 
 
@@ -145,11 +152,20 @@ def main() -> None:
     def rate(seconds: float) -> float:
         return work / seconds
 
-    rows: dict[str, float] = {}
-    rows["rm.sweep"] = rate(best_time(lambda: rm.sweep(model, x0, v0, t_end=t_end, dt=DT), repeats))
-    rows["rm.sweep, forced"] = rate(
-        best_time(lambda: rm.sweep(forced, x0, v0, t_end=t_end, dt=DT), repeats)
-    )
+    kernel = numba_kernel()
+    out = [np.empty(n) for _ in range(3)]
+    if kernel is not None:
+        kernel(x0[:64], v0[:64], 2, *[o[:64] for o in out])  # compile
+    # the side-by-side figures, in turns
+    contenders: dict[str, Callable[[], Any]] = {
+        "rm.sweep": lambda: rm.sweep(model, x0, v0, t_end=t_end, dt=DT),
+        "rm.sweep, forced": lambda: rm.sweep(forced, x0, v0, t_end=t_end, dt=DT),
+    }
+    if kernel is not None:
+        contenders["numba chunked fastmath"] = lambda: kernel(x0, v0, steps, *out)
+    rows: dict[str, float] = {
+        name: rate(seconds) for name, seconds in best_times(contenders, repeats).items()
+    }
     keep_every = 10
     kept_bytes = 2 * n * (steps // keep_every + 1) * 8
     t_kept = best_time(
@@ -171,13 +187,7 @@ def main() -> None:
     numpy_steps = min(steps, 200)
     t_np = best_time(lambda: numpy_rk4(x0[:numpy_n], v0[:numpy_n], numpy_steps), 2)
     rows["numpy vectorised RK4"] = numpy_n * numpy_steps / t_np
-    kernel = numba_kernel()
     if kernel is not None:
-        out = [np.empty(n) for _ in range(3)]
-        kernel(x0[:64], v0[:64], 2, *[o[:64] for o in out])  # compile
-        rows["numba chunked fastmath"] = rate(
-            best_time(lambda: kernel(x0, v0, steps, *out), repeats)
-        )
         # the same answer (to rounding; fastmath reorders)
         ours = rm.sweep(model, x0, v0, t_end=t_end, dt=DT)
         assert np.allclose(ours.x_end, out[1], rtol=0, atol=1e-9), "numba and rm.sweep differ"

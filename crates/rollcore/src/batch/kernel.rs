@@ -10,9 +10,10 @@
 //! in the same order and with the same `mul_add`s, so a lane is bit for bit the trajectory that
 //! `rk4::simulate` computes. Lanes never interact, so where a trajectory sits (which lane, which
 //! tile, which chunk, which thread, which dask task) cannot change its result.
-//! The hot loop carries no per-lane mask: a lane that stops is written out at once and parked at
-//! the origin, so the loop body is the same straight-line code for every lane; it only records
-//! which lanes stopped, and those few are settled after it, one by one.
+//! The hot loop carries no per-lane mask: it writes each new state beside the old one and only
+//! notes whether any lane stopped; if none did the new states are copied over, else the few that did are
+//! settled one by one (written out at once and parked at the origin), so the loop body is the
+//! same straight-line code for every lane.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -180,12 +181,16 @@ fn kept_column(setup: &Setup<'_>, i: u64) -> Option<usize> {
 pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
     setup: &Setup<'_>,
     c: &TileCoefficients,
-    mut x: [f64; LANES],
-    mut v: [f64; LANES],
+    x0: [f64; LANES],
+    v0: [f64; LANES],
     len: usize,
     mut out: TileOut<'_>,
     stop: &AtomicBool,
 ) -> Result<()> {
+    // The step writes (xn, vn) beside (x, v), and when no lane stopped (nearly always) they are
+    // copied over whole: no per-lane mask or blend in the hot loop.
+    let (mut x, mut v) = (x0, v0);
+    let (mut xn_all, mut vn_all) = ([0.0f64; LANES], [0.0f64; LANES]);
     let grid = &setup.grid;
     let m = setup.kept_points;
     let angle = setup.angle;
@@ -225,18 +230,17 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
             (a, b, c)
         };
         let mut events = false;
-        let mut stopped = [false; LANES];
         let mut advance = |l: usize| {
             let (xn, vn) = step_lane::<PER_LANE, GENERAL, FORCED>(c, l, x[l], v[l], h, f0, fh, f1);
-            let ax = xn.abs();
-            // false for NaN and infinities too (angle <= f64::MAX)
-            let ok = ax <= angle && vn.abs() <= f64::MAX;
-            events |= !ok;
-            stopped[l] = !ok;
-            let grows = ok && ax > max_abs[l];
-            x[l] = if ok { xn } else { x[l] };
-            v[l] = if ok { vn } else { v[l] };
-            max_abs[l] = if grows { ax } else { max_abs[l] };
+            // max |x| over accepted states: the one this step starts from (always finite)
+            let a = x[l].abs();
+            max_abs[l] = if a > max_abs[l] { a } else { max_abs[l] };
+            // |xn| + 0·vn: NaN unless vn is finite, so one test covers a non-finite state
+            // (angle <= f64::MAX) and the capsize angle
+            let test = vn.mul_add(0.0, xn.abs());
+            events |= !(test <= angle);
+            xn_all[l] = xn;
+            vn_all[l] = vn;
         };
         // INTERLEAVE independent lanes per iteration: after vectorisation, as many independent
         // dependency chains, so that the FMA units are not left waiting on latency
@@ -246,12 +250,18 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
             }
         }
         let column = kept_column(setup, i);
-        if events {
+        if !events {
+            x = xn_all;
+            v = vn_all;
+        } else {
             let t1 = grid.time(i);
-            for l in (0..LANES).filter(|&l| stopped[l]) {
-                // the same step again (same bits), for this lane only
-                let (xn, vn) =
-                    step_lane::<PER_LANE, GENERAL, FORCED>(c, l, x[l], v[l], h, f0, fh, f1);
+            for l in 0..LANES {
+                let (xn, vn) = (xn_all[l], vn_all[l]);
+                if xn.abs() <= angle && vn.abs() <= f64::MAX {
+                    x[l] = xn;
+                    v[l] = vn;
+                    continue;
+                }
                 if live[l] {
                     live[l] = false;
                     n_live -= 1;
@@ -320,7 +330,7 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
             }
             out.status[l] = COMPLETED;
             out.t_capsize[l] = f64::NAN;
-            out.max_abs_x[l] = max_abs[l];
+            out.max_abs_x[l] = max_abs[l].max(x[l].abs());
             out.x_end[l] = x[l];
             out.v_end[l] = v[l];
         }
