@@ -238,7 +238,8 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
             // |xn| + 0·vn: NaN unless vn is finite, so one test covers a non-finite state
             // (angle <= f64::MAX) and the capsize angle
             let test = vn.mul_add(0.0, xn.abs());
-            events |= !(test <= angle);
+            let ok = test <= angle; // false for NaN
+            events |= !ok;
             xn_all[l] = xn;
             vn_all[l] = vn;
         };
