@@ -24,6 +24,20 @@ pub enum RollError {
     OutputTooLarge { bytes: u128, limit: u64 },
     /// The run was stopped from outside (Ctrl-C).
     Interrupted,
+    /// An HPM series that would hold more terms than the limit (reached at term x_`reached`).
+    SeriesTooLarge {
+        order: usize,
+        reached: usize,
+        terms: usize,
+        limit: usize,
+    },
+    /// A multistage HPM series whose stages up to `t` would hold more terms than the limit.
+    TooManyStages {
+        t: f64,
+        stages: usize,
+        terms: usize,
+        limit: usize,
+    },
 }
 
 impl fmt::Display for RollError {
@@ -52,6 +66,28 @@ impl fmt::Display for RollError {
                 *limit as f64 / GIB
             ),
             Self::Interrupted => write!(f, "interrupted"),
+            Self::SeriesTooLarge {
+                order,
+                reached,
+                terms,
+                limit,
+            } => write!(
+                f,
+                "order = {order}: the HPM series would hold more than {limit} terms ({terms} at \
+                 x{reached}): use a lower order, or stages (stage = h) so that each stage needs \
+                 fewer orders"
+            ),
+            Self::TooManyStages {
+                t,
+                stages,
+                terms,
+                limit,
+            } => write!(
+                f,
+                "t = {t}: the multistage HPM series up to this time would hold {stages} stages \
+                 and {terms} terms, more than {limit}: use a longer stage, a lower order or \
+                 fewer harmonics"
+            ),
         }
     }
 }

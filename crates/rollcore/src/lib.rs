@@ -6,9 +6,11 @@
 //!
 //! - [`model`]: the model family (damping, restoring and wave moments);
 //! - [`rk4`]: classical fixed-step RK4 for one trajectory, generic over the state size;
+//! - [`hpm`]: exact homotopy-perturbation series of any order, single-stage or multistage;
 //! - [`error`]: the one error type, whose messages name the argument and the value.
 
 pub mod error;
+pub mod hpm;
 pub mod model;
 pub mod rk4;
 
