@@ -3,7 +3,7 @@
 .. math:: x'' + D(x') + R(x) = F(t)
 
 Models (:class:`RollModel`, :class:`Damping`, :class:`Restoring`, :class:`Harmonic`), fast
-fixed-step RK4 (:func:`simulate`), and the paper's examples and tables (:mod:`rollmotion.paper`).
+fixed-step RK4 (:func:`simulate`), exact HPM series of any order (:func:`hpm`), and the paper's examples and tables (:mod:`rollmotion.paper`).
 Heavy optional dependencies (matplotlib, pandas, dask, tqdm) are imported only when used.
 """
 
@@ -18,6 +18,7 @@ from .errors import (
     OutputTooLargeError,
     RollMotionError,
 )
+from .hpm import HpmSeries, hpm
 from .models import Damping, Harmonic, Restoring, RollModel
 from .simulate import Status, Trajectory, simulate
 from .tables import Table
@@ -26,6 +27,7 @@ __all__ = [
     "ConvergenceError",
     "Damping",
     "Harmonic",
+    "HpmSeries",
     "InvalidArgumentError",
     "MissingDependencyError",
     "OutputTooLargeError",
@@ -36,6 +38,7 @@ __all__ = [
     "Table",
     "Trajectory",
     "__version__",
+    "hpm",
     "paper",
     "simulate",
 ]

@@ -4,6 +4,7 @@
 use pyo3::prelude::*;
 
 mod errors;
+mod hpm;
 mod model;
 mod simulate;
 
@@ -11,6 +12,12 @@ mod simulate;
 fn _rollcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::CoreModel>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate_py, m)?)?;
+    m.add_class::<hpm::HpmCore>()?;
+    m.add("HPM_DEFAULT_HARMONICS", rollcore::hpm::DEFAULT_HARMONICS)?;
+    m.add("HPM_MAX_ORDER", rollcore::hpm::MAX_ORDER)?;
+    m.add("HPM_MAX_HARMONICS", rollcore::hpm::MAX_HARMONICS)?;
+    m.add("HPM_MAX_TERMS", rollcore::hpm::MAX_TERMS)?;
+    m.add("HPM_MAX_TOTAL_TERMS", rollcore::hpm::series::MAX_TOTAL_TERMS)?;
     m.add("DEFAULT_MAX_BYTES", rollcore::rk4::DEFAULT_MAX_BYTES)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
