@@ -11,7 +11,7 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from importlib import resources
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,7 +21,25 @@ from .models import Damping, Restoring, RollModel
 from .simulate import simulate
 from .tables import Table
 
-__all__ = ["Example", "example1", "example2", "published_table", "table1", "table2"]
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from .hpm import HpmSeries
+
+__all__ = [
+    "MULTISTAGE_STEP",
+    "Example",
+    "closed_form",
+    "example1",
+    "example2",
+    "figures",
+    "hpm_series",
+    "order_error_table",
+    "published_table",
+    "reference_solution",
+    "table1",
+    "table2",
+]
 
 DampingKind = Literal["paper", "physical"]
 
@@ -127,13 +145,15 @@ def _rk4_at(example: Example, dt: float) -> NDArray[np.float64]:
 def table1(dt: float = 0.01) -> Table:
     """Table 1 rebuilt: Example 1 (paper damping) over 0-1 s.
 
-    Columns: t; the published numerical, HPM and CWM values; our RK4 with step ``dt``; the
-    absolute differences of our RK4 from the published numerical column, and of the published
-    HPM and CWM from our RK4.
+    Columns: t; the published numerical, HPM and CWM values; our RK4 with step ``dt``; our
+    exact two-term HPM x0 + x1 (``hpm``, :func:`hpm_series` at order 2); the absolute
+    differences of our RK4 from the published numerical column, and of the published HPM, our
+    HPM and the published CWM from our RK4.
     """
     ex = example1("paper")
     pub = published_table(1)
     rk4 = _rk4_at(ex, dt)
+    ours = hpm_series(ex, order=2).x(ex.table_times)
     cols = {
         "t": pub["t"],
         "numerical_published": pub["numerical"],
@@ -141,6 +161,8 @@ def table1(dt: float = 0.01) -> Table:
         "err_rk4": np.abs(rk4 - pub["numerical"]),
         "hpm_published": pub["hpm"],
         "err_hpm_published": np.abs(pub["hpm"] - rk4),
+        "hpm": ours,
+        "err_hpm": np.abs(ours - rk4),
         "cwm_published": pub["cwm"],
         "err_cwm_published": np.abs(pub["cwm"] - rk4),
     }
@@ -148,7 +170,9 @@ def table1(dt: float = 0.01) -> Table:
         f"Table 1: Example 1, roll angle x(t) (RK4 dt = {dt:g} s)",
         cols,
         _formats(cols, published_digits={"hpm_published": 5, "cwm_published": 5}),
-        ["beta3 = 0.3948e-2 and damping 2*a1*x' + 2*a2*x'^2, as the paper's tables used (ERRATA)"],
+        ["beta3 = 0.3948e-2 and damping 2*a1*x' + 2*a2*x'^2, as the paper's tables used (ERRATA)",
+         "hpm: the exact two-term series x0 + x1; the published column is its rounded closed "
+         "form, Eq. (21)"],  # fmt: skip
     )
 
 
@@ -158,6 +182,7 @@ def table2(dt: float = 0.001) -> Table:
     ex = example2("paper")
     pub = published_table(2)
     rk4 = _rk4_at(ex, dt)
+    ours = hpm_series(ex, order=2).x(ex.table_times)
     cols = {
         "t": pub["t"],
         "numerical_published": pub["numerical"],
@@ -165,13 +190,16 @@ def table2(dt: float = 0.001) -> Table:
         "err_rk4": np.abs(rk4 - pub["numerical"]),
         "hpm_published": pub["hpm"],
         "err_hpm_published": np.abs(pub["hpm"] - rk4),
+        "hpm": ours,
+        "err_hpm": np.abs(ours - rk4),
     }
     return Table.from_columns(
         f"Table 2: Example 2, roll angle x(t) (RK4 dt = {dt:g} s)",
         cols,
         _formats(cols),
         ["damping 2*w*z*(x' + eps*x'^2), as the paper's table used (ERRATA)",
-         "numerical at t = 0.6 printed -0.279683043, corrected to -0.249683043 (ERRATA)"],
+         "numerical at t = 0.6 printed -0.279683043, corrected to -0.249683043 (ERRATA)",
+         "hpm: the exact two-term series x0 + x1 (rollmotion.hpm, order 2)"],
     )  # fmt: skip
 
 
@@ -184,3 +212,123 @@ def _formats(cols: dict[str, NDArray[np.float64]],
         elif name != "t":
             formats[name] = f".{(published_digits or {}).get(name, 9)}f"
     return formats
+
+
+# -- HPM: the paper's series, its closed forms, the order table and the figures ----------------
+#: Stage length h (s) of the multistage series in :func:`order_error_table`: a quarter of the
+#: natural period of each example (10.0 s and 1.26 s).
+MULTISTAGE_STEP: dict[str, float] = {"example1": 2.5, "example2": 0.25}
+
+
+def hpm_series(example: Example, order: int = 2, stage: float | None = None,
+               harmonics: int | None = None) -> HpmSeries:  # fmt: skip
+    """The HPM series of an example (``order=2``: the paper's two-term x0 + x1)."""
+    from .hpm import hpm
+
+    return hpm(example.model, example.x0, example.v0, order=order, stage=stage,
+               harmonics=harmonics)  # fmt: skip
+
+
+def closed_form(number: Literal[1, 2], digits: int = 6) -> str:
+    """The corrected closed form of the paper's two-term HPM: Eq. (21) for Example 1, Eq. (23)
+    for Example 2 (paper damping), terms of one exponent merged.
+
+    Eq. (21) prints e^(-0.01t) for the group that decays as e^(-0.04t); Eq. (23) does not meet
+    x(0) = 0.25 (its frequencies and phases agree with the exact series, not its amplitudes).
+    """
+    if number not in (1, 2):
+        raise InvalidArgumentError(f"number = {number!r}: the paper has Examples 1 and 2")
+    ex = example1("paper") if number == 1 else example2("paper")
+    return hpm_series(ex, order=2).formula(digits=digits)
+
+
+def reference_solution(example: Example, t: NDArray[np.float64]) -> NDArray[np.float64]:
+    """x(t) of an example by scipy's DOP853 at rtol 1e-13, atol 1e-15 (the high-accuracy
+    reference of the error tables); ``t`` increasing from 0."""
+    from scipy.integrate import solve_ivp
+
+    c = example.model.coefficients()
+    d1, d2, d3, s2 = c["d1"], c["d2"], c["d3"], c["s2"]
+    c1, c3, c5 = c["c1"], c["c3"], c["c5"]
+    forcing = example.model.forcing
+
+    def rhs(time: float, y: NDArray[np.float64]) -> list[float]:
+        x, v = float(y[0]), float(y[1])
+        f = 0.0 if forcing is None else forcing.amplitude * np.cos(
+            forcing.frequency * time + forcing.phase)  # fmt: skip
+        x2 = x * x
+        a = f - v * (d1 + d2 * abs(v) + v * (s2 + d3 * v)) - x * (c1 + x2 * (c3 + c5 * x2))
+        return [v, a]
+
+    times = np.asarray(t, dtype=np.float64)
+    sol = solve_ivp(rhs, (0.0, float(times[-1])), [example.x0, example.v0], method="DOP853",
+                    rtol=1e-13, atol=1e-15, t_eval=times)  # fmt: skip
+    return np.asarray(sol.y[0])
+
+
+def order_error_table(orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6), points: int = 2001) -> Table:
+    """The table the paper lacks: max |x_HPM - x_exact| over a whole decay (0-100 s for
+    Example 1, 0-10 s for Example 2) for each order, paper and physical damping, one stage and
+    multistage (h from :data:`MULTISTAGE_STEP`), at ``points`` uniform times, against
+    :func:`reference_solution`."""
+    cols: dict[str, NDArray[np.float64]] = {"order": np.array(orders, dtype=np.float64)}
+    for make in (example1, example2):
+        for kind in ("paper", "physical"):
+            ex = make(kind)  # type: ignore[arg-type]
+            t = np.linspace(0.0, ex.decay_end, points)
+            exact = reference_solution(ex, t)
+            short = ex.name.replace("example", "ex")
+            h = MULTISTAGE_STEP[ex.name]
+            for stage, label in ((None, f"{short}_{kind}"), (h, f"{short}_{kind}_h{h:g}")):
+                cols[label] = np.array([
+                    np.max(np.abs(hpm_series(ex, order=n, stage=stage).x(t) - exact))
+                    for n in orders
+                ])  # fmt: skip
+    formats = {name: ".1e" for name in cols}
+    formats["order"] = ".0f"
+    return Table.from_columns(
+        "HPM max |error| over a whole decay (ex1: 0-100 s, ex2: 0-10 s), by order",
+        cols,
+        formats,
+        ["exact: scipy DOP853, rtol 1e-13, atol 1e-15; order n = terms x0 ... x(n-1)",
+         "_h<h>: multistage, restarted every h seconds; physical = |v|v damping, "
+         "Fourier series with the default harmonics"],
+    )  # fmt: skip
+
+
+def figures(out: str | Path, orders: tuple[int, ...] = (2, 5)) -> list[Path]:
+    """Writes the paper's figures as PNG into ``out`` (needs matplotlib, the extra ``[plot]``):
+    for each example (paper damping), roll angle, velocity, restoring and damping moments of the
+    HPM series of ``orders`` against RK4 (Figs. 2, 4-10), and the envelope curves (Fig. 11,
+    Eq. (25) and the real envelope of the peaks). Returns the paths written."""
+    from pathlib import Path
+
+    from . import plotting
+
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    for ex, dt in ((example1("paper"), 0.01), (example2("paper"), 0.001)):
+        traj = simulate(ex.model, ex.x0, ex.v0, t_end=ex.decay_end, dt=dt)
+        series = {n: hpm_series(ex, order=n) for n in orders}
+        label = ex.name.replace("example", "Example ")
+        for quantity, ylabel, reference in (
+            ("x", "roll angle x (rad)", traj.x),
+            ("v", "roll velocity x' (rad/s)", traj.v),
+            ("restoring", "restoring moment R(x) (1/s²)", traj.restoring),
+            ("damping", "damping moment D(x') (1/s²)", traj.damping),
+        ):
+            curves = {f"HPM, order {n}": getattr(s, quantity)(traj.t) for n, s in series.items()}
+            fig = plotting.hpm_comparison_figure(traj.t, curves, reference, ylabel=ylabel,
+                                                 title=f"{label}: {ylabel.split(' (')[0]}")  # fmt: skip
+            name = {"x": "roll_angle", "v": "velocity"}.get(quantity, quantity)
+            path = folder / f"{ex.name}_{name}.png"
+            plotting.save_figure(fig, path)
+            written.append(path)
+        best = series[max(orders)].x(traj.t)
+        fig = plotting.envelope_figure(traj.t, traj.x, best, x0=ex.x0,
+                                       d1=ex.model.damping.linear, title=f"{label}: envelope")  # fmt: skip
+        path = folder / f"{ex.name}_envelope.png"
+        plotting.save_figure(fig, path)
+        written.append(path)
+    return written
