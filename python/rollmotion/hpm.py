@@ -36,6 +36,7 @@ __all__ = [
     "DEFAULT_HARMONICS",
     "MAX_HARMONICS",
     "MAX_ORDER",
+    "MAX_PRODUCTS",
     "MAX_TERMS",
     "MAX_TOTAL_TERMS",
     "HpmSeries",
@@ -54,6 +55,10 @@ MAX_HARMONICS: int = _rollcore.HPM_MAX_HARMONICS
 #: The most terms one stage may hold (all orders and intermediate products); a larger series is
 #: refused with advice (a lower order, or stages).
 MAX_TERMS: int = _rollcore.HPM_MAX_TERMS
+#: The most term products (pairs of terms multiplied) the build of one stage may take, some
+#: ten seconds of work; a costlier series is refused with advice (fewer harmonics, a lower
+#: order, or stages).
+MAX_PRODUCTS: int = _rollcore.HPM_MAX_PRODUCTS
 #: The most terms all stages of a multistage series may hold together.
 MAX_TOTAL_TERMS: int = _rollcore.HPM_MAX_TOTAL_TERMS
 
@@ -68,6 +73,8 @@ def hpm(
     order: int = 2,
     stage: float | None = None,
     harmonics: int | None = None,
+    max_terms: int | None = None,
+    max_products: int | None = None,
 ) -> HpmSeries:
     """The HPM series of ``model`` from x(0) = x0, x'(0) = v0.
 
@@ -85,6 +92,10 @@ def hpm(
         seconds from the state reached (stages are built as far as the times asked for).
     harmonics : int or None
         Harmonics K of the |v|·v Fourier series (None: :data:`DEFAULT_HARMONICS`).
+    max_terms, max_products : int or None
+        Limits of one stage: terms held (None: :data:`MAX_TERMS`) and term products spent
+        building it (None: :data:`MAX_PRODUCTS`). Beyond them the series is refused, with advice,
+        rather than left to exhaust memory or time.
 
     Returns
     -------
@@ -125,7 +136,13 @@ def hpm(
             f"restoring.c1 = {model.restoring.c1}: the HPM series expands around "
             "x'' + d1·x' + c1·x, which needs c1 > 0"
         )
-    core = _rollcore.HpmCore(model._core, x0, v0, order=order, stage=stage, harmonics=k)
+    limits = {
+        "max_terms": MAX_TERMS if max_terms is None else positive_int("max_terms", max_terms),
+        "max_products": (MAX_PRODUCTS if max_products is None
+                         else positive_int("max_products", max_products)),
+    }  # fmt: skip
+    core = _rollcore.HpmCore(model._core, x0, v0, order=order, stage=stage, harmonics=k,
+                             **limits)  # fmt: skip
     return HpmSeries(model, x0, v0, order, stage, k, core)
 
 

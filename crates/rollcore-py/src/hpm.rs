@@ -19,7 +19,10 @@ pub struct HpmCore {
 impl HpmCore {
     #[new]
     #[pyo3(signature = (model, x0, v0, *, order=2, stage=None,
-                        harmonics=rollcore::hpm::DEFAULT_HARMONICS))]
+                        harmonics=rollcore::hpm::DEFAULT_HARMONICS,
+                        max_terms=rollcore::hpm::MAX_TERMS,
+                        max_products=rollcore::hpm::MAX_PRODUCTS))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         model: &CoreModel,
@@ -28,12 +31,16 @@ impl HpmCore {
         order: usize,
         stage: Option<f64>,
         harmonics: usize,
+        max_terms: usize,
+        max_products: u64,
     ) -> PyResult<Self> {
         let roll = model.inner;
         let options = HpmOptions {
             order,
             stage,
             harmonics,
+            max_terms,
+            max_products,
         };
         let inner = py
             .detach(|| HpmSeries::new(&roll, x0, v0, &options, &interrupted))

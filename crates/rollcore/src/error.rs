@@ -31,6 +31,13 @@ pub enum RollError {
         terms: usize,
         limit: usize,
     },
+    /// An HPM series whose build would take more term products than the limit.
+    SeriesTooExpensive {
+        order: usize,
+        reached: usize,
+        products: u64,
+        limit: u64,
+    },
     /// A multistage HPM series whose stages up to `t` would hold more terms than the limit.
     TooManyStages {
         t: f64,
@@ -76,6 +83,17 @@ impl fmt::Display for RollError {
                 "order = {order}: the HPM series would hold more than {limit} terms ({terms} at \
                  x{reached}): use a lower order, or stages (stage = h) so that each stage needs \
                  fewer orders"
+            ),
+            Self::SeriesTooExpensive {
+                order,
+                reached,
+                products,
+                limit,
+            } => write!(
+                f,
+                "order = {order}: building the HPM series would take more than {limit} term \
+                 products ({products} by x{reached}): use fewer harmonics, a lower order, or \
+                 stages (stage = h)"
             ),
             Self::TooManyStages {
                 t,

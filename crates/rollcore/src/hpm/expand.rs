@@ -24,9 +24,52 @@ pub const PRUNE_RELATIVE: f64 = 1e-17;
 /// Exponents closer than this fraction of the operator's scale (|d1| + √|c1| + W) are one.
 pub const EXPONENT_TOLERANCE: f64 = 1e-10;
 
-/// The largest number of terms one stage may hold (all orders and power-series coefficients
+/// The default largest number of terms one stage may hold (all orders and power-series coefficients
 /// together); beyond it the build is refused, with advice, rather than left to exhaust memory.
 pub const MAX_TERMS: usize = 400_000;
+
+/// The default most term products (pairs multiplied) one stage may take, about ten seconds of work;
+/// beyond it the build is refused with advice (fewer harmonics, a lower order, stages).
+pub const MAX_PRODUCTS: u64 = 400_000_000;
+
+/// The products spent so far on one stage, checked against [`MAX_PRODUCTS`] before each
+/// multiplication, and Ctrl-C asked every million products.
+struct Work<'a> {
+    products: u64,
+    limit: u64,
+    since_check: u64,
+    order: usize,
+    reached: usize,
+    interrupted: &'a dyn Fn() -> bool,
+}
+
+impl Work<'_> {
+    fn charge(&mut self, a: &QuasiPoly, b: &QuasiPoly) -> Result<()> {
+        let pairs = (a.len() as u64) * (b.len() as u64);
+        self.products += pairs;
+        self.since_check += pairs;
+        if self.products > self.limit {
+            return Err(RollError::SeriesTooExpensive {
+                order: self.order,
+                reached: self.reached,
+                products: self.products,
+                limit: self.limit,
+            });
+        }
+        if self.since_check > 1_000_000 {
+            self.since_check = 0;
+            if (self.interrupted)() {
+                return Err(RollError::Interrupted);
+            }
+        }
+        Ok(())
+    }
+
+    fn mul(&mut self, a: &QuasiPoly, b: &QuasiPoly, exps: &mut Exponents) -> Result<QuasiPoly> {
+        self.charge(a, b)?;
+        Ok(a.mul(b, exps, 0.0))
+    }
+}
 
 /// What to build.
 #[derive(Debug, Clone, Copy)]
@@ -37,6 +80,10 @@ pub struct StageSpec {
     pub harmonics: usize,
     /// The start time of the stage: the wave phase is shifted by W·t0.
     pub t0: f64,
+    /// The most terms the stage may hold.
+    pub max_terms: usize,
+    /// The most term products the build may take.
+    pub max_products: u64,
 }
 
 /// The terms x0 ... x_(order-1) of one stage, in local time τ = t - t0.
@@ -60,6 +107,7 @@ struct Powers {
 
 /// `Σ_(i=lo..=j-lo) a_i·b_(j-i)`; when `a` and `b` are the same series the symmetric pairs are
 /// computed once.
+#[allow(clippy::too_many_arguments)]
 fn cauchy(
     a: &[QuasiPoly],
     b: &[QuasiPoly],
@@ -68,32 +116,42 @@ fn cauchy(
     same: bool,
     exps: &mut Exponents,
     prune: f64,
-) -> QuasiPoly {
+    work: &mut Work<'_>,
+) -> Result<QuasiPoly> {
     let mut terms: Vec<Term> = Vec::new();
     if j < 2 * lo {
-        return QuasiPoly::zero();
+        return Ok(QuasiPoly::zero());
     }
     for i in lo..=j - lo {
         let k = j - i;
         if same && i > k {
             break;
         }
-        let product = a[i].mul(&b[k], exps, 0.0);
+        let product = work.mul(&a[i], &b[k], exps)?;
         let w = if same && i < k { 2.0 } else { 1.0 };
         terms.extend(product.terms.iter().map(|t| Term { c: t.c * w, ..*t }));
     }
-    QuasiPoly::from_terms(terms, prune)
+    Ok(QuasiPoly::from_terms(terms, prune))
 }
 
 impl Powers {
     /// Coefficient j of X², X³ (and X⁴, X⁵ when `fifth`) from the coefficients 0..=j of X.
-    fn extend(&mut self, x: &[QuasiPoly], j: usize, fifth: bool, exps: &mut Exponents, prune: f64) {
-        self.p2.push(cauchy(x, x, j, 0, true, exps, prune));
-        self.p3.push(cauchy(x, &self.p2, j, 0, false, exps, prune));
+    fn extend(
+        &mut self,
+        x: &[QuasiPoly],
+        j: usize,
+        fifth: bool,
+        exps: &mut Exponents,
+        prune: f64,
+        work: &mut Work<'_>,
+    ) -> Result<()> {
+        self.p2.push(cauchy(x, x, j, 0, true, exps, prune, work)?);
+        self.p3.push(cauchy(x, &self.p2, j, 0, false, exps, prune, work)?);
         if fifth {
-            self.p4.push(cauchy(&self.p2, &self.p2, j, 0, true, exps, prune));
-            self.p5.push(cauchy(x, &self.p4, j, 0, false, exps, prune));
+            self.p4.push(cauchy(&self.p2, &self.p2, j, 0, true, exps, prune, work)?);
+            self.p5.push(cauchy(x, &self.p4, j, 0, false, exps, prune, work)?);
         }
+        Ok(())
     }
 
     fn terms(&self) -> usize {
@@ -178,32 +236,41 @@ pub fn build_stage(
     let mut vs = vec![v0];
     let (mut xp, mut vp) = (Powers::default(), Powers::default());
     let mut w2: Vec<QuasiPoly> = Vec::new();
+    let mut work = Work {
+        products: 0,
+        limit: spec.max_products,
+        since_check: 0,
+        order: spec.order,
+        reached: 0,
+        interrupted,
+    };
     for n in 1..spec.order {
         if interrupted() {
             return Err(RollError::Interrupted);
         }
+        work.reached = n;
         let j = n - 1;
         let mut parts: Vec<(C64, QuasiPoly)> = Vec::new();
         if need_x {
-            xp.extend(&xs, j, fifth, &mut exps, prune);
+            xp.extend(&xs, j, fifth, &mut exps, prune, &mut work)?;
             parts.push((real(-r.c3), xp.p3[j].clone()));
             if fifth {
                 parts.push((real(-r.c5), xp.p5[j].clone()));
             }
         }
         if need_v {
-            vp.extend(&vs, j, false, &mut exps, prune);
+            vp.extend(&vs, j, false, &mut exps, prune, &mut work)?;
             parts.push((real(-d.square), vp.p2[j].clone()));
             parts.push((real(-d.cubic), vp.p3[j].clone()));
         }
         if let Some(series) = &sinusoid {
             // [p^j] |V|·V = |v0|·v0 (j = 0), else 2|v0|·v_j + sign(v0)·[p^j] W².
-            w2.push(cauchy(&vs, &vs, j, 1, true, &mut exps, prune));
+            w2.push(cauchy(&vs, &vs, j, 1, true, &mut exps, prune, &mut work)?);
             let absvv = if j == 0 {
                 series.abs_times.clone()
             } else {
-                let first = series.abs.mul(&vs[j], &mut exps, 0.0);
-                let second = series.sign.mul(&w2[j], &mut exps, 0.0);
+                let first = work.mul(&series.abs, &vs[j], &mut exps)?;
+                let second = work.mul(&series.sign, &w2[j], &mut exps)?;
                 QuasiPoly::linear_combination(&[(real(2.0), &first), (real(1.0), &second)], prune)
             };
             parts.push((real(-d.quadratic), absvv));
@@ -217,12 +284,12 @@ pub fn build_stage(
         let held: usize = xs.iter().chain(&vs).chain(&w2).map(QuasiPoly::len).sum::<usize>()
             + xp.terms()
             + vp.terms();
-        if held > MAX_TERMS {
+        if held > spec.max_terms {
             return Err(RollError::SeriesTooLarge {
                 order: spec.order,
                 reached: n,
                 terms: held,
-                limit: MAX_TERMS,
+                limit: spec.max_terms,
             });
         }
     }

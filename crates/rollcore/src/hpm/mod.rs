@@ -22,7 +22,7 @@ pub mod linear;
 pub mod qpoly;
 pub mod series;
 
-pub use expand::{MAX_TERMS, StageSeries};
+pub use expand::{MAX_PRODUCTS, MAX_TERMS, StageSeries};
 pub use fourier::DEFAULT_HARMONICS;
 pub use series::{HpmSeries, Quantity};
 
@@ -35,12 +35,15 @@ pub const MAX_ORDER: usize = 12;
 /// The most harmonics of the |v|·v Fourier series accepted.
 pub const MAX_HARMONICS: usize = 1001;
 
-/// What to build: the order, the stage length (None: one stage) and the harmonics K.
+/// What to build: the order, the stage length (None: one stage), the harmonics K, and the
+/// limits of one stage (terms held, term products spent) beyond which the build is refused.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HpmOptions {
     pub order: usize,
     pub stage: Option<f64>,
     pub harmonics: usize,
+    pub max_terms: usize,
+    pub max_products: u64,
 }
 
 impl Default for HpmOptions {
@@ -49,6 +52,8 @@ impl Default for HpmOptions {
             order: 2,
             stage: None,
             harmonics: DEFAULT_HARMONICS,
+            max_terms: MAX_TERMS,
+            max_products: MAX_PRODUCTS,
         }
     }
 }

@@ -95,6 +95,8 @@ impl HpmSeries {
             order: options.order,
             harmonics: options.harmonics,
             t0: 0.0,
+            max_terms: options.max_terms,
+            max_products: options.max_products,
         };
         let first = Stage::new(build_stage(model, x0, v0, &spec, interrupted)?);
         Ok(Self {
@@ -138,6 +140,8 @@ impl HpmSeries {
                 order: self.options.order,
                 harmonics: self.options.harmonics,
                 t0: self.stages.len() as f64 * h,
+                max_terms: self.options.max_terms,
+                max_products: self.options.max_products,
             };
             let stage = Stage::new(build_stage(&self.model, x, v, &spec, interrupted)?);
             self.terms += stage.term_count();
