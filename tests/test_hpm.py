@@ -140,14 +140,14 @@ def test_bad_options_name_the_argument(ex1: rm.paper.Example, kwargs: dict[str, 
 @pytest.mark.parametrize("c1", [0.0, -1.0])
 def test_c1_must_be_positive(c1: float) -> None:
     model = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=c1))
-    with pytest.raises(InvalidArgumentError, match="^restoring.c1 = "):
+    with pytest.raises(InvalidArgumentError, match=r"^restoring.c1 = "):
         rm.hpm(model, 0.1, 0.0)
 
 
 def test_bad_initial_state_and_times(ex1: rm.paper.Example) -> None:
-    with pytest.raises(InvalidArgumentError, match="^x0 = "):
+    with pytest.raises(InvalidArgumentError, match=r"^x0 = "):
         rm.hpm(ex1.model, math.inf, 0.0)
-    with pytest.raises(InvalidArgumentError, match="^v0 = "):
+    with pytest.raises(InvalidArgumentError, match=r"^v0 = "):
         rm.hpm(ex1.model, 1.0, math.nan)
     s = rm.hpm(ex1.model, ex1.x0, ex1.v0)
     for bad in (math.nan, math.inf, -math.inf):
@@ -161,13 +161,13 @@ def test_bad_initial_state_and_times(ex1: rm.paper.Example) -> None:
 def test_physical_damping_with_forcing_is_refused() -> None:
     model = rm.RollModel(rm.Damping(linear=0.1, quadratic=0.1), rm.Restoring(c1=1.0),
                          rm.Harmonic(0.1, 0.8))  # fmt: skip
-    with pytest.raises(InvalidArgumentError, match="^damping.quadratic = 0.1: .*sinusoid"):
+    with pytest.raises(InvalidArgumentError, match=r"^damping.quadratic = 0.1: .*sinusoid"):
         rm.hpm(model, 0.1, 0.0)
 
 
 def test_a_series_too_large_is_refused_with_advice(ex1: rm.paper.Example) -> None:
     with pytest.raises(InvalidArgumentError,
-                       match="^order = 5: the HPM series would hold more than 100 terms .*"
+                       match=r"^order = 5: the HPM series would hold more than 100 terms .*"
                              "use a lower order, or stages"):  # fmt: skip
         rm.hpm(ex1.model, ex1.x0, ex1.v0, order=5, max_terms=100)
     ex = rm.paper.example1("physical")

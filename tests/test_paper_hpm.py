@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import shared_path
 
 import rollmotion as rm
+from conftest import shared_path
 from rollmotion import cli, paper
 
 
@@ -48,7 +48,7 @@ def test_closed_forms() -> None:
     # Eq. (23)'s frequencies and phases, with amplitudes that meet x(0) = 0.25.
     for piece in ("cos(4.999t - 1.6108)", "cos(14.997t - 0.090007)", "cos(9.998t + 3.1149)"):
         assert piece in eq23
-    with pytest.raises(rm.InvalidArgumentError, match="^number = 3"):
+    with pytest.raises(rm.InvalidArgumentError, match=r"^number = 3"):
         paper.closed_form(3)  # type: ignore[arg-type]
 
 
@@ -117,4 +117,6 @@ def test_reproduce_says_when_matplotlib_is_missing(
     monkeypatch.setattr(paper, "figures", missing)
     assert cli.main(["reproduce", "--out", str(tmp_path)]) == 0
     lines = [line for line in capsys.readouterr().out.splitlines() if "figures" in line]
-    assert lines == ["figures skipped: matplotlib is not installed (pip install 'rollmotion[plot]')"]
+    assert lines == [
+        "figures skipped: matplotlib is not installed (pip install 'rollmotion[plot]')"
+    ]

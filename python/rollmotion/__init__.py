@@ -3,7 +3,8 @@
 .. math:: x'' + D(x') + R(x) = F(t)
 
 Models (:class:`RollModel`, :class:`Damping`, :class:`Restoring`, :class:`Harmonic`), fast
-fixed-step RK4 (:func:`simulate`), exact HPM series of any order (:func:`hpm`), and the paper's examples and tables (:mod:`rollmotion.paper`).
+fixed-step RK4 (:func:`simulate`), exact HPM series of any order (:func:`hpm`), and the
+paper's examples and tables (:mod:`rollmotion.paper`).
 Heavy optional dependencies (matplotlib, pandas, dask, tqdm) are imported only when used.
 """
 

@@ -2,7 +2,22 @@
 
 from typing import Any, final
 
-__all__ = ["DEFAULT_MAX_BYTES", "CoreModel", "__version__", "simulate"]
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "DEFAULT_MAX_BYTES",
+    "HPM_DEFAULT_HARMONICS",
+    "HPM_MAX_HARMONICS",
+    "HPM_MAX_ORDER",
+    "HPM_MAX_PRODUCTS",
+    "HPM_MAX_TERMS",
+    "HPM_MAX_TOTAL_TERMS",
+    "CoreModel",
+    "HpmCore",
+    "__version__",
+    "simulate",
+]
 
 __version__: str
 DEFAULT_MAX_BYTES: int
@@ -36,3 +51,32 @@ def simulate(
     capsize_angle: float | None = None,
     max_bytes: int = ...,
 ) -> dict[str, Any]: ...
+
+HPM_DEFAULT_HARMONICS: int
+HPM_MAX_ORDER: int
+HPM_MAX_HARMONICS: int
+HPM_MAX_TERMS: int
+HPM_MAX_PRODUCTS: int
+HPM_MAX_TOTAL_TERMS: int
+
+@final
+class HpmCore:
+    def __new__(
+        cls,
+        model: CoreModel,
+        x0: float,
+        v0: float,
+        *,
+        order: int = 2,
+        stage: float | None = None,
+        harmonics: int = ...,
+        max_terms: int = ...,
+        max_products: int = ...,
+    ) -> HpmCore: ...
+    def evaluate(self, quantity: str, t: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def extend_to(self, t: float) -> None: ...
+    def terms(self, stage: int = 0) -> dict[str, Any]: ...
+    @property
+    def n_stages(self) -> int: ...
+    @property
+    def term_count(self) -> int: ...

@@ -248,7 +248,7 @@ class HpmSeries:
             f"HPM terms (order {self.order}{where})",
             cols,
             {"order": ".0f", "power": ".0f", "amplitude": ".6g", "decay": ".6g",
-             "frequency": ".6g", "phase": ".6f"},  # fmt: skip
+             "frequency": ".6g", "phase": ".6f"},
         )
 
     def formula(self, digits: int = 6, stage: int = 0) -> str:
@@ -295,16 +295,17 @@ def _real_rows(raw: dict[str, Any], merged: bool) -> list[tuple[float, ...]]:
     tol = float(raw["exponent_tolerance"])
     order = raw["order"]
     keep = order < 0 if merged else order >= 0
-    rows = []
-    for n, m, cr, ci, sr, si in zip(order[keep], raw["power"][keep], raw["c_re"][keep],
-                                    raw["c_im"][keep], raw["s_re"][keep], raw["s_im"][keep]):  # fmt: skip
+    rows: list[tuple[float, ...]] = []
+    columns = [raw[name][keep] for name in ("power", "c_re", "c_im", "s_re", "s_im")]
+    for n, m, cr, ci, sr, si in zip(order[keep], *columns):
         if si < -tol:
             continue
         if si > tol:
             amplitude, phase, frequency = 2 * math.hypot(cr, ci), math.atan2(ci, cr), si
         else:
             amplitude, phase, frequency = cr, 0.0, 0.0
-        rows.append((float(n), amplitude, -sr + 0.0, frequency, phase, float(m)))
+        rows.append((float(n), float(amplitude), float(-sr + 0.0), float(frequency),
+                     float(phase), float(m)))  # fmt: skip
     rows.sort(key=lambda r: (r[0], -r[2], r[3], r[5]))
     return rows
 

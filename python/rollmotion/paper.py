@@ -173,7 +173,7 @@ def table1(dt: float = 0.01) -> Table:
         _formats(cols, published_digits={"hpm_published": 5, "cwm_published": 5}),
         ["beta3 = 0.3948e-2 and damping 2*a1*x' + 2*a2*x'^2, as the paper's tables used (ERRATA)",
          "hpm: the exact two-term series x0 + x1; the published column is its rounded closed "
-         "form, Eq. (21)"],  # fmt: skip
+         "form, Eq. (21)"],
     )
 
 
@@ -275,7 +275,7 @@ def order_error_table(orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6), points: int 
     cols: dict[str, NDArray[np.float64]] = {"order": np.array(orders, dtype=np.float64)}
     for make in (example1, example2):
         for kind in ("paper", "physical"):
-            ex = make(kind)  # type: ignore[arg-type]
+            ex = make(kind)
             t = np.linspace(0.0, ex.decay_end, points)
             exact = reference_solution(ex, t)
             short = ex.name.replace("example", "ex")
@@ -320,15 +320,16 @@ def figures(out: str | Path, orders: tuple[int, ...] = (2, 5)) -> list[Path]:
             ("damping", "damping moment D(x') (1/s²)", traj.damping),
         ):
             curves = {f"HPM, order {n}": getattr(s, quantity)(traj.t) for n, s in series.items()}
+            title = f"{label}: {ylabel.split(' (')[0]}"
             fig = plotting.hpm_comparison_figure(traj.t, curves, reference, ylabel=ylabel,
-                                                 title=f"{label}: {ylabel.split(' (')[0]}")  # fmt: skip
+                                                 title=title)  # fmt: skip
             name = {"x": "roll_angle", "v": "velocity"}.get(quantity, quantity)
             path = folder / f"{ex.name}_{name}.png"
             plotting.save_figure(fig, path)
             written.append(path)
         best = series[max(orders)].x(traj.t)
-        fig = plotting.envelope_figure(traj.t, traj.x, best, x0=ex.x0,
-                                       d1=ex.model.damping.linear, title=f"{label}: envelope")  # fmt: skip
+        fig = plotting.envelope_figure(traj.t, traj.x, best, x0=ex.x0, d1=ex.model.damping.linear,
+                                       title=f"{label}: envelope")  # fmt: skip
         path = folder / f"{ex.name}_envelope.png"
         plotting.save_figure(fig, path)
         written.append(path)

@@ -67,7 +67,8 @@ impl HpmCore {
     /// Builds the stages that cover [0, t] (a no-op for one stage).
     fn extend_to(&mut self, py: Python<'_>, t: f64) -> PyResult<()> {
         let inner = &mut self.inner;
-        py.detach(|| inner.extend_to(t, &interrupted)).map_err(to_pyerr)
+        py.detach(|| inner.extend_to(t, &interrupted))
+            .map_err(to_pyerr)
     }
 
     /// The terms of stage `stage` as arrays: order n (of x_n; -1 for the merged sum
@@ -90,9 +91,9 @@ impl HpmCore {
         for (n, q) in all.chain(std::iter::once((-1.0, &sum))) {
             for term in &q.terms {
                 let e = series.exps.value(term.e);
-                for (col, value) in cols
-                    .iter_mut()
-                    .zip([n, f64::from(term.m), term.c.re, term.c.im, e.re, e.im])
+                for (col, value) in
+                    cols.iter_mut()
+                        .zip([n, f64::from(term.m), term.c.re, term.c.im, e.re, e.im])
                 {
                     col.push(value);
                 }

@@ -18,7 +18,10 @@ fn _rollcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("HPM_MAX_HARMONICS", rollcore::hpm::MAX_HARMONICS)?;
     m.add("HPM_MAX_TERMS", rollcore::hpm::MAX_TERMS)?;
     m.add("HPM_MAX_PRODUCTS", rollcore::hpm::MAX_PRODUCTS)?;
-    m.add("HPM_MAX_TOTAL_TERMS", rollcore::hpm::series::MAX_TOTAL_TERMS)?;
+    m.add(
+        "HPM_MAX_TOTAL_TERMS",
+        rollcore::hpm::series::MAX_TOTAL_TERMS,
+    )?;
     m.add("DEFAULT_MAX_BYTES", rollcore::rk4::DEFAULT_MAX_BYTES)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -48,7 +48,10 @@ fn options(order: usize, stage: Option<f64>) -> HpmOptions {
 fn max_error(model: &RollModel, x0: f64, series: &mut HpmSeries, t_end: f64, dt: f64) -> f64 {
     let traj = simulate(model, x0, 0.0, &RunOptions::new(t_end, dt), &|| false).unwrap();
     let x = series.evaluate(Quantity::X, &traj.t, &|| false).unwrap();
-    x.iter().zip(&traj.x).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+    x.iter()
+        .zip(&traj.x)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -123,7 +126,12 @@ fn resonant_forcing_and_overdamped() {
         }),
     };
     let s = hpm(&model, 0.1, 0.0, &options(3, None), &|| false).unwrap();
-    assert!(s.stages()[0].series.orders[0].terms.iter().any(|t| t.m == 1));
+    assert!(
+        s.stages()[0].series.orders[0]
+            .terms
+            .iter()
+            .any(|t| t.m == 1)
+    );
     let mut s = s;
     let err = max_error(&model, 0.1, &mut s, 3.0, 0.001);
     assert!(err < 1e-5, "resonant: {err}");
@@ -169,6 +177,8 @@ fn bad_options_name_the_argument() {
     let err = hpm(&flat, 1.0, 0.0, &options(2, None), &|| false).unwrap_err();
     assert!(err.to_string().starts_with("restoring.c1 = 0"));
     let mut s = hpm(&m, 1.0, 0.0, &options(2, None), &|| false).unwrap();
-    let err = s.evaluate(Quantity::X, &[0.0, f64::INFINITY], &|| false).unwrap_err();
+    let err = s
+        .evaluate(Quantity::X, &[0.0, f64::INFINITY], &|| false)
+        .unwrap_err();
     assert!(err.to_string().starts_with("t = inf"));
 }

@@ -122,12 +122,12 @@ fn cauchy(
     if j < 2 * lo {
         return Ok(QuasiPoly::zero());
     }
-    for i in lo..=j - lo {
+    for (i, ai) in a.iter().enumerate().take(j - lo + 1).skip(lo) {
         let k = j - i;
         if same && i > k {
             break;
         }
-        let product = work.mul(&a[i], &b[k], exps)?;
+        let product = work.mul(ai, &b[k], exps)?;
         let w = if same && i < k { 2.0 } else { 1.0 };
         terms.extend(product.terms.iter().map(|t| Term { c: t.c * w, ..*t }));
     }
@@ -146,10 +146,13 @@ impl Powers {
         work: &mut Work<'_>,
     ) -> Result<()> {
         self.p2.push(cauchy(x, x, j, 0, true, exps, prune, work)?);
-        self.p3.push(cauchy(x, &self.p2, j, 0, false, exps, prune, work)?);
+        self.p3
+            .push(cauchy(x, &self.p2, j, 0, false, exps, prune, work)?);
         if fifth {
-            self.p4.push(cauchy(&self.p2, &self.p2, j, 0, true, exps, prune, work)?);
-            self.p5.push(cauchy(x, &self.p4, j, 0, false, exps, prune, work)?);
+            self.p4
+                .push(cauchy(&self.p2, &self.p2, j, 0, true, exps, prune, work)?);
+            self.p5
+                .push(cauchy(x, &self.p4, j, 0, false, exps, prune, work)?);
         }
         Ok(())
     }
@@ -175,15 +178,30 @@ fn forcing_terms(model: &RollModel, t0: f64, exps: &mut Exponents) -> QuasiPoly 
     let psi = h.frequency.mul_add(t0, h.phase);
     if h.frequency == 0.0 {
         let e = exps.intern(real(0.0));
-        return QuasiPoly::from_terms(vec![Term { c: real(h.amplitude * psi.cos()), m: 0, e }], 0.0);
+        return QuasiPoly::from_terms(
+            vec![Term {
+                c: real(h.amplitude * psi.cos()),
+                m: 0,
+                e,
+            }],
+            0.0,
+        );
     }
     let half = C64::from_polar(0.5 * h.amplitude, psi);
     let e_plus = exps.intern(C64::new(0.0, h.frequency));
     let e_minus = exps.intern(C64::new(0.0, -h.frequency));
     QuasiPoly::from_terms(
         vec![
-            Term { c: half, m: 0, e: e_plus },
-            Term { c: half.conj(), m: 0, e: e_minus },
+            Term {
+                c: half,
+                m: 0,
+                e: e_plus,
+            },
+            Term {
+                c: half.conj(),
+                m: 0,
+                e: e_minus,
+            },
         ],
         0.0,
     )
@@ -281,7 +299,12 @@ pub fn build_stage(
         let vn = xn.derivative(&exps);
         xs.push(xn);
         vs.push(vn);
-        let held: usize = xs.iter().chain(&vs).chain(&w2).map(QuasiPoly::len).sum::<usize>()
+        let held: usize = xs
+            .iter()
+            .chain(&vs)
+            .chain(&w2)
+            .map(QuasiPoly::len)
+            .sum::<usize>()
             + xp.terms()
             + vp.terms();
         if held > spec.max_terms {

@@ -44,7 +44,8 @@ pub fn single_sinusoid(v0: &QuasiPoly, exps: &Exponents) -> Option<Option<(C64, 
     }
     let (a, b) = (v0.terms[0], v0.terms[1]);
     let (sa, sb) = (exps.value(a.e), exps.value(b.e));
-    let conjugate = (sa - sb.conj()).norm() <= tol && (a.c - b.c.conj()).norm() <= 1e-12 * a.c.norm();
+    let conjugate =
+        (sa - sb.conj()).norm() <= tol && (a.c - b.c.conj()).norm() <= 1e-12 * a.c.norm();
     if !conjugate || sa.im.abs() <= tol {
         return None;
     }
@@ -70,7 +71,11 @@ pub fn sinusoid_series(u: C64, r: C64, harmonics: usize, exps: &mut Exponents) -
                 e: exps.intern(s),
             });
         } else {
-            out.push(Term { c: zk, m: 0, e: exps.intern(s) });
+            out.push(Term {
+                c: zk,
+                m: 0,
+                e: exps.intern(s),
+            });
             out.push(Term {
                 c: zk.conj(),
                 m: 0,

@@ -187,11 +187,17 @@ mod tests {
         );
         let y = op.solve(&rhs, 0.3, -0.4, &exps, 0.0);
         let residual = QuasiPoly::linear_combination(
-            &[(C64::new(1.0, 0.0), &op.apply(&y, &exps)), (C64::new(-1.0, 0.0), &rhs)],
+            &[
+                (C64::new(1.0, 0.0), &op.apply(&y, &exps)),
+                (C64::new(-1.0, 0.0), &rhs),
+            ],
             0.0,
         );
         for t in [0.0, 0.5, 2.0, 5.0] {
-            assert!(residual.eval(&exps, t).norm() < 1e-10, "d1={d1} c1={c1} s={s} m={m}");
+            assert!(
+                residual.eval(&exps, t).norm() < 1e-10,
+                "d1={d1} c1={c1} s={s} m={m}"
+            );
         }
         assert!((y.eval(&exps, 0.0) - C64::new(0.3, 0.0)).norm() < 1e-12);
         assert!((y.derivative(&exps).eval(&exps, 0.0) - C64::new(-0.4, 0.0)).norm() < 1e-12);

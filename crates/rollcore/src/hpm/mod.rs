@@ -88,7 +88,7 @@ impl HpmOptions {
                 requirement: "must be an integer from 1 to 1001 (MAX_HARMONICS)",
             });
         }
-        if !(model.restoring.c1 > 0.0) {
+        if model.restoring.c1 <= 0.0 {
             return Err(RollError::InvalidArgument {
                 name: "restoring.c1",
                 value: model.restoring.c1.to_string(),

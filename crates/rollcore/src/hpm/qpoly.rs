@@ -95,7 +95,10 @@ impl Exponents {
     }
 
     fn key(&self, s: C64) -> (i64, i64) {
-        ((s.re / self.cell).floor() as i64, (s.im / self.cell).floor() as i64)
+        (
+            (s.re / self.cell).floor() as i64,
+            (s.im / self.cell).floor() as i64,
+        )
     }
 
     /// The index of `s`: an existing entry within `tol`, or a new one.
@@ -201,7 +204,11 @@ impl QuasiPoly {
     /// `w·self`.
     pub fn scale(&self, w: C64) -> Self {
         Self {
-            terms: self.terms.iter().map(|t| Term { c: t.c * w, ..*t }).collect(),
+            terms: self
+                .terms
+                .iter()
+                .map(|t| Term { c: t.c * w, ..*t })
+                .collect(),
         }
     }
 
@@ -286,15 +293,31 @@ mod tests {
         let s2 = exps.intern(c(-0.3, -0.5));
         let p = QuasiPoly::from_terms(
             vec![
-                Term { c: c(1.0, 0.5), m: 0, e: s1 },
-                Term { c: c(-0.2, 0.1), m: 2, e: s2 },
+                Term {
+                    c: c(1.0, 0.5),
+                    m: 0,
+                    e: s1,
+                },
+                Term {
+                    c: c(-0.2, 0.1),
+                    m: 2,
+                    e: s2,
+                },
             ],
             0.0,
         );
         let q = QuasiPoly::from_terms(
             vec![
-                Term { c: c(0.3, 0.0), m: 1, e: s2 },
-                Term { c: c(0.0, 1.0), m: 0, e: s1 },
+                Term {
+                    c: c(0.3, 0.0),
+                    m: 1,
+                    e: s2,
+                },
+                Term {
+                    c: c(0.0, 1.0),
+                    m: 0,
+                    e: s1,
+                },
             ],
             0.0,
         );
@@ -316,10 +339,26 @@ mod tests {
     fn pruning_drops_negligible_terms() {
         let q = QuasiPoly::from_terms(
             vec![
-                Term { c: c(1e-20, 0.0), m: 0, e: 0 },
-                Term { c: c(1.0, 0.0), m: 1, e: 0 },
-                Term { c: c(-1.0, 0.0), m: 1, e: 0 },
-                Term { c: c(2.0, 0.0), m: 0, e: 1 },
+                Term {
+                    c: c(1e-20, 0.0),
+                    m: 0,
+                    e: 0,
+                },
+                Term {
+                    c: c(1.0, 0.0),
+                    m: 1,
+                    e: 0,
+                },
+                Term {
+                    c: c(-1.0, 0.0),
+                    m: 1,
+                    e: 0,
+                },
+                Term {
+                    c: c(2.0, 0.0),
+                    m: 0,
+                    e: 1,
+                },
             ],
             1e-18,
         );

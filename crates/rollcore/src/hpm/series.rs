@@ -176,7 +176,10 @@ impl HpmSeries {
         let mut t_max = 0.0_f64;
         for &t in times {
             if !t.is_finite() {
-                return Err(RollError::NonFinite { name: "t", value: t });
+                return Err(RollError::NonFinite {
+                    name: "t",
+                    value: t,
+                });
             }
             if self.options.stage.is_some() && t < 0.0 {
                 return Err(RollError::InvalidArgument {
