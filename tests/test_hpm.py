@@ -211,3 +211,17 @@ def test_initial_state_and_acceleration_are_exact(model: rm.RollModel, x0: float
     if order >= 2:
         want = float(model.acceleration(0.0, x0, v0))
         assert float(s.a(0.0)) == pytest.approx(want, abs=1e-11 * (1 + abs(want)))
+
+
+def test_threads_share_one_series() -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    ex = rm.paper.example2("paper")
+    s = rm.hpm(ex.model, ex.x0, ex.v0, order=3, stage=0.25)
+    ends = [2.0, 4.0, 6.0, 8.0, 10.0, 3.0]
+    with ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(lambda end: s.x(np.linspace(0, end, 20_001)), ends))
+    fresh = rm.hpm(ex.model, ex.x0, ex.v0, order=3, stage=0.25)
+    for end, got in zip(ends, results):
+        np.testing.assert_array_equal(got, fresh.x(np.linspace(0, end, 20_001)))
+    assert s.n_stages == 41

@@ -4,15 +4,40 @@ use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rollcore::hpm::{HpmOptions, HpmSeries, Quantity};
+use std::sync::{RwLock, RwLockReadGuard, RwLockWriteGuard};
 
 use crate::errors::{interrupted, to_pyerr};
 use crate::model::CoreModel;
 
 /// The HPM series x0 + x1 + ... + x_(order-1) of a model from (x0, v0) at t = 0, one stage or
 /// stages of length `stage`.
-#[pyclass(module = "rollmotion._rollcore")]
+///
+/// The series sits behind a lock, so that threads may evaluate one series at the same time
+/// (each with the interpreter released); building further stages takes the lock for writing.
+#[pyclass(frozen, module = "rollmotion._rollcore")]
 pub struct HpmCore {
-    inner: HpmSeries,
+    inner: RwLock<HpmSeries>,
+}
+
+impl HpmCore {
+    fn read(&self) -> RwLockReadGuard<'_, HpmSeries> {
+        self.inner
+            .read()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    fn write(&self) -> RwLockWriteGuard<'_, HpmSeries> {
+        self.inner
+            .write()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    fn extend(&self, t: f64) -> rollcore::Result<()> {
+        if self.read().covers(t) {
+            return Ok(());
+        }
+        self.write().extend_to(t, &interrupted)
+    }
 }
 
 #[pymethods]
@@ -45,30 +70,33 @@ impl HpmCore {
         let inner = py
             .detach(|| HpmSeries::new(&roll, x0, v0, &options, &interrupted))
             .map_err(to_pyerr)?;
-        Ok(Self { inner })
+        Ok(Self {
+            inner: RwLock::new(inner),
+        })
     }
 
     /// `quantity` ("x", "v", "a", "restoring", "damping") at the times `t`.
     fn evaluate<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         quantity: &str,
         t: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let quantity = Quantity::from_name(quantity).map_err(to_pyerr)?;
         let times = t.as_slice()?.to_vec();
-        let inner = &mut self.inner;
         let out = py
-            .detach(|| inner.evaluate(quantity, &times, &interrupted))
+            .detach(|| {
+                let t_max = self.read().check_times(&times)?;
+                self.extend(t_max)?;
+                Ok(self.read().evaluate_built(quantity, &times))
+            })
             .map_err(to_pyerr)?;
         Ok(out.into_pyarray(py))
     }
 
     /// Builds the stages that cover [0, t] (a no-op for one stage).
-    fn extend_to(&mut self, py: Python<'_>, t: f64) -> PyResult<()> {
-        let inner = &mut self.inner;
-        py.detach(|| inner.extend_to(t, &interrupted))
-            .map_err(to_pyerr)
+    fn extend_to(&self, py: Python<'_>, t: f64) -> PyResult<()> {
+        py.detach(|| self.extend(t)).map_err(to_pyerr)
     }
 
     /// The terms of stage `stage` as arrays: order n (of x_n; -1 for the merged sum
@@ -76,7 +104,8 @@ impl HpmCore {
     /// conjugates included; time local to the stage), and the stage start t0.
     #[pyo3(signature = (stage=0))]
     fn terms<'py>(&self, py: Python<'py>, stage: usize) -> PyResult<Bound<'py, PyDict>> {
-        let stages = self.inner.stages();
+        let guard = self.read();
+        let stages = guard.stages();
         let Some(s) = stages.get(stage) else {
             return Err(to_pyerr(rollcore::RollError::InvalidArgument {
                 name: "stage",
@@ -114,12 +143,12 @@ impl HpmCore {
     /// The number of stages built so far.
     #[getter]
     fn n_stages(&self) -> usize {
-        self.inner.stages().len()
+        self.read().stages().len()
     }
 
     /// The number of terms of all stages built so far.
     #[getter]
     fn term_count(&self) -> usize {
-        self.inner.term_count()
+        self.read().term_count()
     }
 }

@@ -165,14 +165,9 @@ impl HpmSeries {
         }
     }
 
-    /// `quantity` at `times` (any order; finite; >= 0 for a multistage series), building the
-    /// stages needed first. Parallel over chunks of times.
-    pub fn evaluate(
-        &mut self,
-        quantity: Quantity,
-        times: &[f64],
-        interrupted: &dyn Fn() -> bool,
-    ) -> Result<Vec<f64>> {
+    /// The largest time of `times`, or an error naming the first that is not finite (or,
+    /// for a multistage series, negative).
+    pub fn check_times(&self, times: &[f64]) -> Result<f64> {
         let mut t_max = 0.0_f64;
         for &t in times {
             if !t.is_finite() {
@@ -190,12 +185,38 @@ impl HpmSeries {
             }
             t_max = t_max.max(t);
         }
+        Ok(t_max)
+    }
+
+    /// Whether the stages built cover [0, t].
+    pub fn covers(&self, t: f64) -> bool {
+        match self.options.stage {
+            None => true,
+            Some(h) => self.stages.len() > (t / h).floor().max(0.0) as usize,
+        }
+    }
+
+    /// `quantity` at `times` (any order; finite; >= 0 for a multistage series), building the
+    /// stages needed first. Parallel over chunks of times.
+    pub fn evaluate(
+        &mut self,
+        quantity: Quantity,
+        times: &[f64],
+        interrupted: &dyn Fn() -> bool,
+    ) -> Result<Vec<f64>> {
+        let t_max = self.check_times(times)?;
         self.extend_to(t_max, interrupted)?;
+        Ok(self.evaluate_built(quantity, times))
+    }
+
+    /// `quantity` at `times` with the stages built so far (times checked by
+    /// [`Self::check_times`]; beyond the last stage, the last stage's series is extrapolated).
+    pub fn evaluate_built(&self, quantity: Quantity, times: &[f64]) -> Vec<f64> {
         let mut out = vec![0.0; times.len()];
         out.par_chunks_mut(CHUNK)
             .zip(times.par_chunks(CHUNK))
             .for_each(|(o, t)| self.evaluate_chunk(quantity, t, o));
-        Ok(out)
+        out
     }
 
     fn evaluate_chunk(&self, quantity: Quantity, times: &[f64], out: &mut [f64]) {
