@@ -52,7 +52,8 @@ def main() -> None:
     build5 = best_of(lambda: rm.hpm(ex1.model, ex1.x0, ex1.v0, order=5), repeat * 3)
     ex2 = rm.paper.example2("physical")
     multistage = best_of(
-        lambda: rm.hpm(ex2.model, ex2.x0, ex2.v0, order=4, stage=0.25).x([10.0]), max(1, repeat // 3)
+        lambda: rm.hpm(ex2.model, ex2.x0, ex2.v0, order=4, stage=0.25).x([10.0]),
+        max(1, repeat // 3),
     )
 
     series = rm.hpm(ex1.model, ex1.x0, ex1.v0, order=2)
@@ -82,7 +83,7 @@ def main() -> None:
     print(f"order-2 series of Example 1: {len(c)} complex terms, {N_TIMES:.0e} times")
     for name, (ours, numpy_time) in timings.items():
         print(f"  {name:9s}  rm HpmSeries.x {ours * 1e3:8.2f} ms   numpy Σ c·exp(s·t) "
-              f"{numpy_time * 1e3:8.2f} ms   ratio {numpy_time / ours:6.1f}  (aim >= 5)")  # fmt: skip
+              f"{numpy_time * 1e3:8.2f} ms   ratio {numpy_time / ours:6.1f}  (aim >= 5)")
 
 
 if __name__ == "__main__":

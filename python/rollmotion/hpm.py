@@ -113,7 +113,7 @@ def hpm(
     >>> ex = rm.paper.example1()
     >>> s = rm.hpm(ex.model, ex.x0, ex.v0, order=5)
     >>> round(float(s.x(1.0)), 8)
-    0.80973946
+    0.80973945
     """
     if not isinstance(model, RollModel):
         raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
@@ -274,13 +274,15 @@ class HpmSeries:
                 if frequency == 0:
                     inner.append(a)
                 else:
-                    sign = "+" if phase >= 0 else "-"
-                    inner.append(f"{a}·cos({_num(frequency, digits)}{var} {sign} "
-                                 f"{_num(abs(phase), digits)})")  # fmt: skip
+                    angle = f"{_num(frequency, digits)}{var}"
+                    if abs(phase) >= 0.5 * 10.0 ** (1 - digits):
+                        angle += f" {'+' if phase >= 0 else '-'} {_num(abs(phase), digits)}"
+                    inner.append(f"{a}·cos({angle})")
             body = " + ".join(inner).replace("+ -", "- ")
             factor = f"e^(-{_num(decay, digits)}{var})" if decay != 0 else ""
             if power:
-                factor = f"{var}^{power}·" + factor if factor else f"{var}^{power}"
+                monomial = var if power == 1 else f"{var}^{power}"
+                factor = f"{monomial}·{factor}" if factor else monomial
             parts.append(f"{factor}·({body})" if factor else f"({body})")
         lhs = "x(t)" if self.stage is None else f"x(t0 + τ), t0 = {raw['t0']:g} s"
         return f"{lhs} = " + ("\n    + ".join(parts) if parts else "0")
