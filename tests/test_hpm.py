@@ -225,3 +225,37 @@ def test_threads_share_one_series() -> None:
     for end, got in zip(ends, results):
         np.testing.assert_array_equal(got, fresh.x(np.linspace(0, end, 20_001)))
     assert s.n_stages == 41
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        # One costly stage (|v|v with 1001 harmonics, ~a minute): Ctrl-C inside the products.
+        "rm.hpm(ex.model, ex.x0, ex.v0, order=6, harmonics=1001, max_products=10**12)",
+        # Many stages (~a minute): Ctrl-C between stages.
+        "rm.hpm(ex.model, ex.x0, ex.v0, order=4, stage=0.05, harmonics=101).x([5e3])",
+    ],
+)
+def test_ctrl_c_stops_a_long_build(call: str) -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    code = (
+        "import rollmotion as rm\n"
+        "ex = rm.paper.example1('physical')\n"
+        "print('start', flush=True)\n"
+        f"{call}\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    assert proc.stdout is not None and proc.stdout.readline().strip() == "start"
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    try:
+        _, stderr = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        pytest.fail("the build did not stop on SIGINT")
+    assert proc.returncode != 0 and "KeyboardInterrupt" in stderr
