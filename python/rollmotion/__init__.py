@@ -3,15 +3,17 @@
 .. math:: x'' + D(x') + R(x) = F(t)
 
 Models (:class:`RollModel`, :class:`Damping`, :class:`Restoring`, :class:`Harmonic`), fast
-fixed-step RK4 (:func:`simulate`), exact HPM series of any order (:func:`hpm`), and the
-paper's examples and tables (:mod:`rollmotion.paper`).
+fixed-step RK4 (:func:`simulate`), exact HPM series of any order (:func:`hpm`), the paper's
+examples and tables (:mod:`rollmotion.paper`), roll-decay analysis (:mod:`rollmotion.decay`)
+and identification (:func:`identify`).
 Heavy optional dependencies (matplotlib, pandas, dask, tqdm) are imported only when used.
 """
 
 from __future__ import annotations
 
-from . import paper
+from . import decay, io, paper
 from ._rollcore import __version__
+from .decay import DecayAnalysis
 from .errors import (
     ConvergenceError,
     InvalidArgumentError,
@@ -20,6 +22,8 @@ from .errors import (
     RollMotionError,
 )
 from .hpm import HpmSeries, hpm
+from .identify import DecayFit, identify
+from .io import DecayRecord
 from .models import Damping, Harmonic, Restoring, RollModel
 from .simulate import Status, Trajectory, simulate
 from .tables import Table
@@ -27,6 +31,9 @@ from .tables import Table
 __all__ = [
     "ConvergenceError",
     "Damping",
+    "DecayAnalysis",
+    "DecayFit",
+    "DecayRecord",
     "Harmonic",
     "HpmSeries",
     "InvalidArgumentError",
@@ -39,7 +46,10 @@ __all__ = [
     "Table",
     "Trajectory",
     "__version__",
+    "decay",
     "hpm",
+    "identify",
+    "io",
     "paper",
     "simulate",
 ]
