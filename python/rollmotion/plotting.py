@@ -97,11 +97,16 @@ def envelope_figure(t: ArrayLike, reference: ArrayLike, series: ArrayLike, *, x0
     linear = x0 * np.exp(-0.5 * d1 * t)
     ax.plot(t, linear, color="tab:red", lw=1.2, label="Eq. (25): ±x(0)·e^(-d1·t/2)")
     ax.plot(t, -linear, color="tab:red", lw=1.2)
-    ab = np.abs(x)
-    peaks = np.flatnonzero((ab[1:-1] > ab[:-2]) & (ab[1:-1] >= ab[2:])) + 1
-    ax.plot(t[peaks], ab[peaks], "o-", color="tab:blue", ms=3, lw=1.0,
-            label="peaks of the HPM series")  # fmt: skip
-    ax.plot(t[peaks], -ab[peaks], "o-", color="tab:blue", ms=3, lw=1.0)
+    # The real envelope: the crests through the crests, the troughs through the troughs (the
+    # start counts as a crest or a trough, since the decay is released at rest).
+    padded = np.concatenate(([-np.inf if x[0] > 0 else np.inf], x, [x[-1]]))
+    middle = padded[1:-1]
+    crests = np.flatnonzero((middle > padded[:-2]) & (middle >= padded[2:]))
+    troughs = np.flatnonzero((middle < padded[:-2]) & (middle <= padded[2:]))
+    crests, troughs = crests[crests < len(x) - 1], troughs[troughs < len(x) - 1]  # not the end
+    ax.plot(t[crests], x[crests], "o-", color="tab:blue", ms=3, lw=1.0,
+            label="crests and troughs of the HPM series")  # fmt: skip
+    ax.plot(t[troughs], x[troughs], "o-", color="tab:blue", ms=3, lw=1.0)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("roll angle x (rad)")
     ax.set_title(title)
