@@ -3,10 +3,10 @@
 .. math:: x'' + D(x') + R(x) = F(t)
 
 Models (:class:`RollModel`, :class:`Damping`, :class:`Restoring`, :class:`Harmonic`), fast
-fixed-step RK4 (:func:`simulate`), the paper's examples and tables (:mod:`rollmotion.paper`),
-roll-decay analysis (:mod:`rollmotion.decay`) and identification (:func:`identify`),
-Monte-Carlo sweeps with capsize detection (:func:`sweep`), safe basins and integrity curves
-(:func:`safe_basin`, :func:`integrity_curve`).
+fixed-step RK4 (:func:`simulate`), exact HPM series of any order (:func:`hpm`), the paper's
+examples and tables (:mod:`rollmotion.paper`), roll-decay analysis (:mod:`rollmotion.decay`)
+and identification (:func:`identify`), Monte-Carlo sweeps with capsize detection
+(:func:`sweep`), safe basins and integrity curves (:func:`safe_basin`, :func:`integrity_curve`).
 Heavy optional dependencies (matplotlib, pandas, dask, tqdm) are imported only when used.
 """
 
@@ -23,6 +23,7 @@ from .errors import (
     OutputTooLargeError,
     RollMotionError,
 )
+from .hpm import HpmSeries, hpm
 from .identify import DecayFit, identify
 from .io import DecayRecord
 from .models import Damping, Harmonic, Restoring, RollModel
@@ -37,6 +38,7 @@ __all__ = [
     "DecayFit",
     "DecayRecord",
     "Harmonic",
+    "HpmSeries",
     "IntegrityCurve",
     "InvalidArgumentError",
     "MissingDependencyError",
@@ -51,6 +53,7 @@ __all__ = [
     "Trajectory",
     "__version__",
     "decay",
+    "hpm",
     "identify",
     "integrity_curve",
     "io",
