@@ -11,9 +11,9 @@
 //! `rk4::simulate` computes. Lanes never interact, so where a trajectory sits (which lane, which
 //! tile, which chunk, which thread, which dask task) cannot change its result.
 //! The hot loop carries no per-lane mask: it writes each new state beside the old one and only
-//! notes whether any lane stopped; if none did the new states are copied over, else the few that did are
-//! settled one by one (written out at once and parked at the origin), so the loop body is the
-//! same straight-line code for every lane.
+//! notes whether any lane stopped; if none did, the new states are copied over, else the few
+//! that did are settled one by one (written out at once and parked at the origin). So the loop
+//! body is the same straight-line code for every lane.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
