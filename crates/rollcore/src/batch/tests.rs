@@ -251,10 +251,10 @@ fn bad_inputs_are_refused_with_names() {
         v0: &[0.0; 100],
         params: &[],
     };
+    // 33 bytes of summaries and 2 × 10_000_001 kept points of 8 bytes per trajectory
+    const EXPECTED_BYTES: u128 = 100 * 33 + 2 * 100 * 10_000_001 * 8;
     let err = plan(&model, &inputs, &big).unwrap_err();
-    assert!(
-        matches!(err, RollError::OutputTooLarge { bytes, .. } if bytes == 100 * 33 + 2 * 100 * 10_000_001 * 8)
-    );
+    assert!(matches!(err, RollError::OutputTooLarge { bytes, .. } if bytes == EXPECTED_BYTES));
     let empty = run(&model, &[], &[], &options);
     assert!(empty.x_end.is_empty());
 }
