@@ -259,3 +259,19 @@ def test_ctrl_c_stops_a_long_build(call: str) -> None:
         proc.kill()
         pytest.fail("the build did not stop on SIGINT")
     assert proc.returncode != 0 and "KeyboardInterrupt" in stderr
+
+
+@pytest.mark.parametrize("d1", [1e-9, 1e-6, 1e-4, 1e-3])
+def test_nearly_undamped_series_converge_like_the_undamped_one(d1: float) -> None:
+    """With d1 -> 0 the nonlinear terms sit within d1 of a root of the linear operator. Solved
+    as they stand their particular solutions cancel catastrophically (order 4 was off by 1e5 at
+    d1 = 1e-9); written on the root by a Taylor sum they converge as at d1 = 0."""
+    model = rm.RollModel(rm.Damping(linear=d1, cubic=0.125), rm.Restoring(c1=1.0, c3=0.1))
+    undamped = rm.RollModel(rm.Damping(cubic=0.125), rm.Restoring(c1=1.0, c3=0.1))
+    t = np.linspace(0.0, 20.0, 201)
+    for order in (3, 4, 6):
+        errors = []
+        for m in (model, undamped):
+            exact = rm.simulate(m, 0.25, 0.0, t_end=20.0, dt=5e-4).x[::200]
+            errors.append(np.max(np.abs(rm.hpm(m, 0.25, 0.0, order=order).x(t) - exact)))
+        assert errors[0] < 3 * errors[1], (order, errors)

@@ -159,7 +159,7 @@ impl TimeGrid {
     /// Points kept with every `keep_every`-th step: the start, each multiple, and the end.
     pub fn kept_points(&self, keep_every: u64) -> u64 {
         let steps = self.steps();
-        1 + steps / keep_every + u64::from(steps % keep_every != 0)
+        1 + steps / keep_every + u64::from(!steps.is_multiple_of(keep_every))
     }
 }
 
@@ -396,7 +396,7 @@ fn integrate(
     let mut kept_last = true;
     let mut status = Status::Completed;
     for i in 1..=steps {
-        if i % INTERRUPT_EVERY == 0 && interrupted() {
+        if i.is_multiple_of(INTERRUPT_EVERY) && interrupted() {
             return Err(RollError::Interrupted);
         }
         let t0 = grid.time(i - 1);
@@ -419,7 +419,7 @@ fn integrate(
             };
             break;
         }
-        kept_last = i % options.keep_every == 0 || i == steps;
+        kept_last = i.is_multiple_of(options.keep_every) || i == steps;
         if kept_last {
             keep(t1, &y);
         }

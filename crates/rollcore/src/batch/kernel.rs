@@ -166,7 +166,7 @@ pub fn forcing_cos(frequency: f64, phase: f64, t0: f64, h: f64) -> [f64; 3] {
 fn kept_column(setup: &Setup<'_>, i: u64) -> Option<usize> {
     if setup.kept_points == 0 {
         None
-    } else if i % setup.keep_every == 0 {
+    } else if i.is_multiple_of(setup.keep_every) {
         Some((i / setup.keep_every) as usize)
     } else if i == setup.steps {
         Some(setup.kept_points - 1)
@@ -215,7 +215,7 @@ pub fn run_tile<const PER_LANE: bool, const GENERAL: bool, const FORCED: bool>(
     };
     let table = setup.forcing_cos;
     for i in 1..=setup.steps {
-        if i % STOP_EVERY == 0 && stop.load(Ordering::Relaxed) {
+        if i.is_multiple_of(STOP_EVERY) && stop.load(Ordering::Relaxed) {
             return Err(RollError::Interrupted);
         }
         let t0 = grid.time(i - 1);

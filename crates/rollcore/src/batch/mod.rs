@@ -311,7 +311,7 @@ pub fn kept_times(grid: &TimeGrid, keep_every: u64) -> Vec<f64> {
     let mut times: Vec<f64> = (0..=steps / keep_every)
         .map(|j| grid.time(j * keep_every))
         .collect();
-    if steps % keep_every != 0 {
+    if !steps.is_multiple_of(keep_every) {
         times.push(grid.t_end);
     }
     times

@@ -24,6 +24,20 @@ pub struct LinearOperator {
     pub root_index: [u32; 2],
 }
 
+/// A right-hand-side exponent s within `NEAR_RESONANCE·|r|` of a root r, but not equal to it, is
+/// written `e^(st) = e^(rt)·Σ_k (δt)^k/k!`, δ = s - r, and solved as a resonance. Solved as it
+/// stands, its particular solution would carry a coefficient of order 1/δ that cancels against
+/// the homogeneous part: with d1 = 1e-9 and a cubic term, order 4 came out wrong by 1e5.
+pub const NEAR_RESONANCE: f64 = 1e-3;
+
+/// The Taylor sum above is cut where its remainder is below 1e-17 relative over this many
+/// natural periods 2π/|r|, so a single-stage series stays exact that long (a multistage series
+/// needs it only over one stage).
+pub const NEAR_RESONANCE_PERIODS: f64 = 300.0;
+
+/// At most this many Taylor terms (x = |δ|·span <= 2π·0.1 needs about 17).
+const MAX_TAYLOR_TERMS: u32 = 40;
+
 /// Below this relative discriminant |d1² - 4c1| / max(d1², 4c1) the operator is treated as
 /// critically damped (roots closer than 1e-7 of their size): the double-root solution then
 /// differs from the exact one by O(1e-14·t²), where the two nearly equal roots would cost
@@ -62,12 +76,49 @@ impl LinearOperator {
         self.root_index[0] == self.root_index[1]
     }
 
+    /// `rhs` with every near-resonant term (see [`NEAR_RESONANCE`]) rewritten on the root it
+    /// nearly equals.
+    fn resonance_form(&self, rhs: &QuasiPoly, exps: &Exponents) -> Vec<Term> {
+        let mut out = Vec::with_capacity(rhs.len());
+        for term in &rhs.terms {
+            let s = exps.value(term.e);
+            let near = (0..2).find(|&i| {
+                let r = self.roots[i];
+                term.e != self.root_index[i] && (s - r).norm() <= NEAR_RESONANCE * r.norm()
+            });
+            let Some(i) = near else {
+                out.push(*term);
+                continue;
+            };
+            let (r, e) = (self.roots[i], self.root_index[i]);
+            let delta = s - r;
+            let span = NEAR_RESONANCE_PERIODS * std::f64::consts::TAU / r.norm();
+            let x = delta.norm() * span;
+            // c·t^m·e^(st) = Σ_k c·δ^k/k!·t^(m+k)·e^(rt), until x^(k+1)/(k+1)! < 1e-17.
+            let (mut coefficient, mut bound) = (term.c, 1.0);
+            for k in 0..=MAX_TAYLOR_TERMS {
+                out.push(Term {
+                    c: coefficient,
+                    m: term.m + k,
+                    e,
+                });
+                bound *= x / f64::from(k + 1);
+                if bound < 1e-17 {
+                    break;
+                }
+                coefficient *= delta / f64::from(k + 1);
+            }
+        }
+        out
+    }
+
     /// A particular solution y of `L[y] = rhs`.
     pub fn particular(&self, rhs: &QuasiPoly, exps: &Exponents) -> QuasiPoly {
         let [r1, r2] = self.roots;
-        let mut terms = Vec::with_capacity(rhs.len() * 2);
+        let rhs_terms = self.resonance_form(rhs, exps);
+        let mut terms = Vec::with_capacity(rhs_terms.len() * 2);
         let mut q = Vec::new();
-        for term in &rhs.terms {
+        for term in &rhs_terms {
             let s = exps.value(term.e);
             let resonant = term.e == self.root_index[0] || term.e == self.root_index[1];
             let b = 2.0 * s - r1 - r2;
@@ -219,6 +270,10 @@ mod tests {
         check(2.0, 1.0, C64::new(-1.0, 0.0), 0);
         check(2.0, 1.0, C64::new(-1.0, 0.0), 2);
         check(0.04, 0.3948, under.roots[0], 1);
+        // Near resonance: an exponent 1e-9 and 1e-5 away from a root, solved in Taylor form.
+        let light = LinearOperator::new(1e-9, 1.0, &mut Exponents::new(1e-12));
+        check(1e-9, 1.0, light.roots[0] - C64::new(1e-9, 0.0), 0);
+        check(1e-9, 1.0, light.roots[1] + C64::new(0.0, 1e-5), 2);
     }
 
     #[test]
