@@ -49,3 +49,18 @@ def test_package_type_checks_strictly():
         capture_output=True, text=True, cwd=ROOT, timeout=600,
     )  # fmt: skip
     assert result.returncode == 0, result.stdout[-4000:]
+
+
+def test_lazy_names_survive_their_submodules_loading_first():
+    """hpm, identify and sweep are functions even when their submodules were imported first
+    (the paper imports the hpm module; basin imports the sweep module)."""
+    code = (
+        "import rollmotion.paper, rollmotion.basin, rollmotion.identify\n"
+        "import rollmotion as rm\n"
+        "print(all(callable(f) and not isinstance(f, type(rm)) "
+        "for f in (rm.hpm, rm.identify, rm.sweep)), type(rm.decay).__name__)"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True)  # fmt: skip
+    assert result.stdout.split() == ["True", "module"]
+    assert sorted(set(rm.__all__) - set(dir(rm))) == []
