@@ -38,6 +38,7 @@ __all__ = [
     "integrity_curve",
     "melnikov_threshold",
     "safe_basin",
+    "safe_well_extent",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -57,6 +58,13 @@ def _vanishing_angle(model: RollModel) -> float:
             "(R > 0 for every x > 0, or c1 <= 0); give capsize_angle and the ranges explicitly"
         )
     return angle
+
+
+def safe_well_extent(model: RollModel) -> tuple[float, float]:
+    """(x_v, v_max) of the unforced safe well: the angle of vanishing stability and the speed
+    that carries the ship from upright to the hilltop, ``v_max²/2 = V(x_v)``."""
+    xv = _vanishing_angle(model)
+    return xv, math.sqrt(2.0 * max(float(_potential(model, np.array(xv))), 0.0))
 
 
 def in_safe_well(model: RollModel, x: ArrayLike, v: ArrayLike) -> NDArray[np.bool_]:
@@ -224,8 +232,7 @@ def integrity_curve(
     if amps.ndim != 1 or amps.size == 0 or not np.isfinite(amps).all():
         raise InvalidArgumentError(f"amplitudes = {amplitudes!r}: must be finite numbers")
     nx, nv = _counts(n)
-    xv = _vanishing_angle(model)
-    vmax = math.sqrt(2.0 * float(_potential(model, np.array(xv))))
+    xv, vmax = safe_well_extent(model)
     xx, vv = np.meshgrid(np.linspace(-xv, xv, nx), np.linspace(-vmax, vmax, nv))
     well = in_safe_well(model, xx, vv)
     x0, v0 = xx[well], vv[well]

@@ -107,9 +107,7 @@ def _add_simulate(sub: Any) -> None:
         "--config (a TOML file with tables [damping], [restoring], [forcing], [initial], "
         "[run]) and/or options, options winning.",
     )
-    p.add_argument("--config", type=Path, help="TOML file with the model and the run")
-    for name, (_, _, text) in _COEFFICIENT_OPTIONS.items():
-        p.add_argument(f"--{name}", type=float, help=text)
+    _add_model_options(p, "TOML file with the model and the run")
     for name, (_, _, default, text) in _RUN_OPTIONS.items():
         kind = int if name == "keep_every" else float
         shown = f"{text} (default: {default})" if default is not None else text
@@ -137,27 +135,17 @@ def _read_toml(path: Path) -> dict[str, Any]:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from .models import RollModel
     from .simulate import simulate
 
     config = _read_toml(args.config) if args.config else {}
-
-    def pick(option: str, table: str, key: str, default: Any) -> Any:
+    run = {}
+    for option, (table, key, default, _) in _RUN_OPTIONS.items():
         value = getattr(args, option)
-        return value if value is not None else config.get(table, {}).get(key, default)
-
-    coefficients = {}
-    for option, (table, key, _) in _COEFFICIENT_OPTIONS.items():
-        value = pick(option, table, key, None)
-        if value is not None:
-            coefficients[option] = value
-    run = {option: pick(option, t, k, d) for option, (t, k, d, _) in _RUN_OPTIONS.items()}
+        run[option] = value if value is not None else config.get(table, {}).get(key, default)
     for required in ("t_end", "dt"):
         if run[required] is None:
             raise CommandError(f"--{required.replace('_', '-')} is required (or [run] {required})")
-    if "c1" not in coefficients:
-        raise CommandError("--c1 is required (or [restoring] c1)")
-    model = RollModel.from_coefficients(**coefficients)
+    model = _model_from(args, config)
     x0, v0 = run.pop("x0"), run.pop("v0")
     traj = simulate(model, x0, v0, **run)
     if args.out is None:
@@ -170,16 +158,20 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 # -- sweep and basin ------------------------------------------------------------------------------
-def _add_model_options(p: Any) -> None:
-    p.add_argument("--config", type=Path, help="TOML file with [damping], [restoring], [forcing]")
+def _add_model_options(
+    p: Any, config_help: str = "TOML file with [damping], [restoring], [forcing]"
+) -> None:
+    p.add_argument("--config", type=Path, help=config_help)
     for name, (_, _, text) in _COEFFICIENT_OPTIONS.items():
         p.add_argument(f"--{name}", type=float, help=text)
 
 
-def _model_from(args: argparse.Namespace) -> Any:
+def _model_from(args: argparse.Namespace, config: dict[str, Any] | None = None) -> Any:
+    """The model from the coefficient options, falling back on the TOML file's tables."""
     from .models import RollModel
 
-    config = _read_toml(args.config) if args.config else {}
+    if config is None:
+        config = _read_toml(args.config) if args.config else {}
     coefficients = {}
     for option, (table, key, _) in _COEFFICIENT_OPTIONS.items():
         value = getattr(args, option)
@@ -207,17 +199,16 @@ def _add_grid_options(p: Any, default_n: int) -> None:
 
 
 def _grid_ranges(args: argparse.Namespace, model: Any) -> tuple[Any, Any]:
-    import math
+    from .basin import safe_well_extent
 
     if args.x_range is not None and args.v_range is not None:
         return tuple(args.x_range), tuple(args.v_range)
-    angle = model.angle_of_vanishing_stability
-    if angle is None or angle <= 0:
+    try:
+        angle, vmax = safe_well_extent(model)
+    except ValueError:
         raise CommandError("--x-range and --v-range are required: the model has no angle of "
-                           "vanishing stability")  # fmt: skip
-    r = model.restoring
-    hill = angle**2 * (r.c1 / 2 + angle**2 * (r.c3 / 4 + angle**2 * r.c5 / 6))
-    vmax = math.sqrt(2 * max(hill, 0.0)) or angle
+                           "vanishing stability") from None  # fmt: skip
+    vmax = vmax or angle
     x_range = tuple(args.x_range) if args.x_range else (-1.2 * angle, 1.2 * angle)
     v_range = tuple(args.v_range) if args.v_range else (-1.2 * vmax, 1.2 * vmax)
     return x_range, v_range

@@ -14,6 +14,12 @@ by truncated power series in p, |v|·v by Fourier series in the phase of the sin
 x0 + x1. A multistage series (``stage=h``) restarts every h seconds from the state reached and
 stays accurate over a whole decay.
 
+Resonance (undamped, or forced at a natural frequency) gives secular terms t·e^(st). A term
+whose exponent lies within 1e-3·|r| of a root r of the linear operator without equalling it (a
+nearly undamped ship) is written on the root as e^(rt)·Σ (δt)^k/k!, exact to 1e-17 over 300
+natural periods; solved as it stood it would cancel catastrophically. A single-stage series of
+such a model evaluated beyond those 300 periods loses accuracy: use stages.
+
 Rekha et al. (2022), Eqs. (5)-(14) and (17)-(19); corrections in the project's ERRATA.
 """
 

@@ -143,6 +143,25 @@ def _rk4_at(example: Example, dt: float) -> NDArray[np.float64]:
     return np.asarray(traj.x[index], dtype=np.float64)
 
 
+def _rk4_and_hpm_columns(
+    ex: Example, pub: dict[str, NDArray[np.float64]], dt: float
+) -> dict[str, NDArray[np.float64]]:
+    """The columns Tables 1 and 2 share: t, the published numerical and HPM values, our RK4 and
+    our exact two-term HPM, and their absolute differences."""
+    rk4 = _rk4_at(ex, dt)
+    ours = hpm_series(ex, order=2).x(ex.table_times)
+    return {
+        "t": pub["t"],
+        "numerical_published": pub["numerical"],
+        "rk4": rk4,
+        "err_rk4": np.abs(rk4 - pub["numerical"]),
+        "hpm_published": pub["hpm"],
+        "err_hpm_published": np.abs(pub["hpm"] - rk4),
+        "hpm": ours,
+        "err_hpm": np.abs(ours - rk4),
+    }
+
+
 def table1(dt: float = 0.01) -> Table:
     """Table 1 rebuilt: Example 1 (paper damping) over 0-1 s.
 
@@ -153,20 +172,10 @@ def table1(dt: float = 0.01) -> Table:
     """
     ex = example1("paper")
     pub = published_table(1)
-    rk4 = _rk4_at(ex, dt)
-    ours = hpm_series(ex, order=2).x(ex.table_times)
-    cols = {
-        "t": pub["t"],
-        "numerical_published": pub["numerical"],
-        "rk4": rk4,
-        "err_rk4": np.abs(rk4 - pub["numerical"]),
-        "hpm_published": pub["hpm"],
-        "err_hpm_published": np.abs(pub["hpm"] - rk4),
-        "hpm": ours,
-        "err_hpm": np.abs(ours - rk4),
-        "cwm_published": pub["cwm"],
-        "err_cwm_published": np.abs(pub["cwm"] - rk4),
-    }
+    cols = _rk4_and_hpm_columns(ex, pub, dt)
+    rk4 = cols["rk4"]
+    cols["cwm_published"] = pub["cwm"]
+    cols["err_cwm_published"] = np.abs(pub["cwm"] - rk4)
     return Table.from_columns(
         f"Table 1: Example 1, roll angle x(t) (RK4 dt = {dt:g} s)",
         cols,
@@ -181,19 +190,7 @@ def table2(dt: float = 0.001) -> Table:
     """Table 2 rebuilt: Example 2 (paper damping) over 0-1 s; columns as in :func:`table1`
     without CWM."""
     ex = example2("paper")
-    pub = published_table(2)
-    rk4 = _rk4_at(ex, dt)
-    ours = hpm_series(ex, order=2).x(ex.table_times)
-    cols = {
-        "t": pub["t"],
-        "numerical_published": pub["numerical"],
-        "rk4": rk4,
-        "err_rk4": np.abs(rk4 - pub["numerical"]),
-        "hpm_published": pub["hpm"],
-        "err_hpm_published": np.abs(pub["hpm"] - rk4),
-        "hpm": ours,
-        "err_hpm": np.abs(ours - rk4),
-    }
+    cols = _rk4_and_hpm_columns(ex, published_table(2), dt)
     return Table.from_columns(
         f"Table 2: Example 2, roll angle x(t) (RK4 dt = {dt:g} s)",
         cols,
