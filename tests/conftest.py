@@ -21,3 +21,11 @@ def shared_path(*parts: str) -> Path:
     if not path.exists():
         pytest.skip(f"{path} is not available")
     return path
+
+
+#: First lines of a child process that is sent SIGINT: a process started in the background by a
+#: non-interactive shell (as CI may start the suite) inherits SIGINT ignored, and Python then
+#: installs no KeyboardInterrupt handler; this restores what an interactive user has.
+SIGINT_AS_AT_A_TERMINAL = (
+    "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+)

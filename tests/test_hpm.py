@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rollmotion as rm
+from conftest import SIGINT_AS_AT_A_TERMINAL
 from rollmotion.errors import InvalidArgumentError
 
 
@@ -243,6 +244,7 @@ def test_ctrl_c_stops_a_long_build(call: str) -> None:
     import time
 
     code = (
+        SIGINT_AS_AT_A_TERMINAL +
         "import rollmotion as rm\n"
         "ex = rm.paper.example1('physical')\n"
         "print('start', flush=True)\n"

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rollmotion as rm
-from conftest import shared_path
+from conftest import SIGINT_AS_AT_A_TERMINAL, shared_path
 
 
 def linear_model(d1: float, c1: float) -> rm.RollModel:
@@ -179,6 +179,7 @@ def test_ctrl_c_stops_a_long_run():
     import time
 
     code = (
+        SIGINT_AS_AT_A_TERMINAL +
         "import rollmotion as rm\n"
         "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1.0))\n"
         "print('start', flush=True)\n"

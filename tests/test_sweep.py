@@ -13,6 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rollmotion as rm
+from conftest import SIGINT_AS_AT_A_TERMINAL
 from rollmotion import _rollcore
 
 SOFT = rm.RollModel(rm.Damping(linear=0.1, quadratic=0.05), rm.Restoring(c1=1.0, c3=-1.0))
@@ -113,6 +114,7 @@ def test_results_do_not_depend_on_threads_chunks_or_kernel_copy() -> None:
 
 def test_rayon_num_threads_does_not_change_a_bit(tmp_path: os.PathLike[str]) -> None:
     code = (
+        SIGINT_AS_AT_A_TERMINAL +
         "import numpy as np, rollmotion as rm, sys\n"
         "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1, c3=-1),\n"
         "                 rm.Harmonic(0.1, 0.85))\n"
@@ -212,7 +214,11 @@ def test_ctrl_c_stops_a_long_sweep_within_a_second() -> None:
     time.sleep(0.5)
     sent = time.perf_counter()
     child.send_signal(signal.SIGINT)
-    out, _ = child.communicate(timeout=10)
+    try:
+        out, _ = child.communicate(timeout=10)
+    except subprocess.TimeoutExpired:
+        child.kill()
+        raise
     elapsed = time.perf_counter() - sent
     assert out.strip() == "interrupted"
     assert elapsed < 2.0, f"took {elapsed:.2f} s"  # typically 0.1 s; slack for a loaded machine

@@ -25,6 +25,14 @@ def finite_float(name: str, value: Any) -> float:
     return result
 
 
+def real_number(name: str, value: Any) -> float:
+    """``value`` as a float, finite or not: the core checks the range and names the argument."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"{name} = {value!r}: must be a real number") from None
+
+
 def positive_int(name: str, value: Any) -> int:
     """``value`` as an int >= 1."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or int(value) < 1:

@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _rollcore
-from ._validation import finite_float, positive_int
+from ._validation import finite_float, positive_int, real_number
 from .errors import InvalidArgumentError
 from .models import RollModel
 
@@ -167,10 +167,11 @@ def simulate(
     x0 = finite_float("x0", x0)
     v0 = finite_float("v0", v0)
     kwargs: dict[str, Any] = {
-        "t_end": _number("t_end", t_end),
-        "dt": _number("dt", dt),
+        "t_end": real_number("t_end", t_end),
+        "dt": real_number("dt", dt),
         "keep_every": positive_int("keep_every", keep_every),
-        "capsize_angle": None if capsize_angle is None else _number("capsize_angle", capsize_angle),
+        "capsize_angle": (None if capsize_angle is None
+                          else real_number("capsize_angle", capsize_angle)),
         "max_bytes": positive_int("max_bytes", max_bytes),
     }
     out = _rollcore.simulate(model._core, x0, v0, **kwargs)
@@ -187,10 +188,3 @@ def simulate(
         model=model,
     )
 
-
-def _number(name: str, value: Any) -> float:
-    """A float; finiteness and range are checked by the core, which names the argument."""
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"{name} = {value!r}: must be a real number") from None

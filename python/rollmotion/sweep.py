@@ -23,10 +23,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
-from ._validation import finite_array, positive_int
+from ._validation import finite_array, positive_int, real_number
 from .errors import InvalidArgumentError
 from .models import RollModel
-from .simulate import DEFAULT_MAX_BYTES, _number
+from .simulate import DEFAULT_MAX_BYTES
 
 __all__ = ["SWEEP_PARAMS", "SweepResult", "sweep", "sweep_isas"]
 
@@ -175,9 +175,10 @@ def sweep(
         raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
     x0_arr, v0_arr, param_arrays = _inputs(x0, v0, params)
     kwargs: dict[str, Any] = {
-        "t_end": _number("t_end", t_end),
-        "dt": _number("dt", dt),
-        "capsize_angle": None if capsize_angle is None else _number("capsize_angle", capsize_angle),
+        "t_end": real_number("t_end", t_end),
+        "dt": real_number("dt", dt),
+        "capsize_angle": (None if capsize_angle is None
+                          else real_number("capsize_angle", capsize_angle)),
         "keep_every": None if keep_every is None else positive_int("keep_every", keep_every),
         "max_bytes": positive_int("max_bytes", max_bytes),
         "chunk_size": positive_int("chunk_size", chunk_size),
