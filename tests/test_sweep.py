@@ -114,7 +114,6 @@ def test_results_do_not_depend_on_threads_chunks_or_kernel_copy() -> None:
 
 def test_rayon_num_threads_does_not_change_a_bit(tmp_path: os.PathLike[str]) -> None:
     code = (
-        SIGINT_AS_AT_A_TERMINAL +
         "import numpy as np, rollmotion as rm, sys\n"
         "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1, c3=-1),\n"
         "                 rm.Harmonic(0.1, 0.85))\n"
@@ -199,6 +198,7 @@ def test_ctrl_c_stops_a_long_sweep_within_a_second() -> None:
     import time
 
     code = (
+        SIGINT_AS_AT_A_TERMINAL +
         "import numpy as np, rollmotion as rm, sys\n"
         "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1, c3=-1))\n"
         "x = np.linspace(-0.5, 0.5, 10_000)\n"

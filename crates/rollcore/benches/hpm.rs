@@ -3,24 +3,8 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rollcore::hpm::{HpmOptions, Quantity, hpm};
-use rollcore::{Damping, Restoring, RollModel};
+use rollcore::paper::example1;
 use std::hint::black_box;
-
-fn example1() -> RollModel {
-    RollModel {
-        damping: Damping {
-            linear: 0.04,
-            square: 0.004,
-            ..Default::default()
-        },
-        restoring: Restoring {
-            c1: 0.3948,
-            c3: 0.3948e-2,
-            c5: 0.3948e-4,
-        },
-        forcing: None,
-    }
-}
 
 fn options(order: usize) -> HpmOptions {
     HpmOptions {
@@ -30,7 +14,7 @@ fn options(order: usize) -> HpmOptions {
 }
 
 fn build(c: &mut Criterion) {
-    let model = example1();
+    let model = example1(false);
     let mut group = c.benchmark_group("hpm_build");
     for order in [2, 5] {
         group.bench_function(format!("example1_order{order}"), |b| {
@@ -41,7 +25,7 @@ fn build(c: &mut Criterion) {
 }
 
 fn evaluate(c: &mut Criterion) {
-    let model = example1();
+    let model = example1(false);
     let mut series = hpm(&model, 1.0, 0.0, &options(2), &|| false).unwrap();
     let n = 1_000_000;
     let uniform: Vec<f64> = (0..n).map(|i| i as f64 * 1e-4).collect();

@@ -1,27 +1,12 @@
 //! Single-trajectory RK4 throughput on the paper's Example 1 (steps per second).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use rollcore::{Damping, Restoring, RollModel, RunOptions, simulate};
+use rollcore::paper::example1;
+use rollcore::{RunOptions, simulate};
 use std::hint::black_box;
 
-fn example1() -> RollModel {
-    RollModel {
-        damping: Damping {
-            linear: 0.04,
-            square: 0.004,
-            ..Default::default()
-        },
-        restoring: Restoring {
-            c1: 0.3948,
-            c3: 0.3948e-2,
-            c5: 0.3948e-4,
-        },
-        forcing: None,
-    }
-}
-
 fn single_trajectory(c: &mut Criterion) {
-    let model = example1();
+    let model = example1(false);
     let steps = 100_000u64;
     let mut group = c.benchmark_group("rk4_single");
     group.throughput(Throughput::Elements(steps));

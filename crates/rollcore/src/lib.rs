@@ -14,6 +14,7 @@ pub mod batch;
 pub mod error;
 pub mod hpm;
 pub mod model;
+pub mod paper;
 pub mod rk4;
 
 pub use error::{Result, RollError};

@@ -1,41 +1,8 @@
 //! HPM series against the ERRATA's recomputed closed form and a fine-step RK4.
 
 use rollcore::hpm::{HpmOptions, HpmSeries, Quantity, hpm};
+use rollcore::paper::{example1, example2};
 use rollcore::{Damping, Harmonic, Restoring, RollModel, RunOptions, simulate};
-
-fn example1() -> RollModel {
-    RollModel {
-        damping: Damping {
-            linear: 0.04,
-            square: 0.004,
-            ..Default::default()
-        },
-        restoring: Restoring {
-            c1: 0.3948,
-            c3: 0.3948e-2,
-            c5: 0.3948e-4,
-        },
-        forcing: None,
-    }
-}
-
-fn example2(physical: bool) -> RollModel {
-    let d1 = 2.0 * 5.0 * 0.02;
-    RollModel {
-        damping: Damping {
-            linear: d1,
-            square: if physical { 0.0 } else { d1 },
-            quadratic: if physical { d1 } else { 0.0 },
-            ..Default::default()
-        },
-        restoring: Restoring {
-            c1: 25.0,
-            c3: 12.5,
-            c5: 0.0,
-        },
-        forcing: None,
-    }
-}
 
 fn options(order: usize, stage: Option<f64>) -> HpmOptions {
     HpmOptions {
@@ -56,7 +23,7 @@ fn max_error(model: &RollModel, x0: f64, series: &mut HpmSeries, t_end: f64, dt:
 
 #[test]
 fn example1_x1_terms_match_the_errata_table() {
-    let s = hpm(&example1(), 1.0, 0.0, &options(2, None), &|| false).unwrap();
+    let s = hpm(&example1(false), 1.0, 0.0, &options(2, None), &|| false).unwrap();
     let stage = &s.stages()[0].series;
     // (decay, frequency, amplitude, phase) of x1, from ERRATA.md.
     let table = [
@@ -91,7 +58,7 @@ fn example1_x1_terms_match_the_errata_table() {
 
 #[test]
 fn example1_order5_whole_decay() {
-    let model = example1();
+    let model = example1(false);
     let mut s = hpm(&model, 1.0, 0.0, &options(5, None), &|| false).unwrap();
     let err = max_error(&model, 1.0, &mut s, 100.0, 0.005);
     assert!(err < 1e-8, "max error {err}");
@@ -155,7 +122,7 @@ fn resonant_forcing_and_overdamped() {
 
 #[test]
 fn bad_options_name_the_argument() {
-    let m = example1();
+    let m = example1(false);
     for (opts, name) in [
         (options(0, None), "order"),
         (options(13, None), "order"),
