@@ -177,7 +177,7 @@ def test_a_series_too_large_is_refused_with_advice(ex1: rm.paper.Example) -> Non
     # The defaults are documented constants.
     from rollmotion.hpm import MAX_PRODUCTS, MAX_TERMS
 
-    assert MAX_TERMS == 400_000 and MAX_PRODUCTS == 400_000_000
+    assert MAX_TERMS == 400_000 and MAX_PRODUCTS == 30_000_000
 
 
 def test_linear_model_is_exact_at_any_order() -> None:

@@ -372,7 +372,10 @@ def analyze(
         raise InvalidArgumentError(
             f"x: too short after the release at t = {t_rec[0]:g} s ({t_rec.size} samples) "
             "for a decay analysis"
-        )
+            + (" (the largest excursion comes at the end of the record: is it a decay?)"
+               if t_start == "auto" and start >= t_all.size - 2 * MIN_SAMPLES_PER_PERIOD
+               else "")
+        )  # fmt: skip
 
     level = float(np.median(x_rec))
     excursion = abs(x_rec[0] - level)

@@ -61,9 +61,10 @@ MAX_HARMONICS: int = _rollcore.HPM_MAX_HARMONICS
 #: The most terms one stage may hold (all orders and intermediate products); a larger series is
 #: refused with advice (a lower order, or stages).
 MAX_TERMS: int = _rollcore.HPM_MAX_TERMS
-#: The most term products (pairs of terms multiplied) the build of one stage may take, some
-#: ten seconds of work; a costlier series is refused with advice (fewer harmonics, a lower
-#: order, or stages).
+#: The most term products (pairs of terms multiplied) the build of one stage may take: 3e7, at
+#: most about two minutes of work (a product costs 0.03 to 3.3 µs, more when the series
+#: holds many distinct exponents, as with hundreds of harmonics); a costlier series is refused
+#: with advice (fewer harmonics, a lower order, or stages).
 MAX_PRODUCTS: int = _rollcore.HPM_MAX_PRODUCTS
 #: The most terms all stages of a multistage series may hold together.
 MAX_TOTAL_TERMS: int = _rollcore.HPM_MAX_TOTAL_TERMS

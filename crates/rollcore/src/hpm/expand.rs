@@ -28,9 +28,12 @@ pub const EXPONENT_TOLERANCE: f64 = 1e-10;
 /// together); beyond it the build is refused, with advice, rather than left to exhaust memory.
 pub const MAX_TERMS: usize = 400_000;
 
-/// The default most term products (pairs multiplied) one stage may take, about ten seconds of work;
-/// beyond it the build is refused with advice (fewer harmonics, a lower order, stages).
-pub const MAX_PRODUCTS: u64 = 400_000_000;
+/// The default most term products (pairs multiplied) one stage may take; beyond it the build is
+/// refused with advice (fewer harmonics, a lower order, stages). A product costs 0.03 to 3.3 µs
+/// here, the more the more distinct exponents the series holds (hash lookups of exponent sums),
+/// so this bounds a build at about two minutes: Example 2 with |v|·v at order 12 (31
+/// harmonics) takes some 2e7 products and 6 s; order 6 with 1001 harmonics is refused after 108 s.
+pub const MAX_PRODUCTS: u64 = 30_000_000;
 
 /// The products spent so far on one stage, checked against [`MAX_PRODUCTS`] before each
 /// multiplication, and Ctrl-C asked every million products.
