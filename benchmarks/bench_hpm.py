@@ -14,23 +14,13 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import time
-from collections.abc import Callable
 
 import numpy as np
 
 import rollmotion as rm
+from _timing import best_of
 
 N_TIMES = 1_000_000
-
-
-def best_of(fn: Callable[[], object], repeat: int) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def numpy_sum(c: np.ndarray, s: np.ndarray, t: np.ndarray) -> np.ndarray:

@@ -13,24 +13,14 @@ from __future__ import annotations
 
 import argparse
 import platform
-import time
-from collections.abc import Callable
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 import rollmotion as rm
+from _timing import best_of
 
 T_END, DT = 1000.0, 0.01
-
-
-def best_of(fn: Callable[[], object], repeat: int) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def python_rk4(model: rm.RollModel, x0: float, v0: float, t_end: float, dt: float) -> np.ndarray:

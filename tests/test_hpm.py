@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rollmotion as rm
-from conftest import SIGINT_AS_AT_A_TERMINAL
+from conftest import run_and_interrupt
 from rollmotion.errors import InvalidArgumentError
 
 
@@ -238,29 +238,15 @@ def test_threads_share_one_series() -> None:
     ],
 )
 def test_ctrl_c_stops_a_long_build(call: str) -> None:
-    import signal
-    import subprocess
-    import sys
-    import time
-
     code = (
-        SIGINT_AS_AT_A_TERMINAL +
         "import rollmotion as rm\n"
         "ex = rm.paper.example1('physical')\n"
         "print('start', flush=True)\n"
         f"{call}\n"
     )
-    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)  # fmt: skip
-    assert proc.stdout is not None and proc.stdout.readline().strip() == "start"
-    time.sleep(1.0)
-    proc.send_signal(signal.SIGINT)
-    try:
-        _, stderr = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        pytest.fail("the build did not stop on SIGINT")
-    assert proc.returncode != 0 and "KeyboardInterrupt" in stderr
+    run = run_and_interrupt(code, wait=1.0, timeout=30)
+    assert run.stdout.splitlines()[0] == "start"
+    assert run.returncode != 0 and "KeyboardInterrupt" in run.stderr
 
 
 @pytest.mark.parametrize("d1", [1e-9, 1e-6, 1e-4, 1e-3])

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rollmotion as rm
-from conftest import SIGINT_AS_AT_A_TERMINAL, shared_path
+from conftest import run_and_interrupt, shared_path
 
 
 def linear_model(d1: float, c1: float) -> rm.RollModel:
@@ -173,26 +173,12 @@ def test_trajectory_csv_round_trip(tmp_path):
 
 def test_ctrl_c_stops_a_long_run():
     """A run of 1e10 steps (minutes) answers SIGINT within seconds, as KeyboardInterrupt."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
     code = (
-        SIGINT_AS_AT_A_TERMINAL +
         "import rollmotion as rm\n"
         "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1.0))\n"
         "print('start', flush=True)\n"
         "rm.simulate(m, 1.0, 0.0, t_end=1e8, dt=0.01, keep_every=10**12)\n"
     )
-    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)  # fmt: skip
-    assert proc.stdout is not None and proc.stdout.readline().strip() == "start"
-    time.sleep(0.5)
-    proc.send_signal(signal.SIGINT)
-    try:
-        _, stderr = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        pytest.fail("the run did not stop on SIGINT")
-    assert proc.returncode != 0 and "KeyboardInterrupt" in stderr
+    run = run_and_interrupt(code, wait=0.5, timeout=30)
+    assert run.stdout.splitlines()[0] == "start"
+    assert run.returncode != 0 and "KeyboardInterrupt" in run.stderr

@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rollmotion as rm
-from conftest import SIGINT_AS_AT_A_TERMINAL
+from conftest import run_and_interrupt
 from rollmotion import _rollcore
 
 SOFT = rm.RollModel(rm.Damping(linear=0.1, quadratic=0.05), rm.Restoring(c1=1.0, c3=-1.0))
@@ -194,11 +194,7 @@ def test_output_beyond_max_bytes_is_refused_before_allocating() -> None:
 
 
 def test_ctrl_c_stops_a_long_sweep_within_a_second() -> None:
-    import signal
-    import time
-
     code = (
-        SIGINT_AS_AT_A_TERMINAL +
         "import numpy as np, rollmotion as rm, sys\n"
         "m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1, c3=-1))\n"
         "x = np.linspace(-0.5, 0.5, 10_000)\n"
@@ -208,17 +204,8 @@ def test_ctrl_c_stops_a_long_sweep_within_a_second() -> None:
         "except KeyboardInterrupt:\n"
         "    print('interrupted', flush=True)\n"
     )
-    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
-    assert child.stdout is not None
-    assert child.stdout.readline().strip() == "started"
-    time.sleep(0.5)
-    sent = time.perf_counter()
-    child.send_signal(signal.SIGINT)
-    try:
-        out, _ = child.communicate(timeout=10)
-    except subprocess.TimeoutExpired:
-        child.kill()
-        raise
-    elapsed = time.perf_counter() - sent
-    assert out.strip() == "interrupted"
+    run = run_and_interrupt(code, wait=0.5, timeout=10)
+    assert run.stdout.splitlines()[0] == "started"
+    assert run.stdout.splitlines()[1:] == ["interrupted"]
+    elapsed = run.elapsed
     assert elapsed < 2.0, f"took {elapsed:.2f} s"  # typically 0.1 s; slack for a loaded machine
