@@ -26,6 +26,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+
+# numpy's BLAS threads spin for a while after each call and count in the process's CPU time
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import subprocess
 import sys
 import time
@@ -35,6 +38,7 @@ from typing import Any
 import numpy as np
 
 import rollmotion as rm
+from rollmotion import _rollcore
 
 D1, D2, C1, C3, C5 = 0.04, 0.02, 0.3948, -0.06, 0.001
 DT = 0.05
@@ -79,20 +83,20 @@ def models() -> dict[str, Any]:
     }  # fmt: skip
 
 
-def part1(n: int, steps: int, repeats: int) -> None:
+def part1(n: int, steps: int, repeats: int, isa: str | None) -> None:
     rng = np.random.default_rng(1)
     x0, v0 = rng.uniform(-0.5, 0.5, n), rng.uniform(-0.3, 0.3, n)
-    lane_frequency = {"frequency": rng.uniform(0.4, 1.0, n)}
+    lane_frequency = [("frequency", rng.uniform(0.4, 1.0, n))]  # as the core takes them
     t_end = steps * DT
     runs = {}
     for name, model in models().items():
         params = lane_frequency if "per trajectory" in name else None
         runs[name] = (lambda m=model, p=params:
-                      rm.sweep(m, x0, v0, t_end=t_end, dt=DT, params=p,
-                               threads=THREADS))  # fmt: skip
+                      _rollcore.sweep(m._core, x0, v0, params=p, t_end=t_end, dt=DT,
+                                      threads=THREADS, isa=isa))  # fmt: skip
     for run in runs.values():  # warm: the tables, the threads
         run()
-    print(f"part 1: {n} trajectories x {steps} steps, dt = {DT}, isa {rm.sweep_isas()[0]}, "
+    print(f"part 1: {n} trajectories x {steps} steps, dt = {DT}, isa {isa or rm.sweep_isas()[0]}, "
           f"{THREADS} thread, CPU time; "
           f"load average before: {os.getloadavg()[0]:.2f}")  # fmt: skip
     rates = {name: n * steps / s for name, s in best_times(runs, repeats).items()}
@@ -171,10 +175,12 @@ def main() -> None:
     parser.add_argument("--builds", nargs="*", default=[], metavar="NAME=DIR",
                         help="other builds to time against this one (part 2)")  # fmt: skip
     parser.add_argument("--skip-terms", action="store_true", help="part 2 only")
+    parser.add_argument("--isa", choices=rm.sweep_isas(), default=None,
+                        help="the kernel copy of part 1 (default: the fastest here)")  # fmt: skip
     args = parser.parse_args()
     n, steps = (20_000, 500) if args.quick else (100_000, 2000)
     if not args.skip_terms:
-        part1(n, steps, 3 if args.quick else 7)
+        part1(n, steps, 3 if args.quick else 7, args.isa)
     if args.builds:
         builds = dict(item.split("=", 1) for item in args.builds)
         part2(builds, n, steps, 2 if args.quick else 5)

@@ -17,6 +17,7 @@
 
 use crate::model::damping;
 use crate::model::gz::GzView;
+use crate::model::gz::lanes::LanePieces;
 use crate::model::restoring::polynomial;
 use crate::model::{Forcing, Parametric, Restoring, RestoringCurve, RollModel};
 
@@ -126,6 +127,22 @@ pub trait Curve: Copy + Send + Sync {
     const TABLE: bool = false;
     /// R(x) in lane `l`.
     fn moment<const PER_LANE: bool>(&self, c: &LaneCoefficients, l: usize, x: f64) -> f64;
+    /// What the stagewise kernel keeps between stages: nothing, or a table's [`LanePieces`].
+    type Pieces: Default;
+    /// R(x[l]) of every lane into `out`, the same bits as [`Self::moment`]; a table reuses the
+    /// pieces of `pieces` where they still hold.
+    #[inline(always)]
+    fn moments<const PER_LANE: bool>(
+        &self,
+        c: &LaneCoefficients,
+        _pieces: &mut Self::Pieces,
+        x: &[f64; LANES],
+        out: &mut [f64; LANES],
+    ) {
+        for l in 0..LANES {
+            out[l] = self.moment::<PER_LANE>(c, l, x[l]);
+        }
+    }
     /// The largest |x| at which it is defined.
     fn limit(&self) -> f64;
 }
@@ -156,6 +173,7 @@ fn lane<const PER_LANE: bool>(a: &[f64; LANES], l: usize) -> f64 {
 }
 
 impl Curve for LanePolynomial {
+    type Pieces = ();
     #[inline(always)]
     fn moment<const P: bool>(&self, c: &LaneCoefficients, l: usize, x: f64) -> f64 {
         polynomial(
@@ -171,6 +189,7 @@ impl Curve for LanePolynomial {
 }
 
 impl Curve for FixedPolynomial {
+    type Pieces = ();
     #[inline(always)]
     fn moment<const P: bool>(&self, _: &LaneCoefficients, _: usize, x: f64) -> f64 {
         self.0.moment(x)
@@ -182,9 +201,20 @@ impl Curve for FixedPolynomial {
 
 impl Curve for Table<'_> {
     const TABLE: bool = true;
+    type Pieces = LanePieces;
     #[inline(always)]
     fn moment<const P: bool>(&self, _: &LaneCoefficients, _: usize, x: f64) -> f64 {
         self.0.moment(x)
+    }
+    #[inline(always)]
+    fn moments<const P: bool>(
+        &self,
+        _: &LaneCoefficients,
+        pieces: &mut LanePieces,
+        x: &[f64; LANES],
+        out: &mut [f64; LANES],
+    ) {
+        pieces.moments(&self.0, x, out);
     }
     fn limit(&self) -> f64 {
         self.0.max_angle()
@@ -192,6 +222,7 @@ impl Curve for Table<'_> {
 }
 
 impl Curve for AnyCurve<'_> {
+    type Pieces = ();
     #[inline(always)]
     fn moment<const P: bool>(&self, c: &LaneCoefficients, l: usize, x: f64) -> f64 {
         match self {
@@ -233,9 +264,10 @@ impl<'a> AnyCurve<'a> {
 pub trait Terms: Copy + Send + Sync {
     /// Whether R depends on the parametric cosine.
     const PARAMETRIC: bool;
-    /// Whether the batch kernel runs the step stage by stage over all lanes (each stage a loop
-    /// of its own, for table lookups whose latency a fused step could not hide) rather than
-    /// lane by lane; the arithmetic of each lane is the same either way.
+    /// Whether the batch kernel runs the step stage by stage over all lanes (each stage loops of
+    /// its own, where a table is read through the cubics the lanes keep, see
+    /// [`LanePieces`]) rather than lane by lane; the arithmetic of each lane is the same
+    /// either way.
     const STAGEWISE: bool = false;
     /// R(x, q) in lane `l`.
     fn restoring<const PER_LANE: bool>(
@@ -245,6 +277,22 @@ pub trait Terms: Copy + Send + Sync {
         x: f64,
         q: f64,
     ) -> f64;
+    /// What the stagewise kernel keeps between stages (the table pieces of each lane).
+    type Pieces: Default;
+    /// R(x[l], q[l]) of every lane into `out`, the same bits as [`Self::restoring`].
+    #[inline(always)]
+    fn restoring_all<const PER_LANE: bool>(
+        &self,
+        c: &LaneCoefficients,
+        _pieces: &mut Self::Pieces,
+        x: &[f64; LANES],
+        q: &[f64; LANES],
+        out: &mut [f64; LANES],
+    ) {
+        for l in 0..LANES {
+            out[l] = self.restoring::<PER_LANE>(c, l, x[l], q[l]);
+        }
+    }
     /// The largest |x| at which the terms are defined.
     fn limit(&self) -> f64;
 }
@@ -300,9 +348,21 @@ impl<'a> AnyTerms<'a> {
 impl<R: Curve> Terms for Still<R> {
     const PARAMETRIC: bool = false;
     const STAGEWISE: bool = R::TABLE;
+    type Pieces = R::Pieces;
     #[inline(always)]
     fn restoring<const P: bool>(&self, c: &LaneCoefficients, l: usize, x: f64, _: f64) -> f64 {
         self.0.moment::<P>(c, l, x)
+    }
+    #[inline(always)]
+    fn restoring_all<const P: bool>(
+        &self,
+        c: &LaneCoefficients,
+        pieces: &mut R::Pieces,
+        x: &[f64; LANES],
+        _: &[f64; LANES],
+        out: &mut [f64; LANES],
+    ) {
+        self.0.moments::<P>(c, pieces, x, out);
     }
     fn limit(&self) -> f64 {
         self.0.limit()
@@ -312,10 +372,25 @@ impl<R: Curve> Terms for Still<R> {
 impl<R: Curve> Terms for Mathieu<R> {
     const PARAMETRIC: bool = true;
     const STAGEWISE: bool = R::TABLE;
+    type Pieces = R::Pieces;
     #[inline(always)]
     fn restoring<const P: bool>(&self, c: &LaneCoefficients, l: usize, x: f64, q: f64) -> f64 {
         let r0 = self.0.moment::<P>(c, l, x);
         q.mul_add(r0, r0)
+    }
+    #[inline(always)]
+    fn restoring_all<const P: bool>(
+        &self,
+        c: &LaneCoefficients,
+        pieces: &mut R::Pieces,
+        x: &[f64; LANES],
+        q: &[f64; LANES],
+        out: &mut [f64; LANES],
+    ) {
+        self.0.moments::<P>(c, pieces, x, out);
+        for l in 0..LANES {
+            out[l] = q[l].mul_add(out[l], out[l]);
+        }
     }
     fn limit(&self) -> f64 {
         self.0.limit()
@@ -325,10 +400,27 @@ impl<R: Curve> Terms for Mathieu<R> {
 impl<R0: Curve, R1: Curve> Terms for Separate<R0, R1> {
     const PARAMETRIC: bool = true;
     const STAGEWISE: bool = R0::TABLE || R1::TABLE;
+    type Pieces = (R0::Pieces, R1::Pieces);
     #[inline(always)]
     fn restoring<const P: bool>(&self, c: &LaneCoefficients, l: usize, x: f64, q: f64) -> f64 {
         let r0 = self.0.moment::<P>(c, l, x);
         q.mul_add(self.1.moment::<P>(c, l, x), r0)
+    }
+    #[inline(always)]
+    fn restoring_all<const P: bool>(
+        &self,
+        c: &LaneCoefficients,
+        pieces: &mut Self::Pieces,
+        x: &[f64; LANES],
+        q: &[f64; LANES],
+        out: &mut [f64; LANES],
+    ) {
+        let mut r1 = [0.0; LANES];
+        self.0.moments::<P>(c, &mut pieces.0, x, out);
+        self.1.moments::<P>(c, &mut pieces.1, x, &mut r1);
+        for l in 0..LANES {
+            out[l] = q[l].mul_add(r1[l], out[l]);
+        }
     }
     fn limit(&self) -> f64 {
         self.0.limit().min(self.1.limit())
@@ -337,6 +429,7 @@ impl<R0: Curve, R1: Curve> Terms for Separate<R0, R1> {
 
 impl Terms for AnyTerms<'_> {
     const PARAMETRIC: bool = true;
+    type Pieces = ();
     #[inline(always)]
     fn restoring<const P: bool>(&self, c: &LaneCoefficients, l: usize, x: f64, q: f64) -> f64 {
         match self.r1 {
@@ -436,6 +529,39 @@ pub fn moments<const P: bool, const G: bool, T: Terms, S: Signals>(
     x: f64,
     v: f64,
 ) -> (f64, f64, f64) {
+    let q = parametric_value::<P, T, S>(c, signals, l, stage);
+    let restoring = terms.restoring::<P>(c, l, x, q);
+    let (a, damping) = acceleration::<P, G, S>(c, signals, l, stage, v, restoring);
+    (a, restoring, damping)
+}
+
+/// q = Mp·P(stage) in lane `l` (0 without a parametric term).
+#[inline(always)]
+#[must_use]
+pub fn parametric_value<const P: bool, T: Terms, S: Signals>(
+    c: &LaneCoefficients,
+    signals: &S,
+    l: usize,
+    stage: usize,
+) -> f64 {
+    if T::PARAMETRIC {
+        lane::<P>(&c.parametric, l) * signals.parametric(stage, l)
+    } else {
+        0.0
+    }
+}
+
+/// (x'', D(v)) at one stage of lane `l`, given R there: x'' = Mf·F(stage) − D(v) − R.
+#[inline(always)]
+#[must_use]
+pub fn acceleration<const P: bool, const G: bool, S: Signals>(
+    c: &LaneCoefficients,
+    signals: &S,
+    l: usize,
+    stage: usize,
+    v: f64,
+    restoring: f64,
+) -> (f64, f64) {
     let damping = if G {
         damping::general(
             lane::<P>(&c.d1, l),
@@ -448,13 +574,7 @@ pub fn moments<const P: bool, const G: bool, T: Terms, S: Signals>(
         damping::simple(lane::<P>(&c.d1, l), lane::<P>(&c.d2, l), v)
     };
     let f = lane::<P>(&c.forcing, l) * signals.forcing(stage, l);
-    let q = if T::PARAMETRIC {
-        lane::<P>(&c.parametric, l) * signals.parametric(stage, l)
-    } else {
-        0.0
-    };
-    let restoring = terms.restoring::<P>(c, l, x, q);
-    (f - damping - restoring, restoring, damping)
+    (f - damping - restoring, damping)
 }
 
 /// One RK4 step of lane `l` from (x, v) with step h.

@@ -23,8 +23,8 @@ use crate::error::{Result, RollError};
 use crate::grid::TimeGrid;
 use crate::rk4::{Status, crossing_time, initial_stop};
 use crate::step::{
-    FLUSH_EVERY, LANES, LaneCoefficients, PerLane, Shared, Signals, Terms, Unwatched, combine,
-    flush, left_the_table, moments, stage_state, step,
+    FLUSH_EVERY, LANES, LaneCoefficients, PerLane, Shared, Signals, Terms, Unwatched, acceleration,
+    combine, flush, left_the_table, parametric_value, stage_state, step,
 };
 
 /// Lanes advanced side by side in one iteration of the lane loop: after vectorisation, as many
@@ -203,12 +203,13 @@ impl<'s, 'o> Tile<'s, 'o> {
     fn advance<const P: bool, const G: bool, T: Terms, S: Signals>(
         &mut self,
         terms: &T,
+        work: &mut StageWork<T::Pieces>,
         c: &LaneCoefficients,
         signals: &S,
         h: f64,
     ) -> bool {
         if T::STAGEWISE {
-            return self.advance_by_stages::<P, G, T, S>(terms, c, signals, h);
+            return self.advance_by_stages::<P, G, T, S>(terms, work, c, signals, h);
         }
         let mut events = false;
         for l in 0..LANES / INTERLEAVE {
@@ -244,33 +245,38 @@ impl<'s, 'o> Tile<'s, 'o> {
         self.accept_lane(l, xn, vn)
     }
 
-    /// [`Self::advance`] one RK4 stage at a time over all lanes: each stage is a simple loop whose
-    /// table lookups vectorise and overlap; every lane computes what [`step`] computes.
+    /// [`Self::advance`] one RK4 stage at a time over all lanes: each stage is a few simple loops
+    /// that vectorise, and a table is read through the cubics its lanes keep (`work.pieces`:
+    /// most stages look nothing up); every lane computes what [`step`] computes.
     #[inline(always)]
     fn advance_by_stages<const P: bool, const G: bool, T: Terms, S: Signals>(
         &mut self,
         terms: &T,
+        work: &mut StageWork<T::Pieces>,
         c: &LaneCoefficients,
         signals: &S,
         h: f64,
     ) -> bool {
         let half = 0.5 * h;
-        let mut kx = [[0.0f64; LANES]; 3];
-        let mut kv = [[0.0f64; LANES]; 3];
-        let (mut sx, mut sv) = (self.x, self.v);
+        let k = &mut work.stages;
+        let pieces = &mut work.pieces;
+        k.sx = self.x;
+        k.sv = self.v;
         for (stage, (signal, a)) in [(0, half), (1, half), (1, h)].into_iter().enumerate() {
+            k.restoring_at::<P, T, S>(terms, pieces, c, signals, signal);
             for l in 0..LANES {
-                let k = moments::<P, G, T, S>(terms, c, signals, l, signal, sx[l], sv[l]).0;
-                kx[stage][l] = sv[l];
-                kv[stage][l] = k;
-                (sx[l], sv[l]) = stage_state(self.x[l], self.v[l], a, sv[l], k);
+                let kv = acceleration::<P, G, S>(c, signals, l, signal, k.sv[l], k.r[l]).0;
+                k.x[stage][l] = k.sv[l];
+                k.v[stage][l] = kv;
+                (k.sx[l], k.sv[l]) = stage_state(self.x[l], self.v[l], a, k.sv[l], kv);
             }
         }
+        k.restoring_at::<P, T, S>(terms, pieces, c, signals, 2);
         let mut events = false;
         for l in 0..LANES {
-            let k4v = moments::<P, G, T, S>(terms, c, signals, l, 2, sx[l], sv[l]).0;
-            let xn = combine(self.x[l], h, kx[0][l], kx[1][l], kx[2][l], sv[l]);
-            let vn = combine(self.v[l], h, kv[0][l], kv[1][l], kv[2][l], k4v);
+            let k4v = acceleration::<P, G, S>(c, signals, l, 2, k.sv[l], k.r[l]).0;
+            let xn = combine(self.x[l], h, k.x[0][l], k.x[1][l], k.x[2][l], k.sv[l]);
+            let vn = combine(self.v[l], h, k.v[0][l], k.v[1][l], k.v[2][l], k4v);
             events |= self.accept_lane(l, xn, vn);
         }
         events
@@ -459,6 +465,56 @@ impl<'s, 'o> Tile<'s, 'o> {
     }
 }
 
+/// What the stagewise step keeps for a tile: the table pieces of its lanes and its stages.
+struct StageWork<P> {
+    pieces: P,
+    stages: Stages,
+}
+
+/// The stagewise step's slopes k1..k3 of every lane (x and v), each array on a cache line.
+#[repr(C, align(64))]
+struct Stages {
+    x: [[f64; LANES]; 3],
+    v: [[f64; LANES]; 3],
+    /// The state a stage is evaluated at.
+    sx: [f64; LANES],
+    sv: [f64; LANES],
+    /// The parametric value q and the restoring moment R there.
+    q: [f64; LANES],
+    r: [f64; LANES],
+}
+
+impl Stages {
+    fn new() -> Self {
+        Self {
+            x: [[0.0; LANES]; 3],
+            v: [[0.0; LANES]; 3],
+            sx: [0.0; LANES],
+            sv: [0.0; LANES],
+            q: [0.0; LANES],
+            r: [0.0; LANES],
+        }
+    }
+
+    /// R at stage `signal` of every lane at the angles `sx`, into `r`.
+    #[inline(always)]
+    fn restoring_at<const P: bool, T: Terms, S: Signals>(
+        &mut self,
+        terms: &T,
+        pieces: &mut T::Pieces,
+        c: &LaneCoefficients,
+        signals: &S,
+        signal: usize,
+    ) {
+        if T::PARAMETRIC {
+            for l in 0..LANES {
+                self.q[l] = parametric_value::<P, T, S>(c, signals, l, signal);
+            }
+        }
+        terms.restoring_all::<P>(c, pieces, &self.sx, &self.q, &mut self.r);
+    }
+}
+
 /// Signal buffers a chunk reuses for all its tiles.
 pub struct Scratch {
     forcing: Box<[[[f64; LANES]; 3]; BLOCK]>,
@@ -489,6 +545,10 @@ pub fn run_tile<const P: bool, const G: bool, T: Terms, const LANE_SIGNALS: bool
     let grid = setup.grid;
     let c = &inputs.coefficients;
     let mut tile = Tile::new(setup, &inputs, out);
+    let mut work = StageWork {
+        pieces: T::Pieces::default(),
+        stages: Stages::new(),
+    };
     let mut forcing = SharedReader::new(setup.forcing, grid.dt);
     let mut parametric = SharedReader::new(setup.parametric, grid.dt);
     let mut lane_forcing = inputs.forcing_cosines.map_or_else(
@@ -533,8 +593,12 @@ pub fn run_tile<const P: bool, const G: bool, T: Terms, const LANE_SIGNALS: bool
                 }),
             };
             let running = match &signals {
-                StepSignals::Shared(s) => one_step::<P, G, T, _>(&mut tile, terms, c, s, i),
-                StepSignals::Lanes(s) => one_step::<P, G, T, _>(&mut tile, terms, c, s, i),
+                StepSignals::Shared(s) => {
+                    one_step::<P, G, T, _>(&mut tile, terms, &mut work, c, s, i)
+                }
+                StepSignals::Lanes(s) => {
+                    one_step::<P, G, T, _>(&mut tile, terms, &mut work, c, s, i)
+                }
             };
             if !running {
                 return Ok(());
@@ -551,12 +615,13 @@ pub fn run_tile<const P: bool, const G: bool, T: Terms, const LANE_SIGNALS: bool
 fn one_step<const P: bool, const G: bool, T: Terms, S: Signals>(
     tile: &mut Tile<'_, '_>,
     terms: &T,
+    work: &mut StageWork<T::Pieces>,
     c: &LaneCoefficients,
     signals: &S,
     i: u64,
 ) -> bool {
     let h = tile.setup.grid.step_length(i);
-    let events = tile.advance::<P, G, T, S>(terms, c, signals, h);
+    let events = tile.advance::<P, G, T, S>(terms, work, c, signals, h);
     let column = tile.kept_column(i);
     if events {
         tile.settle::<P, G, T, S>(terms, c, signals, i, h, column);

@@ -51,6 +51,10 @@ pub struct GzTable {
     /// Bucket b's cubics in u, [e0, e1, e2, e3] of e0 + e1·u + e2·u² + e3·u³: left of its knot
     /// at 2b, right of it at 2b + 1.
     bucket_pieces: Vec<[f64; 4]>,
+    /// The range [low, high) of w = |x|·B/aₙ in which each of `bucket_pieces` is the one
+    /// [`GzView::locate`] returns (high = +∞ for the last bucket's last cubic).
+    piece_low: Vec<f64>,
+    piece_high: Vec<f64>,
 }
 
 impl GzTable {
@@ -138,6 +142,8 @@ impl GzTable {
             last_bucket: 0.0,
             split: Vec::new(),
             bucket_pieces: Vec::new(),
+            piece_low: Vec::new(),
+            piece_high: Vec::new(),
         };
         table.build_buckets()?;
         Ok(table)
@@ -195,7 +201,35 @@ impl GzTable {
             }
         }
         self.bucket_pieces = pieces;
+        self.build_piece_ranges();
         Ok(())
+    }
+
+    /// The range of w of each bucket cubic: bucket b is [b, b + 1) (the last one [b, ∞), as
+    /// `locate` clamps), cut at the first w with w − b >= split. In the bucket w − b is exact
+    /// (Sterbenz), so that first w is the smallest float >= b + split, found from the rounding
+    /// error of the sum (Dekker's `FastTwoSum`: b >= 1 > split, or b = 0 and the sum is exact).
+    fn build_piece_ranges(&mut self) {
+        let buckets = self.buckets;
+        self.piece_low = Vec::with_capacity(2 * buckets);
+        self.piece_high = Vec::with_capacity(2 * buckets);
+        for (b, &split) in self.split.iter().enumerate() {
+            let low = b as f64;
+            let high = if b + 1 == buckets {
+                f64::INFINITY
+            } else {
+                low + 1.0
+            };
+            let cut = if split.is_finite() {
+                let sum = low + split;
+                let error = (low - sum) + split;
+                if error > 0.0 { sum.next_up() } else { sum }
+            } else {
+                high
+            };
+            self.piece_low.extend([low, cut]);
+            self.piece_high.extend([cut, high]);
+        }
     }
 
     /// `R(x)`: NaN when |x| is beyond the last angle (or x is NaN).
@@ -225,6 +259,8 @@ impl GzTable {
             splits: self.split.iter().any(|s| s.is_finite()),
             split: &self.split,
             pieces: &self.bucket_pieces,
+            piece_low: &self.piece_low,
+            piece_high: &self.piece_high,
         }
     }
 
@@ -366,6 +402,8 @@ pub struct GzView<'a> {
     splits: bool,
     split: &'a [f64],
     pieces: &'a [[f64; 4]],
+    piece_low: &'a [f64],
+    piece_high: &'a [f64],
 }
 
 impl GzView<'_> {
@@ -375,8 +413,17 @@ impl GzView<'_> {
     #[must_use]
     pub fn moment(&self, x: f64) -> f64 {
         let (u, index) = self.locate(x.abs());
-        // SAFETY: `locate` returns an index below pieces.len().
-        let [e0, e1, e2, e3] = unsafe { *self.pieces.get_unchecked(index) };
+        // SAFETY: the index comes from `locate`.
+        self.evaluate(x, u, unsafe { self.piece_unchecked(index) })
+    }
+
+    /// R(x) from the cubic `piece` of x's bucket and x's coordinate `u` in it: the moment's
+    /// formula once the lookup is done (the batch kernel reuses a lane's piece while the lane
+    /// stays in its bucket).
+    #[inline(always)]
+    #[must_use]
+    pub fn evaluate(&self, x: f64, u: f64, piece: [f64; 4]) -> f64 {
+        let [e0, e1, e2, e3] = piece;
         let value = e3.mul_add(u, e2).mul_add(u, e1).mul_add(u, e0);
         // odd: the sign of x on G(|x|) (G itself may be negative past the vanishing angle)
         let odd = f64::from_bits(value.to_bits() ^ (x.to_bits() & SIGN_BIT));
@@ -392,8 +439,8 @@ impl GzView<'_> {
     #[must_use]
     pub fn stiffness(&self, x: f64) -> f64 {
         let (u, index) = self.locate(x.abs());
-        // SAFETY: `locate` returns an index below pieces.len().
-        let [_, e1, e2, e3] = unsafe { *self.pieces.get_unchecked(index) };
+        // SAFETY: the index comes from `locate`.
+        let [_, e1, e2, e3] = unsafe { self.piece_unchecked(index) };
         let value = (3.0 * e3).mul_add(u, 2.0 * e2).mul_add(u, e1) * self.inv_width;
         if x.abs() <= self.max_angle {
             value
@@ -408,10 +455,24 @@ impl GzView<'_> {
         self.max_angle
     }
 
+    /// The cubic at `index`, unchecked (so that the loads vectorise as gathers).
+    ///
+    /// # Safety
+    ///
+    /// `index` must be one that [`Self::locate`] returned.
+    #[inline(always)]
+    #[must_use]
+    pub unsafe fn piece_unchecked(&self, index: usize) -> [f64; 4] {
+        debug_assert!(index < self.pieces.len());
+        // SAFETY: the caller's index came from `locate`, which returns one below pieces.len().
+        unsafe { *self.pieces.get_unchecked(index) }
+    }
+
     /// The bucket coordinate u of |x| and the index of its cubic, below `pieces.len()` for
     /// every x (NaN included), so that the loads need no bounds check and vectorise as gathers.
     #[inline(always)]
-    fn locate(&self, ax: f64) -> (f64, usize) {
+    #[must_use]
+    pub fn locate(&self, ax: f64) -> (f64, usize) {
         let w = ax * self.inv_width;
         // min returns the other argument for a NaN: b is an integer in [0, B − 1] for every x
         let b = w.floor().min(self.last_bucket);
@@ -575,5 +636,6 @@ fn shift(c: &[f64; 4], delta: f64, width: f64) -> [f64; 4] {
     [e0, e1, e2, e3]
 }
 
+pub mod lanes;
 #[cfg(test)]
 mod tests;
