@@ -175,6 +175,8 @@ def main() -> None:
     parser.add_argument("--builds", nargs="*", default=[], metavar="NAME=DIR",
                         help="other builds to time against this one (part 2)")  # fmt: skip
     parser.add_argument("--skip-terms", action="store_true", help="part 2 only")
+    parser.add_argument("--rounds", type=int, default=None,
+                        help="rounds of part 2 (default 5, 2 with --quick); more on a noisy machine")
     parser.add_argument("--isa", choices=rm.sweep_isas(), default=None,
                         help="the kernel copy of part 1 (default: the fastest here)")  # fmt: skip
     args = parser.parse_args()
@@ -183,7 +185,7 @@ def main() -> None:
         part1(n, steps, 3 if args.quick else 7, args.isa)
     if args.builds:
         builds = dict(item.split("=", 1) for item in args.builds)
-        part2(builds, n, steps, 2 if args.quick else 5)
+        part2(builds, n, steps, args.rounds or (2 if args.quick else 5))
 
 
 if __name__ == "__main__":
