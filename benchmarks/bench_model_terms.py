@@ -176,7 +176,7 @@ def main() -> None:
                         help="other builds to time against this one (part 2)")  # fmt: skip
     parser.add_argument("--skip-terms", action="store_true", help="part 2 only")
     parser.add_argument("--rounds", type=int, default=None,
-                        help="rounds of part 2 (default 5, 2 with --quick); more on a noisy machine")
+                        help="part 2 rounds (default 5, 2 with --quick)")  # fmt: skip
     parser.add_argument("--isa", choices=rm.sweep_isas(), default=None,
                         help="the kernel copy of part 1 (default: the fastest here)")  # fmt: skip
     args = parser.parse_args()
