@@ -80,52 +80,6 @@ impl PolynomialModel {
 }
 
 impl RollModel {
-    /// The polynomial view of this model, when it has one (see [`PolynomialModel`]).
-    #[must_use]
-    pub fn polynomial(&self) -> Option<PolynomialModel> {
-        let RestoringCurve::Polynomial(restoring) = self.restoring else {
-            return None;
-        };
-        if self.parametric.is_some() || self.forcing.len() > 1 {
-            return None;
-        }
-        Some(PolynomialModel {
-            damping: self.damping,
-            restoring,
-            forcing: self.forcing.single_component(),
-        })
-    }
-
-    /// The polynomial view for a method that needs one (`what`, e.g. "the HPM series"), or an
-    /// error that says which term it cannot take and what to do instead.
-    pub fn require_polynomial(&self, what: &'static str) -> Result<PolynomialModel> {
-        if let RestoringCurve::Table(table) = &self.restoring {
-            return Err(RollError::Invalid {
-                name: "model.restoring".into(),
-                value: format!("a GZ table of {} angles", table.angle().len()),
-                requirement: format!(
-                    "{what} needs a polynomial restoring moment: fit one with \
-                     GzRestoring.to_polynomial(), or use RK4 (simulate)"
-                ),
-            });
-        }
-        if self.parametric.is_some() {
-            return Err(RollError::Invalid {
-                name: "model.parametric".into(),
-                value: "a parametric term".into(),
-                requirement: format!("{what} does not take the parametric term yet: use RK4"),
-            });
-        }
-        if self.forcing.len() > 1 {
-            return Err(RollError::Invalid {
-                name: "model.forcing".into(),
-                value: format!("{} components", self.forcing.len()),
-                requirement: format!("{what} takes at most one wave component yet: use RK4"),
-            });
-        }
-        Ok(self.polynomial().expect("checked above"))
-    }
-
     /// `R(x, t)` for a parametric cosine value `q = a·cos(We·t + pe)` (`q` ignored without a
     /// parametric term): `R0 + q·R1`, or `R0·(1 + q)` in the Mathieu form (one rounding).
     #[inline(always)]
@@ -225,24 +179,6 @@ mod tests {
             m.validate().unwrap_err().to_string(),
             "forcing.frequency[1] = -1.0: must be >= 0 (rad/s)"
         );
-    }
-
-    #[test]
-    fn polynomial_view_only_of_polynomial_models() {
-        let poly = PolynomialModel {
-            restoring: Restoring {
-                c1: 1.0,
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        let model = RollModel::from(poly);
-        assert_eq!(model.polynomial(), Some(poly));
-        let mut mathieu = model.clone();
-        mathieu.parametric = Some(Parametric::mathieu(0.3, 2.0, 0.0));
-        assert!(mathieu.polynomial().is_none());
-        let err = mathieu.require_polynomial("the HPM series").unwrap_err();
-        assert!(err.to_string().starts_with("model.parametric"), "{err}");
     }
 
     #[test]
