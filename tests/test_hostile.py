@@ -899,6 +899,7 @@ _IKEDA_ARGS = {
 #: Public names that are not callables to fuzz, with the reason.
 EXEMPT = {
     "__version__": "a string",
+    "SWEEP_PARAMS": "a tuple of names (sweep's params are fuzzed in sweep)",
     "Status": "an enum of the run's outcomes, built by simulate",
     "DecayRecord": "a NamedTuple (t, x) that read_decay returns; not validated input",
     "Trajectory": "a result: built by simulate and checked by check_trajectory",

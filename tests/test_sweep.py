@@ -322,7 +322,7 @@ def test_more_threads_than_chunks_change_nothing() -> None:
 
 
 def test_constants_come_from_the_core() -> None:
-    assert rm._sweep.SWEEP_PARAMS == _rollcore.SWEEP_PARAMS
-    assert "parametric_frequency" in rm._sweep.SWEEP_PARAMS
+    assert rm.SWEEP_PARAMS == rm._sweep.SWEEP_PARAMS == _rollcore.SWEEP_PARAMS
+    assert "parametric_frequency" in rm.SWEEP_PARAMS
     assert tuple(s.value for s in rm.Status) == _rollcore.STATUS_NAMES
     assert rm._sweep.OUT_OF_RANGE == 3

@@ -62,6 +62,7 @@ _LAZY: dict[str, tuple[str, str | None]] = {
     "sweep": ("_sweep", "sweep"),
     "SweepResult": ("_sweep", "SweepResult"),
     "sweep_isas": ("_sweep", "sweep_isas"),
+    "SWEEP_PARAMS": ("_sweep", "SWEEP_PARAMS"),
     "safe_basin": ("basin", "safe_basin"),
     "SafeBasin": ("basin", "SafeBasin"),
     "integrity_curve": ("basin", "integrity_curve"),
@@ -84,7 +85,7 @@ if TYPE_CHECKING:
     from . import decay, ikeda, io, paper, parametric, response, waves
     from ._hpm import HpmErrorEstimate, HpmSeries, hpm
     from ._identify import DecayFit, identify
-    from ._sweep import SweepResult, sweep, sweep_isas
+    from ._sweep import SWEEP_PARAMS, SweepResult, sweep, sweep_isas
     from .basin import IntegrityCurve, SafeBasin, integrity_curve, safe_basin
     from .decay import DecayAnalysis
     from .io import DecayRecord
@@ -115,6 +116,7 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "SWEEP_PARAMS",
     "Backbone",
     "ConvergenceError",
     "ConvergenceWarning",
