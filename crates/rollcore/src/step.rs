@@ -18,6 +18,7 @@
 use crate::model::damping;
 use crate::model::gz::GzView;
 use crate::model::gz::lanes::LanePieces;
+use crate::model::parametric::{mathieu_moment, separate_moment};
 use crate::model::restoring::polynomial;
 use crate::model::{Forcing, Parametric, Restoring, RestoringCurve, RollModel};
 
@@ -375,8 +376,7 @@ impl<R: Curve> Terms for Mathieu<R> {
     type Pieces = R::Pieces;
     #[inline(always)]
     fn restoring<const P: bool>(&self, c: &LaneCoefficients, l: usize, x: f64, q: f64) -> f64 {
-        let r0 = self.0.moment::<P>(c, l, x);
-        q.mul_add(r0, r0)
+        mathieu_moment(q, self.0.moment::<P>(c, l, x))
     }
     #[inline(always)]
     fn restoring_all<const P: bool>(
@@ -389,7 +389,7 @@ impl<R: Curve> Terms for Mathieu<R> {
     ) {
         self.0.moments::<P>(c, pieces, x, out);
         for l in 0..LANES {
-            out[l] = q[l].mul_add(out[l], out[l]);
+            out[l] = mathieu_moment(q[l], out[l]);
         }
     }
     fn limit(&self) -> f64 {
@@ -403,8 +403,7 @@ impl<R0: Curve, R1: Curve> Terms for Separate<R0, R1> {
     type Pieces = (R0::Pieces, R1::Pieces);
     #[inline(always)]
     fn restoring<const P: bool>(&self, c: &LaneCoefficients, l: usize, x: f64, q: f64) -> f64 {
-        let r0 = self.0.moment::<P>(c, l, x);
-        q.mul_add(self.1.moment::<P>(c, l, x), r0)
+        separate_moment(q, self.0.moment::<P>(c, l, x), self.1.moment::<P>(c, l, x))
     }
     #[inline(always)]
     fn restoring_all<const P: bool>(
@@ -419,7 +418,7 @@ impl<R0: Curve, R1: Curve> Terms for Separate<R0, R1> {
         self.0.moments::<P>(c, &mut pieces.0, x, out);
         self.1.moments::<P>(c, &mut pieces.1, x, &mut r1);
         for l in 0..LANES {
-            out[l] = q[l].mul_add(r1[l], out[l]);
+            out[l] = separate_moment(q[l], out[l], r1[l]);
         }
     }
     fn limit(&self) -> f64 {

@@ -28,6 +28,7 @@
 use super::eval::Compiled;
 use super::model::HpmModel;
 use crate::model::Restoring;
+use crate::model::parametric::{mathieu_moment, separate_moment};
 
 /// RK4 steps per period 2π/ω of the fastest rate of the model along the series (twice as many
 /// with |v|·v damping, whose Fourier truncation leaves kinks in the residual): the estimate is
@@ -130,8 +131,8 @@ fn restoring_difference(model: &HpmModel, x: f64, e: f64, q: f64) -> f64 {
     let r0 = polynomial_difference(&model.restoring, x, e);
     match &model.parametric {
         None => r0,
-        Some(p) if p.mathieu => q.mul_add(r0, r0),
-        Some(p) => q.mul_add(polynomial_difference(&p.r1, x, e), r0),
+        Some(p) if p.mathieu => mathieu_moment(q, r0),
+        Some(p) => separate_moment(q, r0, polynomial_difference(&p.r1, x, e)),
     }
 }
 

@@ -10,6 +10,7 @@
 //! nonlinear terms (the zeroth-order operator stays the linear `x'' + d1·x' + c1·x`).
 
 use crate::error::{Result, RollError};
+use crate::model::parametric::{mathieu_moment, separate_moment};
 use crate::model::{Damping, Harmonic, Parametric, Restoring, RestoringCurve, RollModel};
 
 /// `q(t)·R1(x)`, `q = amplitude·cos(frequency·t + phase)`, R1 a polynomial (R0 itself in the
@@ -112,8 +113,8 @@ impl HpmModel {
         let r0 = self.restoring.moment(x);
         match &self.parametric {
             None => r0,
-            Some(p) if p.mathieu => p.q(t).mul_add(r0, r0),
-            Some(p) => p.q(t).mul_add(p.r1.moment(x), r0),
+            Some(p) if p.mathieu => mathieu_moment(p.q(t), r0),
+            Some(p) => separate_moment(p.q(t), r0, p.r1.moment(x)),
         }
     }
 

@@ -422,7 +422,7 @@ impl GzView<'_> {
     /// stays in its bucket).
     #[inline(always)]
     #[must_use]
-    pub fn evaluate(&self, x: f64, u: f64, piece: [f64; 4]) -> f64 {
+    fn evaluate(&self, x: f64, u: f64, piece: [f64; 4]) -> f64 {
         let [e0, e1, e2, e3] = piece;
         let value = e3.mul_add(u, e2).mul_add(u, e1).mul_add(u, e0);
         // odd: the sign of x on G(|x|) (G itself may be negative past the vanishing angle)
@@ -462,7 +462,7 @@ impl GzView<'_> {
     /// `index` must be one that [`Self::locate`] returned.
     #[inline(always)]
     #[must_use]
-    pub unsafe fn piece_unchecked(&self, index: usize) -> [f64; 4] {
+    unsafe fn piece_unchecked(&self, index: usize) -> [f64; 4] {
         debug_assert!(index < self.pieces.len());
         // SAFETY: the caller's index came from `locate`, which returns one below pieces.len().
         unsafe { *self.pieces.get_unchecked(index) }
@@ -472,7 +472,7 @@ impl GzView<'_> {
     /// every x (NaN included), so that the loads need no bounds check and vectorise as gathers.
     #[inline(always)]
     #[must_use]
-    pub fn locate(&self, ax: f64) -> (f64, usize) {
+    fn locate(&self, ax: f64) -> (f64, usize) {
         let w = ax * self.inv_width;
         // min returns the other argument for a NaN: b is an integer in [0, B − 1] for every x
         let b = w.floor().min(self.last_bucket);

@@ -90,11 +90,11 @@ impl RollModel {
             None => r0,
             Some(Parametric {
                 restoring: None, ..
-            }) => q.mul_add(r0, r0),
+            }) => parametric::mathieu_moment(q, r0),
             Some(Parametric {
                 restoring: Some(r1),
                 ..
-            }) => q.mul_add(r1.moment(x), r0),
+            }) => parametric::separate_moment(q, r0, r1.moment(x)),
         }
     }
 

@@ -12,6 +12,20 @@
 use super::restoring::{Prefix, RestoringCurve};
 use crate::error::{Result, RollError};
 
+/// R0·(1 + q), the Mathieu form, with one rounding: the one formula of every integrator.
+#[inline(always)]
+#[must_use]
+pub fn mathieu_moment(q: f64, r0: f64) -> f64 {
+    q.mul_add(r0, r0)
+}
+
+/// R0 + q·R1, a separate R1, with one rounding: the one formula of every integrator.
+#[inline(always)]
+#[must_use]
+pub fn separate_moment(q: f64, r0: f64, r1: f64) -> f64 {
+    q.mul_add(r1, r0)
+}
+
 /// `a·cos(We·t + pe)·R1(x)`: `amplitude` a (dimensionless with R1 = R0), `frequency` We >= 0
 /// (rad/s), `phase` pe (rad), `restoring` R1 (`None`: R1 = R0).
 #[derive(Debug, Clone, PartialEq, Default)]
