@@ -4,7 +4,8 @@ Side by side in one run (the fastest of a few rounds of each, taken in turns): t
 sweep of ``x'' + d1·x' + d2·|x'|·x' + c1·x + c3·x³ = 0``, the same ship in a seaway of 100
 components per trajectory (the coarse-grid phasors and the interpolating filter the core
 chooses), the same with the components rotated at every stage time (the direct evaluation, for
-comparison), and a numpy RK4 vectorised over the trajectories (a phasor recurrence per
+comparison), the same ship described by a GZ table of 61 points (0 to 90 deg, its own curve),
+and a numpy RK4 vectorised over the trajectories (a phasor recurrence per
 component at every stage time, the cheapest form in numpy). Prints trajectory-steps per second
 and the ratios the issue asks for, with the load. ``--memory`` also runs 1e6 realisations of a
 3-hour exposure at dt = 0.05 s in a child process and reports its peak resident memory.
@@ -32,6 +33,10 @@ import rollmotion as rm
 D1, D2, C1, C3 = 0.05, 0.1, 0.4, -0.3
 DT = 0.05
 SHIP = rm.RollModel(rm.Damping(linear=D1, quadratic=D2), rm.Restoring(c1=C1, c3=C3))
+_ANGLE = np.linspace(0.0, np.pi / 2, 61)
+#: The same ship by its GZ curve (GM = 1 m, ωn² = c1): the polynomial's own moment, tabled.
+GZ_SHIP = rm.RollModel(SHIP.damping, rm.Restoring.from_gz(
+    _ANGLE, SHIP.restoring.moment(_ANGLE) / C1, natural_frequency=np.sqrt(C1), gm=1.0))  # fmt: skip
 
 
 def excitation() -> rm.waves.Excitation:
@@ -134,6 +139,9 @@ def main() -> None:
         "seaway, 100 components": lambda: rm.sweep(
             SHIP, x0, 0.0, t_end=t_end, dt=DT, sea=sea, progress=False
         ),
+        "seaway, GZ table of 61 points": lambda: rm.sweep(
+            GZ_SHIP, x0, 0.0, t_end=t_end, dt=DT, sea=sea, progress=False
+        ),
         "seaway, direct": lambda: rm.sweep(
             SHIP, x0, 0.0, t_end=t_end, dt=DT, sea=direct, progress=False
         ),
@@ -166,7 +174,8 @@ def main() -> None:
         one = r["seaway, 1 thread"] / r["free decay, 1 thread"]
         print(f"{label}: seaway / free decay = {seaway / free:.3f} (aim >= 0.15); direct / free "
               f"= {r['seaway, direct'] / free:.3f}; seaway / numpy = {seaway / numpy:.0f} "
-              f"(aim >= 50); 1 thread: seaway / free = {one:.3f}")  # fmt: skip
+              f"(aim >= 50); 1 thread: seaway / free = {one:.3f}; GZ table / polynomial "
+              f"= {r['seaway, GZ table of 61 points'] / seaway:.3f}")  # fmt: skip
     if args.memory:
         memory_child(args)
 

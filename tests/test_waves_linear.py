@@ -194,3 +194,35 @@ def test_a_coarse_grid_still_resolves_the_resonance():
                            a, b, epsabs=0, epsrel=1e-13)[0]
                       for a, b in itertools.pairwise(cells))  # fmt: skip
     assert lr.roll_rms**2 == pytest.approx(exact, rel=1e-10)
+
+
+def _tabled(ship, top_deg, points):
+    """The ship with its restoring as a GZ table of its own curve (GM = 1 m, ωn² = c1)."""
+    angle = np.radians(np.linspace(0.0, top_deg, points))
+    c1 = ship.restoring.c1
+    gz = rm.Restoring.from_gz(angle, ship.restoring.moment(angle) / c1,
+                              natural_frequency=math.sqrt(c1), gm=1.0)  # fmt: skip
+    return rm.RollModel(ship.damping, gz)
+
+
+@pytest.mark.parametrize("hs", [2.0, 4.0, 8.0])
+def test_a_gz_table_is_linearised_as_its_polynomial(hs):
+    """The GZ path (Gauss–Hermite quadrature of E[x·R(x)] on the table, the nodes beyond its
+    last angle left out) against the closed form of the polynomial it tables (181 points to
+    90 deg: PCHIP within 6e-8 of k_eq, measured). The first iterate (d1 alone) rolls far past
+    the table (σx 0.4 to 1.6 rad): k is held until the damping brings the roll back inside."""
+    poly = rm.RollModel(rm.Damping(linear=0.005, quadratic=0.5), rm.Restoring(c1=0.4, c3=-0.2))
+    e = beam(hs=hs, ship=poly)
+    assert linear_response(poly, e).roll_rms > 0.35  # the first iterate
+    exact = equivalent_linearisation(poly, e, tol=1e-13)
+    tabled = equivalent_linearisation(_tabled(poly, 90.0, 181), e, tol=1e-13)
+    assert tabled.converged
+    assert tabled.stiffness == pytest.approx(exact.stiffness, rel=2e-7)
+    assert tabled.roll_rms == pytest.approx(exact.roll_rms, rel=2e-7)
+
+
+def test_a_gaussian_roll_past_the_gz_table_is_refused_with_its_reason():
+    """A table to 30 deg and σx = 0.15 rad: P(|x| > 30 deg) = 6.5e-4, where R is not known."""
+    poly = rm.RollModel(rm.Damping(linear=0.005, quadratic=0.5), rm.Restoring(c1=0.4, c3=-0.2))
+    with pytest.raises(rm.ConvergenceError, match=r"passes the GZ table's last angle \(0\.5236"):
+        equivalent_linearisation(_tabled(poly, 30.0, 61), beam(hs=4.0, ship=poly))

@@ -212,6 +212,66 @@ def test_each_trajectory_is_simulate_of_its_realisation(t_end):
     assert worst < 1e-9, worst
 
 
+GZ_ANGLE = np.radians(np.arange(0.0, 46.0, 2.5))  # to 45 deg, vanishing at 80 deg
+GZ_SHIP = rm.RollModel(
+    rm.Damping(linear=0.03, quadratic=0.1),
+    rm.Restoring.from_gz(GZ_ANGLE, np.sin(GZ_ANGLE) * (1 - GZ_ANGLE / 1.4), natural_period=10.0),
+)
+STOPS = {"completed": 0, "capsized": 1, "non_finite": 2, "out_of_range": 3}
+
+
+@pytest.mark.parametrize("capsize_angle", [None, 0.75])
+def test_a_gz_ship_is_simulate_of_its_realisation_on_every_kernel_copy(capsize_angle):
+    """A GZ-table ship in a seaway: trajectory j (evaluation="direct") is bit for bit rm.simulate
+    of realisation j, with the trajectories that step beyond the table's last angle (45 deg)
+    stopping OUT_OF_RANGE there as simulate does (no capsize angle), or capsizing first (0.75
+    rad); every kernel copy gives the same bits."""
+    sea = sea_of(GZ_SHIP, hs=10.0, seed=4, evaluation="direct")
+    t_end, dt, n = 300.0, 0.05, 70
+    r = rm.sweep(GZ_SHIP, np.zeros(n), 0.0, t_end=t_end, dt=dt, capsize_angle=capsize_angle,
+                 sea=sea, keep_every=1)  # fmt: skip
+    stop = r.out_of_range if capsize_angle is None else r.capsized
+    assert 5 < stop.sum() < n - 5, r  # measured: 19 out of range, 45 capsized
+    assert not r.non_finite.any()
+    for j in (0, 1, 63, 64, 69, *np.flatnonzero(stop)[:3], *np.flatnonzero(~stop)[:2]):
+        real = rm.waves.realisation(sea.excitation, seed=4, index=int(j), duration=t_end)
+        ship = dataclasses.replace(GZ_SHIP, forcing=real.harmonics)
+        one = rm.simulate(ship, 0.0, 0.0, t_end=t_end, dt=dt, capsize_angle=capsize_angle)
+        assert r.status[j] == STOPS[one.status.value], j
+        k = len(one.x)
+        assert same_bits(r.x[j, :k], one.x) and same_bits(r.v[j, :k], one.v), j
+        assert np.isnan(r.x[j, k:]).all() and r.x_end[j] == one.x[-1], j
+        assert same_bits(r.t_capsize[j], one.t_capsize if one.capsized else np.nan), j
+    kw = {"t_end": t_end, "dt": dt, "capsize_angle": capsize_angle, "keep_every": 1,
+          "direct": True}  # fmt: skip
+    for isa in rm.sweep_isas():
+        out = _rollcore.seaway_sweep(GZ_SHIP._core, sea.core, np.zeros(n), np.zeros(n), isa=isa,
+                                     **kw)  # fmt: skip
+        for name, value in r.arrays().items():
+            assert same_bits(value, out[name]), (isa, name)
+
+
+def test_leaving_the_gz_table_counts_as_a_capsize_with_a_warning():
+    """A capsize angle beyond the table's last angle (1.0 rad > 45 deg): the trajectories stop
+    OUT_OF_RANGE first, and the capsize statistics count them, saying so."""
+    sea = sea_of(GZ_SHIP, hs=10.0, seed=4)
+    r = rm.sweep(GZ_SHIP, np.zeros(70), 0.0, t_end=300.0, dt=0.05, capsize_angle=1.0, sea=sea)
+    k = int(r.out_of_range.sum())
+    assert k > 5 and not r.capsized.any(), r
+    with pytest.warns(rm.errors.RangeWarning, match=f"{k} trajectories heeled beyond"):
+        assert rm.waves.capsize_probability(r).count == k
+    with pytest.warns(rm.errors.RangeWarning, match="GZ table"):
+        assert rm.waves.capsize_rate(r).count == k
+    with pytest.warns(rm.errors.RangeWarning, match="GZ table"):
+        assert rm.waves.exceedance(r, [2.0]).count[0] == k  # beyond every state reached
+
+
+def test_a_parametric_term_is_refused_in_a_seaway():
+    ship = dataclasses.replace(SOFT, parametric=rm.Parametric(0.2, 1.0))
+    with pytest.raises(rm.InvalidArgumentError, match=r"model\.parametric"):
+        rm.sweep(ship, np.zeros(3), 0.0, t_end=10.0, dt=0.05, sea=SEA)
+
+
 def test_equivalent_linearisation_against_monte_carlo_for_weak_quadratic_damping():
     """d1 = 0.03, d2 = 0.05 (d_eq = 0.0425 in this sea): the equivalent linear roll rms is 0.7 %
     below the Monte-Carlo one (95 % interval ±0.18 %; velocity rms 0.6 % below), the linear one

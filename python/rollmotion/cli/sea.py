@@ -20,7 +20,7 @@ def add(sub: Any) -> None:
         description="Integrates the ship (--config TOML with [damping], [restoring], and/or "
         "coefficient options) in a JONSWAP or Pierson-Moskowitz sea (DNV-RP-C205) or a "
         "spectrum from a CSV file, one realisation per trajectory (rm.sweep with "
-        "sea=rm.waves.Seaway), and prints the capsize probability and rate with their 95 %% "
+        "sea=rm.waves.Seaway), and prints the capsize probability and rate with their 95 % "
         "intervals, the significant roll amplitude and the spectral (linear and equivalent "
         "linear) estimates. Angles in rad, times in s.",
     )
@@ -107,7 +107,8 @@ def _spectral_estimates(model: Any, excitation: Any) -> list[str]:
             f"(d_eq {el.damping:.4g} 1/s, k_eq {el.stiffness:.4g} 1/s^2){note}"
         )
     except (ConvergenceError, InvalidArgumentError) as err:
-        lines.append(f"equivalent linearisation: {err}")
+        reason = str(err).removeprefix("equivalent linearisation: ")
+        lines.append(f"equivalent linearisation: not available ({reason})")
     return lines
 
 

@@ -262,8 +262,24 @@ def _equivalent_stiffness(restoring: Any, sigma_x: float) -> float:
     # any other restoring (a GZ table): probabilists' Gauss–Hermite quadrature of E[x·R(x)]
     nodes, weights = np.polynomial.hermite_e.hermegauss(160)
     x = sigma_x * nodes
-    moment = np.asarray(restoring.moment(x), dtype=np.float64)
-    return float(np.sum(weights * x * moment) / (math.sqrt(2.0 * math.pi) * sigma_x**2))
+    # a table defines R up to its last angle only: the nodes beyond carry a Gaussian mass of
+    # at most _TABLE_TAIL (the caller checks it) and are left out
+    inside = np.abs(x) <= getattr(restoring, "max_angle", math.inf)
+    moment = np.asarray(restoring.moment(x[inside]), dtype=np.float64)
+    total = np.sum(weights[inside] * x[inside] * moment)
+    return float(total / (math.sqrt(2.0 * math.pi) * sigma_x**2))
+
+
+#: The Gaussian mass beyond a GZ table's last angle aₙ that E[x·R(x)] may leave out (aₙ beyond
+#: 4.9 σx): it is worth about this times aₙ·R(aₙ)/(k_eq·σx²) of k_eq, under 1e-4 while R grows
+#: no faster than linearly out there.
+_TABLE_TAIL = 1e-6
+
+
+def _table_tail(restoring: Any, sigma_x: float) -> float:
+    """P(|x| > aₙ) for a Gaussian roll of σx, aₙ a GZ table's last angle (0 without one)."""
+    last = getattr(restoring, "max_angle", math.inf)
+    return math.erfc(last / (sigma_x * math.sqrt(2.0)))
 
 
 def _check_range(model: Any, sigma_x: float) -> None:
@@ -290,12 +306,14 @@ def _fixed_point(
     """(d_eq, k_eq, iterations, last relative change) from the first guess (d, k)."""
     k_first = k
     relax, change, previous = 1.0, math.inf, math.inf
-    iterations = 0
+    iterations, tail = 0, 0.0
     while iterations < max_iter:
         iterations += 1
         var_x, var_v, _ = _response(excitation, d, k)
         d_new = _equivalent_damping(damping, math.sqrt(var_v))
-        k_new = _equivalent_stiffness(restoring, math.sqrt(var_x))
+        tail = _table_tail(restoring, math.sqrt(var_x))
+        # beyond a table R is not known: hold k while the damping brings σx back inside
+        k_new = k if tail > _TABLE_TAIL else _equivalent_stiffness(restoring, math.sqrt(var_x))
         if not (d_new > 0 and math.isfinite(d_new) and math.isfinite(k_new)):
             raise ConvergenceError(
                 f"equivalent linearisation: d_eq = {d_new:.4g}, k_eq = {k_new:.4g} at σx = "
@@ -318,6 +336,13 @@ def _fixed_point(
             )
         if change < tol:
             break
+    if tail > _TABLE_TAIL:
+        raise ConvergenceError(
+            f"equivalent linearisation: a Gaussian roll of σx = {math.sqrt(var_x):.4g} rad "
+            f"passes the GZ table's last angle ({restoring.max_angle:.4g} rad) with probability "
+            f"{tail:.2g}, where R is not known: extend the table (to the angle of vanishing "
+            "stability and beyond) or use rm.sweep"
+        )
     return d, k, iterations, change
 
 
@@ -363,7 +388,9 @@ def equivalent_linearisation(
     ------
     ConvergenceError
         k_eq <= 0 (the softening restoring has no stationary Gaussian response: the ship
-        capsizes in this sea), d_eq <= 0, or (with ``strict``) no convergence.
+        capsizes in this sea), d_eq <= 0, a Gaussian roll that passes a GZ table's last angle
+        with a probability above 1e-6 (R is not known there), or (with ``strict``) no
+        convergence.
     InvalidArgumentError
         s2 != 0, a bad ``tol`` or ``max_iter``, not an Excitation.
     """

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import _rollcore
 from .._validation import finite_array, finite_float
 from ..errors import InvalidArgumentError, RangeWarning
 from .spectra import Spectrum
@@ -46,7 +47,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-_CAPSIZED, _NON_FINITE = 1, 2
 
 
 @dataclass(frozen=True)
@@ -166,9 +166,11 @@ def _capsize_angle(result: Any) -> float:
 
 
 def _events(result: Any) -> NDArray[np.bool_]:
-    """Capsized trajectories; those whose state diverged count too, with a warning."""
+    """Capsized trajectories; those whose state diverged or that left a GZ table count too,
+    with a warning.
+    """
     status = np.asarray(result.status)
-    diverged = int(np.count_nonzero(status == _NON_FINITE))
+    diverged = int(np.count_nonzero(status == _rollcore.NON_FINITE))
     if diverged:
         warnings.warn(
             f"{diverged} trajectories stopped with a non-finite state; they are counted as "
@@ -176,7 +178,16 @@ def _events(result: Any) -> NDArray[np.bool_]:
             RangeWarning,
             stacklevel=3,
         )
-    return np.asarray((status == _CAPSIZED) | (status == _NON_FINITE))
+    beyond = int(np.count_nonzero(status == _rollcore.OUT_OF_RANGE))
+    if beyond:
+        warnings.warn(
+            f"{beyond} trajectories heeled beyond the last angle of the GZ table before the "
+            "capsize angle; they are counted as capsized (give a capsize_angle inside the "
+            "table, or extend the table to the angle of vanishing stability)",
+            RangeWarning,
+            stacklevel=3,
+        )
+    return np.isin(status, (_rollcore.CAPSIZED, _rollcore.NON_FINITE, _rollcore.OUT_OF_RANGE))
 
 
 def _exposure(result: Any) -> float:
@@ -200,6 +211,12 @@ def capsize_probability(result: Any, *, confidence: float = 0.95) -> Estimate:
     -------
     Estimate
         ``value`` k/n, ``low``, ``high``, ``count`` k, ``exposure`` n.
+
+    Warns
+    -----
+    RangeWarning
+        Trajectories that stopped with a non-finite state or beyond the last angle of a GZ
+        table: they are counted as capsized.
 
     Raises
     ------
@@ -238,6 +255,12 @@ def capsize_rate(result: Any, *, confidence: float = 0.95, warmup: float = 0.0) 
     Estimate
         ``value`` in 1/h, ``count`` k, ``exposure`` in hours.
 
+    Warns
+    -----
+    RangeWarning
+        Trajectories that stopped with a non-finite state or beyond the last angle of a GZ
+        table: they are counted as capsized.
+
     Raises
     ------
     InvalidArgumentError
@@ -250,7 +273,8 @@ def capsize_rate(result: Any, *, confidence: float = 0.95, warmup: float = 0.0) 
         raise InvalidArgumentError(f"warmup = {warmup}: must be in [0, t_end = {t_end}) (s)")
     events = _events(result)
     t_stop = np.where(events, np.asarray(result.t_capsize, dtype=np.float64), t_end)
-    # non-finite runs have no crossing time: they count until the end of their last step
+    # non-finite and out-of-range runs record no crossing time: exposed until t_end (the rate
+    # is then low by at most their share of the exposure; _events warns of them)
     t_stop = np.where(np.isnan(t_stop), t_end, t_stop)
     exposed = t_stop > warmup
     hours = float(np.sum(t_stop[exposed] - warmup)) / 3600.0
@@ -374,6 +398,12 @@ def exceedance(result: Any, thresholds: ArrayLike, *, confidence: float = 0.95) 
     -------
     Exceedance
 
+    Warns
+    -----
+    RangeWarning
+        Trajectories that stopped with a non-finite state or beyond the last angle of a GZ
+        table: they are counted as capsized.
+
     Raises
     ------
     InvalidArgumentError
@@ -384,9 +414,7 @@ def exceedance(result: Any, thresholds: ArrayLike, *, confidence: float = 0.95) 
     n = len(max_abs)
     if n == 0:
         raise InvalidArgumentError("result: has no trajectories")
-    status = np.asarray(result.status)
-    capsized = (status == _CAPSIZED) | (status == _NON_FINITE)
-    exceeded = capsized[:, None] | (max_abs[:, None] > theta[None, :])
+    exceeded = _events(result)[:, None] | (max_abs[:, None] > theta[None, :])
     count = exceeded.sum(axis=0).astype(np.int64)
     low, high = clopper_pearson(count, n, confidence)
     return Exceedance(

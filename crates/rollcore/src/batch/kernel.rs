@@ -245,9 +245,7 @@ impl<'s, 'o> Tile<'s, 'o> {
         self.accept_lane(l, xn, vn)
     }
 
-    /// [`Self::advance`] one RK4 stage at a time over all lanes: each stage is a few simple loops
-    /// that vectorise, and a table is read through the cubics its lanes keep (`work.pieces`:
-    /// most stages look nothing up); every lane computes what [`step`] computes.
+    /// [`Self::advance`] one RK4 stage at a time over all lanes ([`step_by_stages`]).
     #[inline(always)]
     fn advance_by_stages<const P: bool, const G: bool, T: Terms, S: Signals>(
         &mut self,
@@ -257,27 +255,19 @@ impl<'s, 'o> Tile<'s, 'o> {
         signals: &S,
         h: f64,
     ) -> bool {
-        let half = 0.5 * h;
-        let k = &mut work.stages;
-        let pieces = &mut work.pieces;
-        k.sx = self.x;
-        k.sv = self.v;
-        for (stage, (signal, a)) in [(0, half), (1, half), (1, h)].into_iter().enumerate() {
-            k.restoring_at::<P, T, S>(terms, pieces, c, signals, signal);
-            for l in 0..LANES {
-                let kv = acceleration::<P, G, S>(c, signals, l, signal, k.sv[l], k.r[l]).0;
-                k.x[stage][l] = k.sv[l];
-                k.v[stage][l] = kv;
-                (k.sx[l], k.sv[l]) = stage_state(self.x[l], self.v[l], a, k.sv[l], kv);
-            }
-        }
-        k.restoring_at::<P, T, S>(terms, pieces, c, signals, 2);
+        let (x, v) = (&self.x, &self.v);
+        step_by_stages::<P, G, T, S>(
+            terms,
+            work,
+            c,
+            signals,
+            h,
+            (x, v),
+            (&mut self.xn, &mut self.vn),
+        );
         let mut events = false;
         for l in 0..LANES {
-            let k4v = acceleration::<P, G, S>(c, signals, l, 2, k.sv[l], k.r[l]).0;
-            let xn = combine(self.x[l], h, k.x[0][l], k.x[1][l], k.x[2][l], k.sv[l]);
-            let vn = combine(self.v[l], h, k.v[0][l], k.v[1][l], k.v[2][l], k4v);
-            events |= self.accept_lane(l, xn, vn);
+            events |= self.accept_lane(l, self.xn[l], self.vn[l]);
         }
         events
     }
@@ -465,10 +455,55 @@ impl<'s, 'o> Tile<'s, 'o> {
     }
 }
 
+/// One RK4 step of every lane from `(x, v)`, one stage at a time over all lanes: each stage is
+/// a few simple loops that vectorise, and a table is read through the cubics its lanes keep
+/// (`work.pieces`: most stages look nothing up); every lane computes what [`step`] computes.
+/// The new states go to `(xn, vn)`.
+#[inline(always)]
+pub(super) fn step_by_stages<const P: bool, const G: bool, T: Terms, S: Signals>(
+    terms: &T,
+    work: &mut StageWork<T::Pieces>,
+    c: &LaneCoefficients,
+    signals: &S,
+    h: f64,
+    (x, v): (&[f64; LANES], &[f64; LANES]),
+    (xn, vn): (&mut [f64; LANES], &mut [f64; LANES]),
+) {
+    let half = 0.5 * h;
+    let k = &mut work.stages;
+    let pieces = &mut work.pieces;
+    k.sx = *x;
+    k.sv = *v;
+    for (stage, (signal, a)) in [(0, half), (1, half), (1, h)].into_iter().enumerate() {
+        k.restoring_at::<P, T, S>(terms, pieces, c, signals, signal);
+        for l in 0..LANES {
+            let kv = acceleration::<P, G, S>(c, signals, l, signal, k.sv[l], k.r[l]).0;
+            k.x[stage][l] = k.sv[l];
+            k.v[stage][l] = kv;
+            (k.sx[l], k.sv[l]) = stage_state(x[l], v[l], a, k.sv[l], kv);
+        }
+    }
+    k.restoring_at::<P, T, S>(terms, pieces, c, signals, 2);
+    for l in 0..LANES {
+        let k4v = acceleration::<P, G, S>(c, signals, l, 2, k.sv[l], k.r[l]).0;
+        xn[l] = combine(x[l], h, k.x[0][l], k.x[1][l], k.x[2][l], k.sv[l]);
+        vn[l] = combine(v[l], h, k.v[0][l], k.v[1][l], k.v[2][l], k4v);
+    }
+}
+
 /// What the stagewise step keeps for a tile: the table pieces of its lanes and its stages.
-struct StageWork<P> {
+pub(super) struct StageWork<P> {
     pieces: P,
     stages: Stages,
+}
+
+impl<P: Default> Default for StageWork<P> {
+    fn default() -> Self {
+        Self {
+            pieces: P::default(),
+            stages: Stages::new(),
+        }
+    }
 }
 
 /// The stagewise step's slopes k1..k3 of every lane (x and v), each array on a cache line.
@@ -545,10 +580,7 @@ pub fn run_tile<const P: bool, const G: bool, T: Terms, const LANE_SIGNALS: bool
     let grid = setup.grid;
     let c = &inputs.coefficients;
     let mut tile = Tile::new(setup, &inputs, out);
-    let mut work = StageWork {
-        pieces: T::Pieces::default(),
-        stages: Stages::new(),
-    };
+    let mut work = StageWork::<T::Pieces>::default();
     let mut forcing = SharedReader::new(setup.forcing, grid.dt);
     let mut parametric = SharedReader::new(setup.parametric, grid.dt);
     let mut lane_forcing = inputs.forcing_cosines.map_or_else(

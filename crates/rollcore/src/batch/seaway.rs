@@ -10,25 +10,29 @@
 //! expressions of the free kernel with its own F, so a trajectory's results depend on its index
 //! and the seaway alone (not on its lane, tile, chunk, thread, block, dask task or kernel copy).
 //! Memory per tile is the realisations' state (a few hundred KiB for 100 components), whatever
-//! the number of trajectories: nothing is kept per trajectory beyond its summaries.
+//! the number of trajectories: nothing is kept per trajectory beyond its summaries. The
+//! restoring is the model's polynomial or its GZ table (a lane that steps beyond the table's
+//! last angle stops `OUT_OF_RANGE`, as in `simulate`).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
-use super::kernel::TileOut;
+use super::kernel::{StageWork, TileOut, step_by_stages};
 use super::{
     CAPSIZED, COMPLETED, Isa, LANES, NON_FINITE, OUT_OF_RANGE, Param, Role, SweepInputs,
     SweepOptions, SweepOutputs, plan, thread_count,
 };
 use crate::error::{PyFloat, Result, RollError};
+use crate::model::gz::GzView;
 use crate::model::{RestoringCurve, RollModel};
 use crate::rk4::{Status, TimeGrid, crossing_time, initial_stop};
 use crate::seaway::Seaway;
 use crate::seaway::interpolation::Plan;
 use crate::seaway::lanes::SeawayLanes;
 use crate::step::{
-    FLUSH_EVERY, LaneCoefficients, LanePolynomial, PerLane, Still, Unwatched, flush, step,
+    FLUSH_EVERY, LaneCoefficients, LanePolynomial, PerLane, Still, Table, Terms, Unwatched, flush,
+    left_the_table, step,
 };
 
 /// Steps whose wave moments are filled at once.
@@ -63,6 +67,8 @@ struct Setup<'a> {
     run: SeawayRun<'a>,
     /// The first step whose end state counts in the rms (0: the initial state too).
     first_counted: u64,
+    /// The model's GZ table, when its restoring is one.
+    table: Option<GzView<'a>>,
 }
 
 /// Checks what a seaway adds to a sweep: no forcing of the model's own, no per-trajectory wave
@@ -80,12 +86,12 @@ pub fn check(
             requirement: "must be None in a seaway: the seaway is the wave moment",
         });
     }
-    if matches!(model.restoring, RestoringCurve::Table(_)) || model.parametric.is_some() {
+    if model.parametric.is_some() {
         return Err(RollError::InvalidArgument {
-            name: "model",
-            value: "a GZ table or a parametric term".into(),
-            requirement: "a seaway sweep takes a polynomial restoring and no parametric term \
-                          yet",
+            name: "model.parametric",
+            value: "a parametric term".into(),
+            requirement: "must be None in a seaway sweep (a restoring that varies with the \
+                          waves of a seaway is not modelled yet)",
         });
     }
     if let Some((p, _)) = inputs
@@ -166,8 +172,17 @@ pub fn sweep_into(
         kept_points: checked.kept_points,
         run: *run,
         first_counted: first_counted(&grid, run.warmup),
+        table: match &model.restoring {
+            RestoringCurve::Table(table) => Some(table.view()),
+            RestoringCurve::Polynomial(_) => None,
+        },
     };
-    let tile = tile_fn(checked.isa, checked.shape.per_lane, checked.shape.general);
+    let tile = tile_fn(
+        checked.isa,
+        checked.shape.per_lane,
+        checked.shape.general,
+        setup.table.is_some(),
+    );
     let chunks = super::split(inputs, outputs, options.chunk_size, checked.kept_points);
     let mut rms_chunks = Vec::with_capacity(chunks.len());
     let (mut roll, mut velocity) = (rms.roll_rms, rms.velocity_rms);
@@ -278,23 +293,14 @@ fn run_chunk(
     Ok(())
 }
 
-/// One lane's RK4 step with its own stage values of F: [`crate::step::step`] of the
-/// polynomial model, F read per lane with a scale of 1 (so the bits of F itself).
+/// The signals of one step: the lanes' own stage values of F, with a scale of 1 (so the bits
+/// of F itself), and no parametric term.
 #[inline(always)]
-fn step_lane<const PER_LANE: bool, const GENERAL: bool>(
-    c: &LaneCoefficients,
-    l: usize,
-    x: f64,
-    v: f64,
-    h: f64,
-    f: &[[f64; LANES]; 3],
-) -> (f64, f64) {
-    let signals = PerLane {
+fn lane_signals(f: &[[f64; LANES]; 3]) -> PerLane<'_> {
+    PerLane {
         forcing: f,
         parametric: &ZERO,
-    };
-    let terms = Still(LanePolynomial);
-    step::<PER_LANE, GENERAL, _, _, _>(&terms, c, &signals, l, x, v, h, &mut Unwatched)
+    }
 }
 
 /// The parametric signal of a seaway sweep (there is none).
@@ -315,7 +321,8 @@ struct Lanes {
 #[inline(always)]
 // the free kernel's tile loop with per-lane forcing and the rms sums: one straight loop, as there
 #[allow(clippy::too_many_arguments, clippy::too_many_lines)]
-fn run_tile<const PER_LANE: bool, const GENERAL: bool>(
+fn run_tile<const PER_LANE: bool, const GENERAL: bool, T: Terms>(
+    terms: &T,
     setup: &Setup<'_>,
     c: &LaneCoefficients,
     x0: [f64; LANES],
@@ -358,6 +365,8 @@ fn run_tile<const PER_LANE: bool, const GENERAL: bool>(
     stop_at_start(&mut s, len, setup, &mut out, roll_rms, velocity_rms);
     let mut block = [[[0.0f64; LANES]; 3]; BLOCK];
     let (mut xn_all, mut vn_all) = ([0.0f64; LANES], [0.0f64; LANES]);
+    // a table's lanes step stage by stage, through the cubics they keep (see `kernel`)
+    let mut work = StageWork::<T::Pieces>::default();
     let mut first = 1;
     'steps: while first <= setup.steps {
         let count = BLOCK.min((setup.steps - first + 1) as usize);
@@ -370,8 +379,34 @@ fn run_tile<const PER_LANE: bool, const GENERAL: bool>(
             let t0 = grid.time(i - 1);
             let h = grid.step_length(i);
             let mut events = false;
+            let signals = lane_signals(f);
+            if T::STAGEWISE {
+                let (x, v) = (&s.x, &s.v);
+                step_by_stages::<PER_LANE, GENERAL, T, _>(
+                    terms,
+                    &mut work,
+                    c,
+                    &signals,
+                    h,
+                    (x, v),
+                    (&mut xn_all, &mut vn_all),
+                );
+            }
             for l in 0..LANES {
-                let (xn, vn) = step_lane::<PER_LANE, GENERAL>(c, l, s.x[l], s.v[l], h, f);
+                let (xn, vn) = if T::STAGEWISE {
+                    (xn_all[l], vn_all[l])
+                } else {
+                    step::<PER_LANE, GENERAL, T, _, _>(
+                        terms,
+                        c,
+                        &signals,
+                        l,
+                        s.x[l],
+                        s.v[l],
+                        h,
+                        &mut Unwatched,
+                    )
+                };
                 let a = s.x[l].abs();
                 s.max_abs[l] = if a > s.max_abs[l] { a } else { s.max_abs[l] };
                 let test = vn.mul_add(0.0, xn.abs());
@@ -398,7 +433,15 @@ fn run_tile<const PER_LANE: bool, const GENERAL: bool>(
                         (roll_rms[l], velocity_rms[l]) =
                             root_means(&s, l, i - 1, setup.first_counted);
                         let finite = xn.is_finite() && vn.is_finite();
-                        out.status[l] = if finite { CAPSIZED } else { NON_FINITE };
+                        out.status[l] = if finite {
+                            CAPSIZED
+                        } else if left_the_table::<PER_LANE, GENERAL, T, _>(
+                            terms, c, &signals, l, s.x[l], s.v[l], h,
+                        ) {
+                            OUT_OF_RANGE
+                        } else {
+                            NON_FINITE
+                        };
                         out.t_capsize[l] = if finite {
                             crossing_time(t0, s.x[l], t1, xn, angle)
                         } else {
@@ -471,7 +514,8 @@ fn run_tile<const PER_LANE: bool, const GENERAL: bool>(
     Ok(())
 }
 
-/// Lanes whose initial state is beyond the capsize angle stop at t = 0, as in `simulate`
+/// Lanes whose initial state is beyond the capsize angle or the table stop at t = 0, as in
+/// `simulate`
 /// ([`initial_stop`]); their rms is that of the initial state (when it counts).
 fn stop_at_start(
     s: &mut Lanes,
@@ -482,18 +526,16 @@ fn stop_at_start(
     velocity_rms: &mut [f64],
 ) {
     let m = setup.kept_points;
+    let limit = setup.table.map_or(f64::INFINITY, |table| table.max_angle());
     for l in 0..len {
-        let Some(stop) = initial_stop(s.x[l], setup.angle, f64::INFINITY) else {
+        let Some(stop) = initial_stop(s.x[l], setup.angle, limit) else {
             continue;
         };
         s.live[l] = false;
         s.n_live -= 1;
-        out.status[l] = if matches!(stop, Status::Capsized { .. }) {
-            CAPSIZED
-        } else {
-            OUT_OF_RANGE
-        };
-        out.t_capsize[l] = 0.0;
+        let capsized = matches!(stop, Status::Capsized { .. });
+        out.status[l] = if capsized { CAPSIZED } else { OUT_OF_RANGE };
+        out.t_capsize[l] = if capsized { 0.0 } else { f64::NAN };
         out.max_abs_x[l] = s.x[l].abs();
         (out.x_end[l], out.v_end[l]) = (s.x[l], s.v[l]);
         (roll_rms[l], velocity_rms[l]) = root_means(s, l, 0, setup.first_counted);
@@ -551,7 +593,7 @@ macro_rules! seaway_copy {
     ($(#[$attr:meta])* $name:ident) => {
         $(#[$attr])*
         #[allow(clippy::too_many_arguments)]
-        unsafe fn $name<const P: bool, const G: bool>(
+        unsafe fn $name<const P: bool, const G: bool, const TABLE: bool>(
             setup: &Setup<'_>,
             c: &LaneCoefficients,
             x: [f64; LANES],
@@ -562,7 +604,17 @@ macro_rules! seaway_copy {
             rms: RmsOutputs<'_>,
             stop: &AtomicBool,
         ) -> Result<()> {
-            run_tile::<P, G>(setup, c, x, v, len, first_index, out, rms, stop)
+            debug_assert_eq!(TABLE, setup.table.is_some(), "a copy for another restoring");
+            match setup.table {
+                Some(table) if TABLE => {
+                    let terms = Still(Table(table));
+                    run_tile::<P, G, _>(&terms, setup, c, x, v, len, first_index, out, rms, stop)
+                }
+                _ => {
+                    let terms = Still(LanePolynomial);
+                    run_tile::<P, G, _>(&terms, setup, c, x, v, len, first_index, out, rms, stop)
+                }
+            }
         }
     };
 }
@@ -584,23 +636,28 @@ seaway_copy!(
 );
 seaway_copy!(tile_baseline);
 
-fn pick<const P: bool, const G: bool>(isa: Isa) -> TileFn {
+fn pick<const P: bool, const G: bool, const TABLE: bool>(isa: Isa) -> TileFn {
     match isa {
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => tile_avx512::<P, G>,
+        Isa::Avx512 => tile_avx512::<P, G, TABLE>,
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2Fma => tile_avx2::<P, G>,
+        Isa::Avx2Fma => tile_avx2::<P, G, TABLE>,
         #[cfg(target_arch = "aarch64")]
-        Isa::Neon => tile_neon::<P, G>,
-        _ => tile_baseline::<P, G>,
+        Isa::Neon => tile_neon::<P, G, TABLE>,
+        _ => tile_baseline::<P, G, TABLE>,
     }
 }
 
-fn tile_fn(isa: Isa, per_lane: bool, general: bool) -> TileFn {
-    match (per_lane, general) {
-        (false, false) => pick::<false, false>(isa),
-        (false, true) => pick::<false, true>(isa),
-        (true, false) => pick::<true, false>(isa),
-        (true, true) => pick::<true, true>(isa),
+/// The copy for the model's shape: coefficients per lane, the general damping, a GZ table.
+fn tile_fn(isa: Isa, per_lane: bool, general: bool, table: bool) -> TileFn {
+    match (per_lane, general, table) {
+        (false, false, false) => pick::<false, false, false>(isa),
+        (false, true, false) => pick::<false, true, false>(isa),
+        (true, false, false) => pick::<true, false, false>(isa),
+        (true, true, false) => pick::<true, true, false>(isa),
+        (false, false, true) => pick::<false, false, true>(isa),
+        (false, true, true) => pick::<false, true, true>(isa),
+        (true, false, true) => pick::<true, false, true>(isa),
+        (true, true, true) => pick::<true, true, true>(isa),
     }
 }
