@@ -184,6 +184,15 @@ def test_frozen_hashable_picklable() -> None:
     assert rm.RollModel.from_dict(model.to_dict()) == model
     with pytest.raises(rm.InvalidArgumentError, match="a GZ table has no flat coefficients"):
         model.coefficients()
+    # its damping has flat names all the same; its restoring's refused, as is an unknown name
+    changed = model.replace(d1=0.07, s2=0.01)
+    assert changed.damping == rm.Damping(linear=0.07, square=0.01) and changed.restoring is gz
+    with pytest.raises(rm.InvalidArgumentError, match="a GZ table has no flat coefficients"):
+        model.replace(d1=0.07, c1=0.3)
+    with pytest.raises(rm.InvalidArgumentError, match="d9 = 1.0: not a coefficient name"):
+        model.replace(d9=1.0)
+    with pytest.raises(rm.InvalidArgumentError, match="d2 = nan: must be finite"):
+        model.replace(d2=float("nan"))
 
 
 def dop853_decay(model: rm.RollModel, x0: float, t: np.ndarray) -> np.ndarray:

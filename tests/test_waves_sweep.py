@@ -251,6 +251,24 @@ def test_a_gz_ship_is_simulate_of_its_realisation_on_every_kernel_copy(capsize_a
             assert same_bits(value, out[name]), (isa, name)
 
 
+def test_a_gz_ship_with_damping_per_trajectory_is_simulate_of_its_realisation():
+    """params={"d1", "d2"} on a GZ-table ship in a seaway (the kernel copy with coefficients per
+    lane): trajectory j is rm.simulate of realisation j with its own damping, bit for bit."""
+    sea = sea_of(GZ_SHIP, hs=10.0, seed=4, evaluation="direct")
+    n = 67
+    d1, d2 = np.linspace(0.01, 0.08, n), np.linspace(0.2, 0.02, n)
+    r = rm.sweep(GZ_SHIP, np.zeros(n), 0.0, t_end=200.0, dt=0.05, sea=sea, keep_every=1,
+                 params={"d1": d1, "d2": d2})  # fmt: skip
+    assert 0 < r.out_of_range.sum() < n, r
+    for j in (0, 40, 64, 66, *np.flatnonzero(r.out_of_range)[:2]):
+        real = rm.waves.realisation(sea.excitation, seed=4, index=int(j), duration=200.0)
+        ship = dataclasses.replace(GZ_SHIP.replace(d1=d1[j], d2=d2[j]), forcing=real.harmonics)
+        one = rm.simulate(ship, 0.0, 0.0, t_end=200.0, dt=0.05)
+        k = len(one.x)
+        assert r.status[j] == STOPS[one.status.value], j
+        assert same_bits(r.x[j, :k], one.x) and same_bits(r.v[j, :k], one.v), j
+
+
 def test_leaving_the_gz_table_counts_as_a_capsize_with_a_warning():
     """A capsize angle beyond the table's last angle (1.0 rad > 45 deg): the trajectories stop
     OUT_OF_RANGE first, and the capsize statistics count them, saying so."""

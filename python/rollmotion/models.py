@@ -58,6 +58,20 @@ COEFFICIENTS = ("d1", "d2", "d3", "s2", "c1", "c3", "c5", "amplitude", "frequenc
                 "parametric_amplitude", "parametric_frequency", "parametric_phase")  # fmt: skip
 
 FloatArray = NDArray[np.float64]
+
+
+def _check_names(coefficients: dict[str, float]) -> None:
+    """Refuses a name that is not one of :data:`COEFFICIENTS`."""
+    unknown = sorted(set(coefficients) - set(COEFFICIENTS))
+    if unknown:
+        raise InvalidArgumentError(
+            f"{unknown[0]} = {shown(coefficients[unknown[0]])}: not a coefficient name "
+            f"(expected one of {', '.join(COEFFICIENTS)})"
+        )
+
+
+#: The flat names of the damping: linear, quadratic, cubic, square.
+_DAMPING = ("d1", "d2", "d3", "s2")
 _FORCING = ("amplitude", "frequency", "phase")
 _PARAMETRIC = ("parametric_amplitude", "parametric_frequency", "parametric_phase")
 
@@ -791,33 +805,36 @@ class RollModel(_Reduced):
             A model that flat names cannot describe: a GZ table, several wave components, or a
             parametric term with its own R1 (use :meth:`to_dict`).
         """
+        reason = self._not_flat()
+        if reason is not None:
+            raise InvalidArgumentError(reason)
         d, r, f, p = self.damping, self.restoring, self.forcing, self.parametric
-        if not isinstance(r, Restoring):
-            raise InvalidArgumentError(
-                "model.restoring: a GZ table has no flat coefficients (use model.to_dict(), or "
-                "restoring.to_polynomial())"
-            )
+        assert isinstance(r, Restoring)  # for mypy: _not_flat checked it
         out = {
             "d1": d.linear, "d2": d.quadratic, "d3": d.cubic, "s2": d.square,
             "c1": r.c1, "c3": r.c3, "c5": r.c5,
         }  # fmt: skip
         if f is not None:
-            if len(f) != 1:
-                raise InvalidArgumentError(
-                    f"model.forcing: {len(f)} wave components have no flat coefficients "
-                    "(use model.to_dict())"
-                )
             h = f if isinstance(f, Harmonic) else f[0]
             out.update(amplitude=h.amplitude, frequency=h.frequency, phase=h.phase)
         if p is not None:
-            if p.restoring is not None:
-                raise InvalidArgumentError(
-                    "model.parametric: a parametric term with its own restoring has no flat "
-                    "coefficients (use model.to_dict())"
-                )
             out.update(parametric_amplitude=p.amplitude, parametric_frequency=p.frequency,
                        parametric_phase=p.phase)  # fmt: skip
         return out
+
+    def _not_flat(self) -> str | None:
+        """Why flat names cannot describe the model (None when they can)."""
+        f, p = self.forcing, self.parametric
+        if not isinstance(self.restoring, Restoring):
+            return ("model.restoring: a GZ table has no flat coefficients (use model.to_dict(), "
+                    "or restoring.to_polynomial())")  # fmt: skip
+        if f is not None and len(f) != 1:
+            return (f"model.forcing: {len(f)} wave components have no flat coefficients (use "
+                    "model.to_dict())")  # fmt: skip
+        if p is not None and p.restoring is not None:
+            return ("model.parametric: a parametric term with its own restoring has no flat "
+                    "coefficients (use model.to_dict())")  # fmt: skip
+        return None
 
     @classmethod
     def from_coefficients(cls, **coefficients: float) -> RollModel:
@@ -845,12 +862,7 @@ class RollModel(_Reduced):
             An unknown name, a value that is not a finite number (named by its flat name), or
             an incomplete forcing or parametric term.
         """
-        unknown = sorted(set(coefficients) - set(COEFFICIENTS))
-        if unknown:
-            raise InvalidArgumentError(
-                f"{unknown[0]} = {shown(coefficients[unknown[0]])}: not a coefficient name "
-                f"(expected one of {', '.join(COEFFICIENTS)})"
-            )
+        _check_names(coefficients)
         c = dict.fromkeys(COEFFICIENTS, 0.0)
         c.update({name: finite_float(name, value) for name, value in coefficients.items()})
         terms = []
@@ -882,7 +894,7 @@ class RollModel(_Reduced):
         Every value is validated (a finite number, named by its flat name). On a model without
         forcing, ``amplitude`` and ``frequency`` together add one; a forcing field alone
         (``phase=...``) is refused with the way to add a forcing; likewise for the parametric
-        term.
+        term. The damping (d1, d2, d3, s2) can be changed on every model, a GZ-table ship's too.
 
         Parameters
         ----------
@@ -896,9 +908,9 @@ class RollModel(_Reduced):
         Raises
         ------
         InvalidArgumentError
-            An unknown name, a bad value, a model that flat names cannot describe (a GZ table,
-            several wave components: use ``dataclasses.replace``), or a forcing field on a model
-            without forcing.
+            An unknown name, a bad value, a name other than the damping's on a model that flat
+            names cannot describe (a GZ table, several wave components: use
+            ``dataclasses.replace``), or a forcing field on a model without forcing.
         """
         for names, present, how in (
             (_FORCING, self.forcing is not None,
@@ -917,6 +929,13 @@ class RollModel(_Reduced):
                     f"{'forcing' if names is _FORCING else 'parametric term'} to change; add "
                     f"one with {how}"
                 )
+        _check_names(coefficients)
+        if self._not_flat() is not None and set(coefficients) <= set(_DAMPING):
+            d = self.damping
+            c = {"d1": d.linear, "d2": d.quadratic, "d3": d.cubic, "s2": d.square}
+            c.update({name: finite_float(name, value) for name, value in coefficients.items()})
+            damping = Damping(linear=c["d1"], quadratic=c["d2"], cubic=c["d3"], square=c["s2"])
+            return dataclasses.replace(self, damping=damping)
         return RollModel.from_coefficients(**{**self.coefficients(), **coefficients})
 
     # -- a complete description ----------------------------------------------------------------
