@@ -231,7 +231,7 @@ def test_a_gz_ship_is_simulate_of_its_realisation_on_every_kernel_copy(capsize_a
     r = rm.sweep(GZ_SHIP, np.zeros(n), 0.0, t_end=t_end, dt=dt, capsize_angle=capsize_angle,
                  sea=sea, keep_every=1)  # fmt: skip
     stop = r.out_of_range if capsize_angle is None else r.capsized
-    assert 5 < stop.sum() < n - 5, r  # measured: 19 out of range, 45 capsized
+    assert 5 < stop.sum() < n - 5, r  # measured: 19 out of range; 33 capsized
     assert not r.non_finite.any()
     for j in (0, 1, 63, 64, 69, *np.flatnonzero(stop)[:3], *np.flatnonzero(~stop)[:2]):
         real = rm.waves.realisation(sea.excitation, seed=4, index=int(j), duration=t_end)
