@@ -189,7 +189,7 @@ def test_frozen_hashable_picklable() -> None:
     assert changed.damping == rm.Damping(linear=0.07, square=0.01) and changed.restoring is gz
     with pytest.raises(rm.InvalidArgumentError, match="a GZ table has no flat coefficients"):
         model.replace(d1=0.07, c1=0.3)
-    with pytest.raises(rm.InvalidArgumentError, match="d9 = 1.0: not a coefficient name"):
+    with pytest.raises(rm.InvalidArgumentError, match=r"d9 = 1\.0: not a coefficient name"):
         model.replace(d9=1.0)
     with pytest.raises(rm.InvalidArgumentError, match="d2 = nan: must be finite"):
         model.replace(d2=float("nan"))
