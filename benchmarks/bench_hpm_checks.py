@@ -5,7 +5,7 @@ and the cost estimate that refuses a build before the work against the real cost
    the true max |x_HPM - x| over the span against scipy DOP853 (rtol 1e-13), the estimate, their
    ratio; and the time of the estimate against the time of the build (best of several runs).
 2. Cost estimate: builds of every kind run to completion; their real term products, the largest
-   estimate made on the way (a build is refused early when an estimate exceeds 1.5 x the limit,
+   estimate made on the way (a build is refused early when an estimate exceeds 1.6 x the limit,
    so a ratio <= 1.5 means that a limit equal to the real cost is never refused early), and,
    for a limit a tenth of the real cost, the work spent before the early refusal (from the
    ledger) and the time of the refused build against the full one.
@@ -53,6 +53,9 @@ def dop853(model: rm.RollModel, x0: float, v0: float, t: np.ndarray) -> np.ndarr
 ex1, ex2 = rm.paper.example1().model, rm.paper.example2().model
 ex1q, ex2q = rm.paper.example1("physical").model, rm.paper.example2("physical").model
 FORCED = M(D(0.1), R(1.0, -1.0), H(0.1, 0.85))
+WAVES3 = rm.Harmonics([0.02, 0.015, 0.01], [0.5, 0.7, 0.9], [0.0, 0.3, 1.0])
+WAVES2 = rm.Harmonics([0.03, 0.02], [0.55, 0.8], [0.0, 1.0])
+MATHIEU = rm.Parametric(0.2, 1.2)
 
 # name, model, x0, v0, order, stage, t_end
 ESTIMATE_CASES = [
@@ -90,6 +93,15 @@ COST_CASES = [
     ("Example 1 physical (quadratic damping, c3, c5)", ex1q, 1.0, 6, 31),
     ("Example 1 physical", ex1q, 1.0, 4, 301),
     ("quadratic damping only", M(D(0.05, quadratic=0.1), R(1.0)), 0.3, 8, 101),
+    # with waves (issue 9); the costliest ones (3 components to order 6, 4.1e7 products, 51 s;
+    # Mathieu + 1 component to order 8, 25 s; 1 component to order 10, 38 s) are left out
+    ("3 components, c3, c5", M(D(0.05), R(0.3948, -0.06, 0.001), WAVES3), 0.1, 5, None),
+    ("2 components, c3", M(D(0.04), R(0.4, -0.2), WAVES2), 0.2, 7, None),
+    ("Mathieu, c3, c5", M(D(0.05), R(0.3948, -0.06, 0.001), parametric=MATHIEU), 0.1, 8, None),
+    ("Mathieu + 1 component", M(D(0.05), R(0.3948, -0.06, 0.001), H(0.02, 0.6),
+                                parametric=MATHIEU), 0.1, 7, None),
+    ("separate R1", M(D(0.05), R(0.3948, -0.06, 0.001),
+                      parametric=rm.Parametric(0.2, 1.2, restoring=R(0.1, -0.02))), 0.1, 9, None),
 ]  # fmt: skip
 
 

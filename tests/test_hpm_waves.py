@@ -144,16 +144,19 @@ def test_gz_tables_are_refused_with_advice() -> None:
 
 
 def test_the_products_limit_holds_for_the_new_terms() -> None:
-    """The cost of three components grows faster than the n³ the ledger extrapolates, so the
-    estimate is low there and refuses late; the running count still refuses at the limit, and a
-    build whose limit is its own cost is never refused."""
-    for model, x0 in ((THREE, 0.2), (MATHIEU, 1.0)):
-        s = rm.hpm(model, x0, 0.1, order=5, rtol=math.inf)
+    """The running count refuses at the limit, and a build whose limit is its own cost is never
+    refused. The last case is the build whose early estimate came highest (1.54 times its real
+    cost, 8.57e6 products, about 6 s): the early refusal's margin of 1.5 refused it (now 1.6,
+    see benchmarks/bench_hpm_checks.py)."""
+    waves = rm.Harmonics([0.02, 0.015, 0.01], [0.5, 0.7, 0.9], [0.0, 0.3, 1.0])
+    widest = rm.RollModel(rm.Damping(0.05), rm.Restoring(0.3948, -0.06, 0.001), waves)
+    for model, x0, v0 in ((THREE, 0.2, 0.1), (MATHIEU, 1.0, 0.1), (widest, 0.1, 0.0)):
+        s = rm.hpm(model, x0, v0, order=5, rtol=math.inf)
         total = int(s._core.build_cost(0)["products"].sum())
-        rm.hpm(model, x0, 0.1, order=5, max_products=total, rtol=math.inf)
+        rm.hpm(model, x0, v0, order=5, max_products=total, rtol=math.inf)
         with pytest.raises(
             InvalidArgumentError,
             match=r"^order = 5: building the HPM series "
             r"would take (about|more than)",
         ):
-            rm.hpm(model, x0, 0.1, order=5, max_products=total // 2)  # fmt: skip
+            rm.hpm(model, x0, v0, order=5, max_products=total // 2)  # fmt: skip

@@ -16,7 +16,11 @@
 //! critically damped, K = 7 to 301, up to order 12), against limits from 1/1000 to 3 times
 //! their real cost, it refused no build that would have succeeded; builds ten times over the
 //! limit were refused after at most a third of the limit's work (median 0.6 %), a hundred
-//! times over after at most 6 % (GROWTH and MARGIN were chosen on the first 38). While the
+//! times over after at most 6 % (GROWTH and MARGIN were chosen on the first 38). Builds with
+//! waves (issue 9: 1 to 3 components, the Mathieu term, a separate R1, orders 5 to 10, 1.4e6 to
+//! 7.5e7 products) estimated at most 1.54 times their real cost, hence MARGIN = 1.6 (it was
+//! 1.5, which would have refused the 3-component build of order 5 under a limit within 3 % of
+//! its cost); ten times over their limit they were refused after at most 11 % of its work. While the
 //! terms of `x_n` shrink (the series falling below the pruning floor) the cost falls too and no
 //! early refusal is made; the running count refuses at the limit itself.
 
@@ -24,7 +28,7 @@
 pub const GROWTH: f64 = 3.0;
 
 /// A build is refused early when its estimated cost exceeds this multiple of the limit.
-pub const MARGIN: f64 = 1.5;
+pub const MARGIN: f64 = 1.6;
 
 /// What one stage has cost so far, order by order.
 #[derive(Debug, Clone, Default)]
