@@ -49,7 +49,7 @@ ax.set_title("GZ curve, GM = 1.0 m, T = 12 s")
 ax.legend(loc="lower left")
 
 # %%
-# Capsize within 20 minutes (|φ| past 65 deg), 400 realisations per sea state.
+# Capsize within 20 minutes (a heel past 65 deg either way), 400 realisations per sea state.
 heights = np.array([6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0])  # m
 n, exposure = 400, 1200.0  # realisations, s
 capsize_angle = table.angle_of_vanishing_stability  # rad
