@@ -20,7 +20,7 @@
 //! waves (issue 9: 1 to 3 components, the Mathieu term, a separate R1, orders 5 to 10, 1.4e6 to
 //! 7.5e7 products) estimated at most 1.54 times their real cost, hence MARGIN = 1.6 (it was
 //! 1.5, which would have refused the 3-component build of order 5 under a limit within 3 % of
-//! its cost); ten times over their limit they were refused after at most 11 % of its work.
+//! its cost); ten times over their limit they were refused after at most 19 % of its work.
 //! While the terms of `x_n` shrink (the series falling below the pruning floor) the cost falls
 //! too and no early refusal is made; the running count refuses at the limit itself.
 
