@@ -5,6 +5,7 @@ grid of initial states.
 from __future__ import annotations
 
 import argparse
+import re
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -15,8 +16,19 @@ __all__ = ["COEFFICIENT_OPTIONS", "TOML_SCHEMA", "CommandError", "Parser", "add_
            "model_from", "read_toml"]  # fmt: skip
 
 
+#: A negative number, as a value and not an option: -1, -0.5, -.5, -5., -1e-3, -0.3948E-2, -inf,
+#: -nan (argparse's own pattern, before Python 3.13, takes neither exponents nor "-5.").
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(?i:inf|infinity|nan)$")
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse that reports a usage error as one line, without the usage block."""
+    """argparse that reports a usage error as one line, without the usage block, and reads a
+    negative number in any float notation as a value (``--c3 -0.3948e-2``).
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
@@ -50,8 +62,8 @@ def read_toml(path: Path, schema: dict[str, Any] | None = None) -> dict[str, Any
     Raises
     ------
     CommandError
-        The file cannot be read, is not TOML, or holds a table, key or value the schema does not
-        know (with the nearest valid name).
+        The file cannot be read, is not UTF-8 text, is not TOML, or holds a table, key or value
+        the schema does not know (with the nearest valid name).
     """
     import tomllib
 
@@ -62,6 +74,10 @@ def read_toml(path: Path, schema: dict[str, Any] | None = None) -> dict[str, Any
         raise CommandError(f"--config {path}: {err.strerror or err}") from None
     except tomllib.TOMLDecodeError as err:
         raise CommandError(f"--config {path}: not valid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise CommandError(f"--config {path}: not UTF-8 text (byte {err.object[err.start]:#04x} "
+                           f"at position {err.start}); save the file as UTF-8, as TOML "
+                           "requires") from None  # fmt: skip
     problem = _check_table(data, TOML_SCHEMA if schema is None else schema, "")
     if problem:
         raise CommandError(f"--config {path}: {problem}")

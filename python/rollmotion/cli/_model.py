@@ -29,17 +29,18 @@ from ..errors import RollMotionError
 COEFFICIENT_OPTIONS = {
     # option: (TOML table, TOML key, help)
     "d1": ("damping", "linear", "linear damping d1 (1/s)"),
-    "d2": ("damping", "quadratic", "quadratic damping d2 of |v|*v"),
-    "d3": ("damping", "cubic", "cubic damping d3 of v^3"),
-    "s2": ("damping", "square", "the paper's square damping s2 of v^2"),
+    "d2": ("damping", "quadratic", "quadratic damping d2 of |v|*v (1/rad)"),
+    "d3": ("damping", "cubic", "cubic damping d3 of v^3 (s/rad^2)"),
+    "s2": ("damping", "square", "the paper's square damping s2 of v^2 (1/rad)"),
     "c1": ("restoring", "c1", "linear restoring c1 (1/s^2)"),
-    "c3": ("restoring", "c3", "cubic restoring c3"),
-    "c5": ("restoring", "c5", "quintic restoring c5"),
-    "amplitude": ("forcing", "amplitude", "wave moment amplitude M"),
+    "c3": ("restoring", "c3", "cubic restoring c3 (1/(s^2 rad^2))"),
+    "c5": ("restoring", "c5", "quintic restoring c5 (1/(s^2 rad^4))"),
+    "amplitude": ("forcing", "amplitude", "wave moment amplitude M per unit inertia (rad/s^2)"),
     "frequency": ("forcing", "frequency", "wave frequency W (rad/s)"),
     "phase": ("forcing", "phase", "wave phase (rad)"),
     "parametric_amplitude": ("parametric", "amplitude",
-                             "parametric amplitude a: R = R0*(1 + a*cos(We*t + pe))"),
+                             "parametric amplitude a (dimensionless): "
+                             "R = R0*(1 + a*cos(We*t + pe))"),
     "parametric_frequency": ("parametric", "frequency", "parametric (encounter) frequency We "
                              "(rad/s)"),
     "parametric_phase": ("parametric", "phase", "parametric phase pe (rad)"),
