@@ -64,6 +64,110 @@ def test_a_negative_infinity_is_refused_by_name_not_taken_for_an_option():
     one_error_line(result, "c3 = -inf: must be finite")
 
 
+# -- item 6: sweep and basin use [run] t_end, dt, capsize_angle; options win -------------------
+SHIP = "[damping]\nlinear = 0.1\n[restoring]\nc1 = 1.0\nc3 = -1.0\n"
+MODEL = rm.RollModel(rm.Damping(0.1), rm.Restoring(1.0, -1.0))  # angle of vanishing stability 1
+GRID = ["--x-range", "-0.9", "0.9", "--v-range", "-0.4", "0.4", "--n", "7", "5"]
+
+
+def test_sweep_uses_the_files_run_table_and_options_win(tmp_path):
+    (tmp_path / "ship.toml").write_text(
+        SHIP + "[run]\nt_end = 20\ndt = 0.05\ncapsize_angle = 0.5\n"
+    )
+    result = run("sweep", "--config", "ship.toml", *GRID, "--out", "file.csv", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    data = np.genfromtxt(tmp_path / "file.csv", delimiter=",", names=True)
+    expected = rm.sweep(MODEL, data["x0"], data["v0"], t_end=20.0, dt=0.05, capsize_angle=0.5)
+    np.testing.assert_array_equal(data["status"], expected.status)
+    np.testing.assert_array_equal(data["max_abs_x"], expected.max_abs_x)
+    # every state past 0.5 rad counts as capsized at t = 0: 4 of the 7 angles, 20 states
+    beyond = np.abs(data["x0"]) > 0.5
+    assert beyond.sum() == 20 and (data["status"][beyond] == 1).all()
+    assert (data["t_capsize"][beyond] == 0.0).all()
+    capsized = int((data["status"] == 1).sum())
+    assert f"35 trajectories, {capsized} capsized" in result.stderr
+    # the options win over the file: the angle of vanishing stability (1 rad), 10 s
+    result = run("sweep", "--config", "ship.toml", *GRID, "--capsize-angle", "1", "--t-end", "10",
+                 "--out", "options.csv", cwd=tmp_path)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    data = np.genfromtxt(tmp_path / "options.csv", delimiter=",", names=True)
+    expected = rm.sweep(MODEL, data["x0"], data["v0"], t_end=10.0, dt=0.05, capsize_angle=1.0)
+    np.testing.assert_array_equal(data["status"], expected.status)
+    np.testing.assert_array_equal(data["max_abs_x"], expected.max_abs_x)
+    assert int((data["status"] == 1).sum()) < capsized  # 0.6 rad at rest is safe under 1 rad
+    assert f"35 trajectories, {int((data['status'] == 1).sum())} capsized" in result.stderr
+
+
+def test_basin_uses_the_files_capsize_angle_and_the_option_wins(tmp_path):
+    forced = SHIP + "[forcing]\namplitude = 0.05\nfrequency = 0.85\n"
+    (tmp_path / "ship.toml").write_text(
+        forced + "[run]\nt_end = 10\ndt = 0.1\ncapsize_angle = 0.5\n"
+    )
+    model = rm.RollModel(rm.Damping(0.1), rm.Restoring(1.0, -1.0), rm.Harmonic(0.05, 0.85))
+    ranges = ((-1.2, 1.2), (-1.0, 1.0))
+    grid = ["--x-range", "-1.2", "1.2", "--v-range", "-1", "1", "--n", "9", "9"]
+    for extra, angle in (([], 0.5), (["--capsize-angle", "0.9"], 0.9)):
+        result = run("basin", "--config", "ship.toml", *grid, *extra, cwd=tmp_path)
+        assert result.returncode == 0, result.stderr
+        basin = rm.safe_basin(model, *ranges, n=(9, 9), t_end=10.0, dt=0.1, capsize_angle=angle)
+        assert f"safe {basin.safe_fraction:.3f}, t_end = 10 s, capsize_angle = {angle:g})" in (
+            result.stdout
+        )
+        assert f"integrity {basin.integrity:.4f}" in result.stdout
+    # the file's 0.5 rad capsizes more of the grid than the option's 0.9 rad
+    wide = rm.safe_basin(model, *ranges, n=(9, 9), t_end=10.0, dt=0.1, capsize_angle=0.9)
+    narrow = rm.safe_basin(model, *ranges, n=(9, 9), t_end=10.0, dt=0.1, capsize_angle=0.5)
+    assert narrow.safe_fraction < wide.safe_fraction
+
+
+@pytest.mark.parametrize("command", ["sweep", "basin"])
+def test_a_grid_command_without_t_end_and_dt_says_where_to_give_them(command, tmp_path):
+    (tmp_path / "ship.toml").write_text(SHIP + "[run]\ndt = 0.1\n")
+    result = run(command, "--config", "ship.toml", *GRID, cwd=tmp_path)
+    one_error_line(result, "--t-end is required (or [run] t_end in --config)")
+
+
+@pytest.mark.parametrize(
+    ("command", "table", "message"),
+    [
+        (["sweep", *GRID], "[initial]\nx0 = 0.3\n",
+         "[initial] x0 = 0.3: rollmotion sweep does not use it (it reads [run] t_end, dt, "
+         "capsize_angle from the file"),
+        (["basin", *GRID, "--t-end", "1", "--dt", "0.1"], "[run]\nkeep_every = 10\n",
+         "[run] keep_every = 10: rollmotion basin does not use it"),
+        (["chart", "--ratio", "1", "3", "3"], "[run]\ncapsize_angle = 0.8\n",
+         "[run] capsize_angle = 0.8: rollmotion chart does not use it (it reads no [initial] or "
+         "[run] key"),
+        (["response", "--range", "0.5", "1"], "[initial]\nv0 = 0.1\n",
+         "[initial] v0 = 0.1: rollmotion response does not use it (it reads [run] t_end, dt"),
+        (["parametric", "--t-end", "1", "--dt", "0.1"], "[run]\nkeep_every = 2\n",
+         "[run] keep_every = 2: rollmotion parametric does not use it (it reads [initial] x0, "
+         "v0 and [run] t_end, dt, capsize_angle"),
+    ],
+)  # fmt: skip
+def test_a_run_key_a_command_does_not_use_is_refused(command, table, message, tmp_path):
+    (tmp_path / "ship.toml").write_text(SHIP + table)
+    one_error_line(run(*command, "--config", "ship.toml", cwd=tmp_path), message)
+
+
+def test_parametric_uses_the_files_initial_and_run_tables(tmp_path):
+    (tmp_path / "ship.toml").write_text(
+        "[damping]\nlinear = 0.02\n[restoring]\nc1 = 0.25\nc3 = -0.1\n[initial]\nx0 = 0.5\n"
+        "v0 = 0.01\n[run]\nt_end = 60\ndt = 0.1\ncapsize_angle = 1.2\n"
+    )
+    grid = ["--ratio", "1.8", "2.2", "3", "--amplitude-range", "0.2", "0.4", "2"]
+    result = run("parametric", "--config", "ship.toml", *grid, "--dt", "0.2", "--out", "map.csv",
+                 cwd=tmp_path)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    model = rm.RollModel(rm.Damping(0.02), rm.Restoring(0.25, -0.1))
+    expected = rm.parametric_roll(model, np.linspace(1.8, 2.2, 3), np.linspace(0.2, 0.4, 2),
+                                  x0=0.5, v0=0.01, t_end=60.0, dt=0.2,
+                                  capsize_angle=1.2)  # fmt: skip
+    assert repr(expected) in result.stdout
+    expected.to_csv(tmp_path / "api.csv")
+    assert (tmp_path / "map.csv").read_text() == (tmp_path / "api.csv").read_text()
+
+
 # -- item 11: a TOML file that is not UTF-8 -----------------------------------------------------
 def test_a_toml_file_that_is_not_utf8_is_one_line_naming_it(tmp_path):
     (tmp_path / "b.toml").write_bytes(b"\xff\xfe[restoring]\n")

@@ -67,3 +67,35 @@ def test_bad_input_is_one_line_and_non_zero(args, message):
     assert r.returncode != 0
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], r.stderr
+
+
+def test_the_files_initial_and_run_tables_are_used_and_options_win(tmp_path):
+    # [run] t_end is the exposure; --dt on the command line wins over the file's
+    toml = tmp_path / "ship.toml"
+    toml.write_text(
+        "[damping]\nlinear = 0.05\nquadratic = 0.1\n[restoring]\nc1 = 0.4\nc3 = -0.3\n"
+        "[initial]\nx0 = 0.2\nv0 = -0.05\n[run]\nt_end = 200\ndt = 0.5\ncapsize_angle = 0.8\n"
+    )
+    r = run("--config", str(toml), "--hs", "11", "--tp", "10", "--dt", "0.1", "--realisations",
+            "40", "--out", str(tmp_path / "r.csv"), "--no-progress")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    import rollmotion as rm
+
+    ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.1), rm.Restoring(c1=0.4, c3=-0.3))
+    exc = rm.waves.beam_sea(rm.waves.jonswap(11.0, 10.0), ship)
+    res = rm.sweep(ship, np.full(40, 0.2), -0.05, t_end=200.0, dt=0.1, capsize_angle=0.8,
+                   sea=rm.waves.Seaway(exc, seed=1))  # fmt: skip
+    data = np.genfromtxt(tmp_path / "r.csv", delimiter=",", names=True)
+    assert np.array_equal(res.max_abs_x, data["max_abs_x"])
+    assert np.array_equal(res.status, data["status"])
+    assert f"40 realisations of 200 s (0.0556 h), {int(res.capsized.sum())} capsized" in r.stdout
+    assert 0 < int(res.capsized.sum()) < 40
+
+
+def test_a_run_key_the_sea_does_not_use_is_refused(tmp_path):
+    (tmp_path / "ship.toml").write_text("[restoring]\nc1 = 0.4\nc3 = -0.3\n[run]\nkeep_every = 5\n")
+    r = run("--config", str(tmp_path / "ship.toml"), "--hs", "4", "--tp", "10", "--exposure", "10",
+            "--dt", "0.1", "--realisations", "2")  # fmt: skip
+    assert r.returncode == 1
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "[run] keep_every = 5: rollmotion sea does not use it" in lines[0]

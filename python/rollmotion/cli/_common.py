@@ -6,14 +6,15 @@ from __future__ import annotations
 
 import argparse
 import re
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, NoReturn
 
 from . import _model
 from ._model import COEFFICIENT_OPTIONS, MODEL_SCHEMA, CommandError, add_model_options
 
-__all__ = ["COEFFICIENT_OPTIONS", "TOML_SCHEMA", "CommandError", "Parser", "add_model_options",
-           "model_from", "read_toml"]  # fmt: skip
+__all__ = ["COEFFICIENT_OPTIONS", "RUN_OPTIONS", "TOML_SCHEMA", "CommandError", "Parser",
+           "add_model_options", "model_from", "read_config", "read_toml"]  # fmt: skip
 
 
 #: A negative number, as a value and not an option: -1, -0.5, -.5, -5., -1e-3, -0.3948E-2, -inf,
@@ -34,6 +35,8 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
+#: The [initial] and [run] keys, with simulate's default and help: name -> (table, key,
+#: default, help). A command reads those it has options for (see :func:`read_config`).
 RUN_OPTIONS = {
     "x0": ("initial", "x0", 0.0, "initial roll angle (rad)"),
     "v0": ("initial", "v0", 0.0, "initial roll velocity (rad/s)"),
@@ -82,6 +85,72 @@ def read_toml(path: Path, schema: dict[str, Any] | None = None) -> dict[str, Any
     if problem:
         raise CommandError(f"--config {path}: {problem}")
     return data
+
+
+def read_config(
+    args: argparse.Namespace,
+    command: str,
+    reads: Mapping[str, str],
+    required: tuple[str, ...] = (),
+) -> dict[str, Any]:
+    """The checked TOML file of ``--config`` (``{}`` without one), its ``[initial]`` and
+    ``[run]`` keys put on ``args`` as simulate does: an option given on the command line wins
+    over the file.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options; an option left out must be None there.
+    command : str
+        The command's name, for the messages.
+    reads : mapping of str to str
+        The :data:`RUN_OPTIONS` keys the command uses -> the attribute of ``args`` that the
+        file's value fills (``{"t_end": "exposure"}``).
+    required : tuple of str
+        The keys of ``reads`` that the options or the file must give.
+
+    Returns
+    -------
+    dict
+        The file's tables (for :func:`model_from`).
+
+    Raises
+    ------
+    CommandError
+        The file cannot be read or is wrong (see :func:`read_toml`); it holds an ``[initial]``
+        or ``[run]`` key that the command does not use (it would be dropped without a word);
+        a required value is in neither the options nor the file.
+    """
+    config = read_toml(args.config) if args.config else {}
+    for name, (table, key, _, _) in RUN_OPTIONS.items():
+        section = config.get(table, {})
+        if key not in section:
+            continue
+        if name not in reads:
+            raise CommandError(f"--config {args.config}: [{table}] {key} = {section[key]!r}: "
+                               f"rollmotion {command} does not use it ({_uses(reads)}; remove it "
+                               "or use another file)")  # fmt: skip
+        if getattr(args, reads[name]) is None:
+            value = section[key]
+            setattr(args, reads[name], float(value) if TOML_SCHEMA[table][key] is float else value)
+    for name in required:
+        if getattr(args, reads[name]) is None:
+            table, key, _, _ = RUN_OPTIONS[name]
+            option = f"--{reads[name].replace('_', '-')}"
+            raise CommandError(f"{option} is required (or [{table}] {key} in --config)")
+    return config
+
+
+def _uses(reads: Mapping[str, str]) -> str:
+    """'it reads [run] t_end, dt from the file', for a refused key."""
+    tables: dict[str, list[str]] = {}
+    for name in reads:
+        table, key, _, _ = RUN_OPTIONS[name]
+        tables.setdefault(table, []).append(key)
+    if not tables:
+        return "it reads no [initial] or [run] key"
+    keys = " and ".join(f"[{table}] {', '.join(keys)}" for table, keys in tables.items())
+    return f"it reads {keys} from the file"
 
 
 def _suggest(name: str, valid: Any) -> str:
@@ -177,6 +246,11 @@ def model_from(args: argparse.Namespace, config: dict[str, Any] | None = None) -
     return _model.model_from(args, config)
 
 
+#: The [run] keys of a sweep over a grid (or an --initial file) of initial states: no [initial],
+#: which the grid replaces, and no keep_every, as no trajectory is kept.
+GRID_READS = {"t_end": "t_end", "dt": "dt", "capsize_angle": "capsize_angle"}
+
+
 def add_grid_options(p: Any, default_n: int) -> None:
     p.add_argument("--x-range", nargs=2, type=float, metavar=("LOW", "HIGH"),
                    help="initial angles of the grid (rad; default: +-1.2 x the angle of "
@@ -196,11 +270,13 @@ def add_grid_options(p: Any, default_n: int) -> None:
         metavar=("NX", "NV"),
         help=f"grid points along x and v (default: {default_n} {default_n})",
     )
-    p.add_argument("--t-end", dest="t_end", type=float, required=True, help="end time (s)")
-    p.add_argument("--dt", type=float, required=True, help="RK4 step (s)")
+    p.add_argument("--t-end", dest="t_end", type=float,
+                   help="end time (s); required here or as [run] t_end in --config")  # fmt: skip
+    p.add_argument("--dt", type=float,
+                   help="RK4 step (s); required here or as [run] dt in --config")  # fmt: skip
     p.add_argument("--capsize-angle", dest="capsize_angle", type=float,
-                   help="capsize when |x| exceeds this (rad; default: angle of vanishing "
-                   "stability)")  # fmt: skip
+                   help="capsize when |x| exceeds this (rad; default: [run] capsize_angle of "
+                   "--config, else the angle of vanishing stability)")  # fmt: skip
 
 
 def grid_ranges(args: argparse.Namespace, model: Any) -> tuple[Any, Any]:

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from . import _common
 from ._common import add_grid_options, add_model_options, grid_ranges, model_from
 
 
@@ -16,7 +17,8 @@ def add(sub: Any) -> None:
         "basin",
         help="compute the safe basin of a (forced) ship on a grid of initial states",
         description="Safe or not for each initial state of an NX x NV grid; prints the safe "
-        "share and the integrity (safe share of the unforced safe well) and plots the basin.",
+        "share and the integrity (safe share of the unforced safe well) and plots the basin. "
+        "--config gives the model and [run] t_end, dt, capsize_angle (options winning).",
     )
     add_model_options(p)
     add_grid_options(p, 201)
@@ -27,7 +29,8 @@ def add(sub: Any) -> None:
 def _basin(args: argparse.Namespace) -> int:
     from ..basin import safe_basin
 
-    model = model_from(args)
+    config = _common.read_config(args, "basin", _common.GRID_READS, ("t_end", "dt"))
+    model = model_from(args, config)
     x_range, v_range = grid_ranges(args, model)
     basin = safe_basin(model, x_range, v_range, n=tuple(args.n), t_end=args.t_end, dt=args.dt,
                        capsize_angle=args.capsize_angle)  # fmt: skip

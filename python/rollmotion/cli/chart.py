@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ._common import CommandError, add_model_options, model_from
+from ._common import CommandError, add_model_options, model_from, read_config
 
 
 def add_grid(p: Any) -> None:
@@ -37,9 +37,10 @@ def grid(args: argparse.Namespace) -> tuple[Any, Any]:
 
 def ship(args: argparse.Namespace) -> Any:
     """The model of the options and TOML file; its parametric term, if any (``[parametric]`` or
-    ``--parametric-*``), gives R1 and the phase, the grid its amplitude and frequency.
+    ``--parametric-*``), gives R1 and the phase, the grid its amplitude and frequency. The chart
+    runs no trajectory: a file with ``[initial]`` or ``[run]`` keys is refused.
     """
-    return model_from(args)
+    return model_from(args, read_config(args, "chart", {}))
 
 
 def add(sub: Any) -> None:

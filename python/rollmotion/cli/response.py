@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ._common import CommandError, add_model_options, model_from, read_toml
+from ._common import CommandError, add_model_options, model_from, read_config
 
 
 def add(sub: Any) -> None:
@@ -32,8 +32,8 @@ def add(sub: Any) -> None:
     p.add_argument("--plot", type=Path, help="image file of the curve (PNG, PDF or SVG)")
     p.add_argument("--backbone", action="store_true", help="draw the backbone on the plot")
     p.add_argument("--sweep", type=int, metavar="N",
-                   help="also sweep N frequencies up and down by RK4 (needs --t-end, --dt) and "
-                   "draw them on the plot")  # fmt: skip
+                   help="also sweep N frequencies up and down by RK4 (needs --t-end, --dt, or "
+                   "[run] t_end, dt in --config) and draw them on the plot")  # fmt: skip
     p.add_argument("--sweep-out", type=Path, help="CSV file of the RK4 sweep")
     p.add_argument("--t-end", dest="t_end", type=float, help="duration of each RK4 run (s)")
     p.add_argument("--dt", type=float, help="largest RK4 step (s)")
@@ -46,7 +46,7 @@ def _response(args: argparse.Namespace) -> int:
     from ..response import frequency_response, response_sweep
 
     lo, hi = args.range
-    config = read_toml(args.config) if args.config else {}
+    config = read_config(args, "response", {"t_end": "t_end", "dt": "dt"})
     forcing = config.get("forcing", {})
     has_amplitude = args.amplitude is not None or "amplitude" in forcing
     if has_amplitude and args.frequency is None and "frequency" not in forcing:
@@ -62,7 +62,7 @@ def _response(args: argparse.Namespace) -> int:
     sweep = None
     if args.sweep is not None:
         if args.t_end is None or args.dt is None:
-            raise CommandError("--sweep needs --t-end and --dt")
+            raise CommandError("--sweep needs --t-end and --dt (or [run] t_end, dt in --config)")
         if args.sweep < 2:
             raise CommandError(f"--sweep {args.sweep}: needs at least 2 frequencies")
         sweep = response_sweep(model, np.linspace(lo, hi, args.sweep), t_end=args.t_end,

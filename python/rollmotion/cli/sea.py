@@ -9,7 +9,7 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from ._common import CommandError, add_model_options, model_from
+from ._common import CommandError, add_model_options, model_from, read_config
 
 
 def add(sub: Any) -> None:
@@ -22,7 +22,8 @@ def add(sub: Any) -> None:
         "spectrum from a CSV file, one realisation per trajectory (rm.sweep with "
         "sea=rm.waves.Seaway), and prints the capsize probability and rate with their 95 % "
         "intervals, the significant roll amplitude and the spectral (linear and equivalent "
-        "linear) estimates. Angles in rad, times in s.",
+        "linear) estimates. Angles in rad, times in s. The file's [initial] x0, v0 and [run] "
+        "t_end (the exposure), dt, capsize_angle are used too, options winning.",
     )
     add_model_options(p, "TOML file with [damping] and [restoring] (no [forcing]: the sea is)")
     sea = p.add_argument_group("the sea")
@@ -38,23 +39,26 @@ def add(sub: Any) -> None:
     sea.add_argument("--effective-slope", type=float, default=1.0,
                      help="effective wave-slope coefficient r (default 1)")  # fmt: skip
     run = p.add_argument_group("the run")
-    run.add_argument("--exposure", type=float, required=True, help="exposure per realisation (s)")
-    run.add_argument("--dt", type=float, required=True, help="RK4 step (s)")
+    run.add_argument("--exposure", type=float,
+                     help="exposure per realisation (s); required here or as [run] t_end in "
+                     "--config")  # fmt: skip
+    run.add_argument("--dt", type=float,
+                     help="RK4 step (s); required here or as [run] dt in --config")  # fmt: skip
     run.add_argument("--realisations", type=int, required=True, help="number of realisations")
     run.add_argument("--seed", type=int, default=1, help="seed of the seaway (default 1)")
     run.add_argument("--components", type=int, help="harmonics per realisation (default 100)")
     run.add_argument("--rayleigh", action="store_true", help="Rayleigh amplitudes")
     run.add_argument("--capsize-angle", type=float,
-                     help="capsize when |x| exceeds this (rad; default: angle of vanishing "
-                     "stability)")  # fmt: skip
+                     help="capsize when |x| exceeds this (rad; default: [run] capsize_angle "
+                     "of --config, else the angle of vanishing stability)")  # fmt: skip
     run.add_argument(
         "--warmup",
         type=float,
         default=0.0,
         help="seconds left out of the roll rms and capsize rate (default 0)",
     )
-    run.add_argument("--x0", type=float, default=0.0, help="initial roll angle (rad)")
-    run.add_argument("--v0", type=float, default=0.0, help="initial roll velocity (rad/s)")
+    run.add_argument("--x0", type=float, help="initial roll angle (rad; default: 0)")
+    run.add_argument("--v0", type=float, help="initial roll velocity (rad/s; default: 0)")
     run.add_argument("--store", type=Path, help="folder keeping finished blocks (resumable)")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
     out = p.add_argument_group("output")
@@ -116,7 +120,12 @@ def _sea(args: argparse.Namespace) -> int:
     from .. import waves
     from .._sweep import sweep
 
-    model = model_from(args)
+    reads = {"x0": "x0", "v0": "v0", "t_end": "exposure", "dt": "dt",
+             "capsize_angle": "capsize_angle"}  # fmt: skip
+    config = read_config(args, "sea", reads, ("t_end", "dt"))
+    args.x0 = 0.0 if args.x0 is None else args.x0
+    args.v0 = 0.0 if args.v0 is None else args.v0
+    model = model_from(args, config)
     if model.forcing is not None:
         raise CommandError("the sea is the wave moment: remove [forcing] and --amplitude, "
                            "--frequency, --phase")  # fmt: skip

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ._common import RUN_OPTIONS, CommandError, add_model_options, model_from, read_toml
+from ._common import RUN_OPTIONS, add_model_options, model_from, read_config
 
 
 def add(sub: Any) -> None:
@@ -32,14 +32,9 @@ def add(sub: Any) -> None:
 def _simulate(args: argparse.Namespace) -> int:
     from ..simulate import simulate
 
-    config = read_toml(args.config) if args.config else {}
-    run = {}
-    for option, (table, key, default, _) in RUN_OPTIONS.items():
-        value = getattr(args, option)
-        run[option] = value if value is not None else config.get(table, {}).get(key, default)
-    for required in ("t_end", "dt"):
-        if run[required] is None:
-            raise CommandError(f"--{required.replace('_', '-')} is required (or [run] {required})")
+    config = read_config(args, "simulate", {name: name for name in RUN_OPTIONS}, ("t_end", "dt"))
+    run: dict[str, Any] = {name: default if getattr(args, name) is None else getattr(args, name)
+           for name, (_, _, default, _) in RUN_OPTIONS.items()}  # fmt: skip
     model = model_from(args, config)
     x0, v0 = run.pop("x0"), run.pop("v0")
     traj = simulate(model, x0, v0, **run)

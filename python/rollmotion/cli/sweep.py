@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from . import _common
 from ._common import add_grid_options, add_model_options, grid_states, model_from, read_initial
 
 
@@ -18,7 +19,8 @@ def add(sub: Any) -> None:
         description="RK4 from every initial state of a grid (--x-range, --v-range, --n) or of a "
         "CSV file (--initial, columns x0, v0 and optionally coefficients d1, d2, d3, s2, c1, c3, "
         "c5, amplitude varying per trajectory); writes max |x|, status, capsize time and final "
-        "state per trajectory as CSV.",
+        "state per trajectory as CSV. --config gives the model and [run] t_end, dt, "
+        "capsize_angle (options winning).",
     )
     add_model_options(p)
     p.add_argument("--initial", type=Path, help="CSV file of initial states (and coefficients)")
@@ -35,7 +37,8 @@ def _sweep(args: argparse.Namespace) -> int:
 
     from .._sweep import SWEEP_PARAMS, sweep
 
-    model = model_from(args)
+    config = _common.read_config(args, "sweep", _common.GRID_READS, ("t_end", "dt"))
+    model = model_from(args, config)
     if args.initial is not None:
         columns = read_initial(args.initial, SWEEP_PARAMS)
         x0, v0 = columns.pop("x0"), columns.pop("v0")
