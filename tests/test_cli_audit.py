@@ -175,6 +175,51 @@ def test_a_toml_file_that_is_not_utf8_is_one_line_naming_it(tmp_path):
     one_error_line(result, "--config b.toml: not UTF-8 text (byte 0xff at position 0)")
 
 
+# -- item 12: simulate to standard output says why a run stopped --------------------------------
+@pytest.mark.parametrize(
+    ("options", "c3", "x0", "v0", "angle", "status"),
+    [
+        (["--c3", "-1", "--x0", "0.9", "--v0", "0.6", "--capsize-angle", "1"], -1.0, 0.9, 0.6,
+         1.0, "capsized"),
+        (["--c3", "1", "--x0", "1e100"], 1.0, 1e100, 0.0, None, "non_finite"),
+    ],
+)  # fmt: skip
+def test_simulate_to_stdout_reports_a_run_that_stopped(options, c3, x0, v0, angle, status,
+                                                       tmp_path):  # fmt: skip
+    model = rm.RollModel(rm.Damping(), rm.Restoring(1.0, c3))
+    traj = rm.simulate(model, x0, v0, t_end=10.0, dt=0.1, capsize_angle=angle)
+    assert traj.status.value == status
+    args = ["simulate", "--c1", "1", *options, "--t-end", "10", "--dt", "0.1"]
+    result = run(*args)
+    assert result.returncode == 0, result.stderr
+    assert len(result.stdout.splitlines()) == 1 + len(traj)  # the CSV is still all there
+    line = f"{len(traj)} points, status {status} at t = {traj.t_status:g} s"
+    assert result.stderr.startswith(f"rollmotion simulate: {line} (")
+    assert len(result.stderr.splitlines()) == 1
+    # the same status line, and the same exit code, as with --out
+    written = run(*args, "--out", str(tmp_path / "t.csv"))
+    assert written.returncode == result.returncode
+    assert f"wrote {tmp_path / 't.csv'}: {line} (" in written.stderr
+
+
+def test_simulate_to_stdout_reports_leaving_the_gz_table(tmp_path):
+    (tmp_path / "gz.csv").write_text("angle,gz\n0,0\n20,0.38\n40,0.6\n60,0.3\n80,-0.2\n")
+    (tmp_path / "gz.toml").write_text(
+        "[restoring]\ngz_table = 'gz.csv'\nunits = 'deg'\nnatural_frequency = 0.5\n"
+    )
+    result = run("simulate", "--config", "gz.toml", "--x0", "1.5", "--t-end", "1", "--dt", "0.1",
+                 "--capsize-angle", "10", cwd=tmp_path)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert np.isnan(columns(result.stdout)["a"][0])  # x0 = 1.5 rad is past the table's 80 deg
+    stopped = "1 points, status out_of_range at t = 0 s (a step left the GZ table's angles"
+    assert stopped in result.stderr
+
+
+def test_simulate_to_stdout_is_quiet_when_the_run_completes():
+    result = run("simulate", "--c1", "1", "--x0", "0.1", "--t-end", "1", "--dt", "0.1")
+    assert result.returncode == 0 and result.stderr == ""
+
+
 # -- item 13: every coefficient option states its unit in --help --------------------------------
 UNITS = {
     "--d1": "(1/s)", "--d2": "(1/rad)", "--d3": "(s/rad^2)", "--s2": "(1/rad)",

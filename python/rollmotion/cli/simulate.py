@@ -30,7 +30,7 @@ def add(sub: Any) -> None:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from ..simulate import simulate
+    from ..simulate import Status, simulate
 
     config = read_config(args, "simulate", {name: name for name in RUN_OPTIONS}, ("t_end", "dt"))
     run: dict[str, Any] = {name: default if getattr(args, name) is None else getattr(args, name)
@@ -38,10 +38,21 @@ def _simulate(args: argparse.Namespace) -> int:
     model = model_from(args, config)
     x0, v0 = run.pop("x0"), run.pop("v0")
     traj = simulate(model, x0, v0, **run)
+    status = (f"{len(traj)} points, status {traj.status.value} at t = {traj.t_status:g} s"
+              f"{_WHY.get(traj.status.value, '')}")  # fmt: skip
     if args.out is None:
         sys.stdout.write(traj.to_csv_text())
+        if traj.status is not Status.COMPLETED:  # the CSV alone does not say why it stops
+            print(f"rollmotion simulate: {status}", file=sys.stderr)
     else:
         traj.to_csv(args.out)
-        print(f"wrote {args.out}: {len(traj)} points, status {traj.status.value} "
-              f"at t = {traj.t_status:g} s", file=sys.stderr)  # fmt: skip
+        print(f"wrote {args.out}: {status}", file=sys.stderr)
     return 0
+
+
+#: Why a run stopped before t_end (by its status), after the status line.
+_WHY = {
+    "capsized": " (|x| passed capsize_angle)",
+    "non_finite": " (the state overflowed; check --dt and the model)",
+    "out_of_range": " (a step left the GZ table's angles; the moment beyond them is unknown)",
+}
