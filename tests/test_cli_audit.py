@@ -168,6 +168,39 @@ def test_parametric_uses_the_files_initial_and_run_tables(tmp_path):
     assert (tmp_path / "map.csv").read_text() == (tmp_path / "api.csv").read_text()
 
 
+# -- item 7: a model without a safe well: the basin is printed and plotted, integrity n/a -------
+HARDENING = ["--c1", "1", "--c3", "1", "--d1", "0.1", "--amplitude", "0.05", "--frequency", "0.85",
+             "--x-range", "-1", "1", "--v-range", "-1", "1", "--capsize-angle", "0.8",
+             "--n", "11", "11", "--t-end", "10", "--dt", "0.1"]  # fmt: skip
+
+
+SHIP_OPTIONS = ["--d1", "0.1", "--c1", "1", "--c3", "-1", "--amplitude", "0.05", "--frequency",
+                "0.85"]  # fmt: skip
+
+
+def test_basin_of_a_model_without_a_safe_well_prints_and_plots(tmp_path):
+    pytest.importorskip("matplotlib")
+    result = run("basin", *HARDENING, "--plot", "b.png", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    model = rm.RollModel(rm.Damping(0.1), rm.Restoring(1.0, 1.0), rm.Harmonic(0.05, 0.85))
+    basin = rm.safe_basin(model, (-1, 1), (-1, 1), n=(11, 11), t_end=10.0, dt=0.1,
+                          capsize_angle=0.8)  # fmt: skip
+    assert 0 < basin.safe_fraction < 1
+    assert f"safe {basin.safe_fraction:.3f}" in result.stdout
+    assert "integrity n/a (no safe well: the model has no angle of vanishing stability)" in (
+        result.stdout
+    )
+    assert (tmp_path / "b.png").stat().st_size > 5000
+    assert "wrote b.png" in result.stderr
+
+
+def test_basin_whose_grid_misses_the_safe_well_says_so():
+    result = run("basin", *SHIP_OPTIONS, "--x-range", "1.5", "2", "--v-range", "1.5", "2",
+                 "--n", "3", "3", "--t-end", "1", "--dt", "0.1")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert "integrity n/a (no grid point lies in the safe well" in result.stdout
+
+
 # -- item 11: a TOML file that is not UTF-8 -----------------------------------------------------
 def test_a_toml_file_that_is_not_utf8_is_one_line_naming_it(tmp_path):
     (tmp_path / "b.toml").write_bytes(b"\xff\xfe[restoring]\n")
