@@ -55,9 +55,14 @@ def test_density_is_the_dnv_formula_and_moments_match_quadrature(gamma):
     wp = 2 * math.pi / tp
     lo, hi = s.frequency[0], s.frequency[-1]
     for n in (0, 1, 2):
-        exact = quad(lambda w, n=n: w**n * dnv_jonswap(w, hs, tp, gamma), lo, hi, points=[wp],
-                     limit=400, epsabs=0, epsrel=1e-12)[0]  # fmt: skip
-        assert s.moment(n) == pytest.approx(exact, rel=2e-6), n
+        on_grid = quad(lambda w, n=n: w**n * dnv_jonswap(w, hs, tp, gamma), lo, hi, points=[wp],
+                       limit=400, epsabs=0, epsrel=1e-12)[0]  # fmt: skip
+        grid = np.trapezoid(s.frequency**n * s.density, s.frequency)
+        assert grid == pytest.approx(on_grid, rel=2e-6), n
+        # the moments add the closed form's tail beyond the grid (below it: < 1e-40 of m0)
+        beyond = quad(lambda w, n=n: w**n * dnv_jonswap(w, hs, tp, gamma), hi, np.inf,
+                      epsabs=0, epsrel=1e-12)[0]  # fmt: skip
+        assert s.moment(n) == pytest.approx(on_grid + beyond, rel=2e-6), n
     assert s.tz == pytest.approx(2 * math.pi * math.sqrt(s.moment(0) / s.moment(2)), rel=1e-15)
     assert s.t1 == pytest.approx(2 * math.pi * s.moment(0) / s.moment(1), rel=1e-15)
 

@@ -38,7 +38,9 @@ def spectrum(
     ax : matplotlib.axes.Axes, optional
         Draw into these axes instead of a new figure.
     label : str, optional
-        The legend label; by default the quantity with Hs, Tp and Tz (waves) or std and peak.
+        The legend label; by default the quantity with Hs, Tp and Tz (waves; those of the
+        closed form for :func:`~rollmotion.waves.jonswap` and
+        :func:`~rollmotion.waves.pierson_moskowitz`, tail included) or std and peak.
     **style
         matplotlib line keywords (color, ls, lw, ...).
 
@@ -56,7 +58,9 @@ def spectrum(
     figure, ax = figure_and_axes(ax)
     if label is None:
         label = s.quantity
-        if s.quantity == "wave elevation":
+        if not s.m0 > 0:
+            label += ": no energy"
+        elif s.quantity == "wave elevation":
             label += f": Hs {s.hs:.3g} m, Tp {s.tp:.3g} s, Tz {s.tz:.3g} s"
         else:
             label += f": std {s.std:.3g}, peak {s.peak_frequency:.3g} rad/s"

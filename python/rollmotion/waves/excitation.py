@@ -128,6 +128,9 @@ def excitation(
     Returns
     -------
     Excitation
+        On the wave spectrum's grid, with moments of that grid alone: the ω⁻⁵ tail beyond it
+        that the moments of a :func:`jonswap` or :func:`pierson_moskowitz` add is not part of
+        S_F, nor of the realisations drawn from it.
 
     Raises
     ------
@@ -152,7 +155,8 @@ def beam_sea(
     α(t) the slope of the deep-water wave surface (slope amplitude k·ζ, k = ω²/g), r the
     effective wave-slope coefficient, k0 = R0'(0) the model's restoring stiffness (c1 for a
     polynomial, ωn² for a GZ curve). The slope spectrum falls only as 1/ω at high frequency,
-    so Var F grows with the grid's upper end; the roll, filtered by the ship, does not.
+    so Var F grows with the grid's upper end; the roll, filtered by the ship, does not. S_F is
+    on the wave spectrum's grid (see :func:`excitation`).
 
     Parameters
     ----------

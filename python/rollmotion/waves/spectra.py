@@ -6,8 +6,11 @@
     H_s = 4\\sqrt{m_0}, \\quad T_z = 2\\pi\\sqrt{m_0/m_2}, \\quad T_1 = 2\\pi m_0/m_1
 
 ω in rad/s and S(ω) in m²·s/rad (m² per rad/s), both sampled on a grid; every moment is the
-trapezoidal integral over that grid, so a grid that does not hold the spectrum says so in its
-``hs``.
+trapezoidal integral over that grid. A spectrum of :func:`pierson_moskowitz` or :func:`jonswap`
+also carries its closed-form ω⁻⁵ tail beyond the grid, whose integral its moments add (a PM's
+tail beyond the default grid's 6·ωp holds 0.1 % of m0, but 3.5 % of m2, which sets Tz); what
+is realised (:func:`beam_sea`, the seaway's components) is the grid alone. A grid that does not
+hold the spectrum is flagged with a :class:`~rollmotion.RangeWarning` when it is built.
 """
 
 from __future__ import annotations
@@ -15,8 +18,9 @@ from __future__ import annotations
 import math
 import os
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -38,8 +42,13 @@ DEFAULT_POINTS = 2000
 # the default grid spans [0.3, 6]·ωp: below 0.3·ωp the PM density is below 1e-40 of its peak;
 # above 6·ωp lies 0.1 % of m0 (the ω⁻⁵ tail: 1.25·(ωp/ω)⁴ of m0), so Hs is within 0.05 %
 _GRID = (0.3, 6.0)
-# a spectrum whose Hs from its moments is off the nominal Hs by more than this is flagged
+# a spectrum whose Hs over its grid is off the nominal Hs by more than this is flagged
 _HS_TOLERANCE = 0.01
+# beyond a grid's end where JONSWAP's peak factor γ^exp(...) is 1 within this, the density is
+# A_γ·S_PM and its tail has a closed form (at 6·ωp the exponent is −1543: exactly 1)
+_PEAK_FACTOR_ONE = 1e-15
+# DNV's normalising factor A_γ = 1 − 0.287·ln γ is > 0 for γ below this (e^(1/0.287) ≈ 32.6)
+_GAMMA_MAX = math.exp(1.0 / 0.287)
 
 
 def default_frequencies(tp: float, points: int = DEFAULT_POINTS) -> FloatArray:
@@ -91,12 +100,14 @@ class Spectrum:
     ------
     InvalidArgumentError
         Arrays of different lengths, fewer than 2 points, a non-finite or negative value,
-        frequencies not strictly increasing.
+        frequencies not strictly increasing, ``parameters`` not a mapping.
 
     Notes
     -----
-    Between grid points the density is linear; the moments are trapezoidal sums, the exact
-    integrals of that interpolant up to ωⁿ.
+    Between grid points the density is linear; the moments are trapezoidal sums of ωⁿ·S over
+    the grid. A spectrum made by :func:`pierson_moskowitz` or :func:`jonswap` adds to them the
+    exact integral of its closed form beyond the grid's last frequency (see :meth:`moment`);
+    one built from arrays has only its grid. The arrays are copies of those given, read-only.
     """
 
     frequency: FloatArray
@@ -104,6 +115,10 @@ class Spectrum:
     quantity: str = "wave elevation"
     unit: str = "m²·s/rad"
     parameters: dict[str, float] = field(default_factory=dict)
+    # (C, B) of the density C·ω⁻⁵·exp(−B·ω⁻⁴) beyond the grid, whose integral the moments add;
+    # set by the parametric constructors. Not a field: a sweep store's identity (the fields)
+    # stays that of the arrays, which alone decide what is realised.
+    _tail: ClassVar[tuple[float, float] | None] = None
 
     def __post_init__(self) -> None:
         w = finite_array("frequency", self.frequency)
@@ -127,6 +142,12 @@ class Spectrum:
         if negative.size:
             i = int(negative[0])
             raise InvalidArgumentError(f"density[{i}] = {s[i]}: must be >= 0")
+        if not isinstance(self.parameters, Mapping):
+            raise InvalidArgumentError(
+                f"parameters = {shown(self.parameters)}: must be a dict (name to value)"
+            )
+        # copies: freezing the caller's arrays, or a view whose base can still change, would not
+        w, s = w.copy(), s.copy()
         w.setflags(write=False)
         s.setflags(write=False)
         object.__setattr__(self, "frequency", w)
@@ -197,7 +218,23 @@ class Spectrum:
 
     # -- moments and periods -------------------------------------------------------------------
     def moment(self, n: float) -> float:
-        """m_n = ∫ ωⁿ·S(ω) dω over the grid (trapezoidal), in the density's unit × (rad/s)ⁿ⁺¹.
+        """m_n = ∫ ωⁿ·S(ω) dω, in the density's unit × (rad/s)ⁿ⁺¹: the trapezoidal sum over the
+        grid, plus, for a spectrum of :func:`pierson_moskowitz` or :func:`jonswap`, the exact
+        integral of its ω⁻⁵ tail beyond the grid's last frequency ω_c.
+
+        .. math:: \\int_{\\omega_c}^\\infty \\omega^n C\\,\\omega^{-5} e^{-B\\omega^{-4}}\\,d\\omega
+                  = \\tfrac{C}{4} B^{(n-4)/4}\\, \\gamma\\!\\left(1 - \\tfrac{n}{4},\\,
+                  B\\,\\omega_c^{-4}\\right),
+                  \\qquad C = \\tfrac{5}{16} A_\\gamma H_s^2 \\omega_p^4,
+                  \\quad B = \\tfrac{5}{4}\\omega_p^4
+
+        γ(a, x) the lower incomplete gamma function. Beyond ω_c a JONSWAP is A_γ·S_PM exactly
+        (its peak factor is 1 there to 1e-15; on a grid ending closer to ωp no tail is added).
+        With the default grid's tail, beyond 6·ωp, m0 gains 0.1 %, m1 0.6 % and m2 3.6 % for a
+        PM (2.8 % for a JONSWAP of γ = 3.3), which lengthened Tz by 1.4 to 1.7 % without it. The
+        moments of order n >= 4 of such a spectrum are infinite (the ω⁻⁵ tail), and returned
+        as inf. What a seaway realises is the grid alone: an :class:`Excitation` built on the
+        grid, whose moments have no tail.
 
         Parameters
         ----------
@@ -217,7 +254,22 @@ class Spectrum:
         w = self.frequency
         if n < 0 and w[0] == 0.0:
             raise InvalidArgumentError(f"n = {n}: a negative moment needs a grid above ω = 0")
-        return float(np.trapezoid(w**n * self.density, w))
+        return float(np.trapezoid(w**n * self.density, w)) + self._tail_moment(n)
+
+    def _tail_moment(self, n: float) -> float:
+        """∫ ωⁿ·C·ω⁻⁵·exp(−B·ω⁻⁴) dω beyond the grid (0 without a tail), in closed form."""
+        if self._tail is None:
+            return 0.0
+        c, b = self._tail
+        if c == 0.0:
+            return 0.0
+        if n >= 4.0:
+            return math.inf
+        from scipy.special import gamma, gammainc
+
+        a = 1.0 - n / 4.0
+        u = b / float(self.frequency[-1]) ** 4
+        return float(0.25 * c * b ** (-a) * gamma(a) * gammainc(a, u))
 
     @property
     def m0(self) -> float:
@@ -251,31 +303,63 @@ class Spectrum:
                 return float(x1 - 0.5 * num / den)
         return float(w[i])
 
+    def _energy(self) -> float:
+        """m0, or an error for a spectrum without energy (which has no period)."""
+        m0 = self.m0
+        if not m0 > 0:
+            raise InvalidArgumentError(
+                f"{self.quantity} spectrum: has no energy (m0 = {m0:g}), so it has no period"
+            )
+        return m0
+
     @property
     def tp(self) -> float:
-        """The peak period 2π/ωp (s)."""
-        return 2.0 * math.pi / self.peak_frequency
+        """The peak period 2π/ωp (s); inf for a density that peaks at ω = 0.
+
+        Raises
+        ------
+        InvalidArgumentError
+            The spectrum has no energy (S = 0 everywhere).
+        """
+        self._energy()
+        wp = self.peak_frequency
+        return 2.0 * math.pi / wp if wp > 0 else math.inf
 
     @property
     def tz(self) -> float:
-        """The mean zero up-crossing period 2π·√(m0/m2) (s)."""
-        return 2.0 * math.pi * math.sqrt(self.m0 / self.moment(2))
+        """The mean zero up-crossing period 2π·√(m0/m2) (s); inf when m2 = 0 (all the energy
+        at ω = 0).
+
+        Raises
+        ------
+        InvalidArgumentError
+            The spectrum has no energy (S = 0 everywhere).
+        """
+        m0, m2 = self._energy(), self.moment(2)
+        return 2.0 * math.pi * math.sqrt(m0 / m2) if m2 > 0 else math.inf
 
     @property
     def t1(self) -> float:
-        """The mean period 2π·m0/m1 (s)."""
-        return 2.0 * math.pi * self.m0 / self.moment(1)
+        """The mean period 2π·m0/m1 (s); inf when m1 = 0 (all the energy at ω = 0).
+
+        Raises
+        ------
+        InvalidArgumentError
+            The spectrum has no energy (S = 0 everywhere).
+        """
+        m0, m1 = self._energy(), self.moment(1)
+        return 2.0 * math.pi * m0 / m1 if m1 > 0 else math.inf
 
     def __len__(self) -> int:
         return len(self.frequency)
 
     def __repr__(self) -> str:
-        built = ", ".join(f"{k}={v:g}" for k, v in self.parameters.items())
+        built = ", ".join(f"{k}={_brief(v)}" for k, v in self.parameters.items())
         built = f" [{built}]" if built else ""
+        energy = f"std {self.std:.4g}, Tp {self.tp:.4g} s" if self.m0 > 0 else "no energy"
         return (
             f"Spectrum({self.quantity}{built}: {len(self)} points over "
-            f"{self.frequency[0]:.4g}..{self.frequency[-1]:.4g} rad/s, "
-            f"std {self.std:.4g}, Tp {self.tp:.4g} s)"
+            f"{self.frequency[0]:.4g}..{self.frequency[-1]:.4g} rad/s, {energy})"
         )
 
     # -- output --------------------------------------------------------------------------------
@@ -340,6 +424,13 @@ class Spectrum:
         return spectrum(self, path, ax, **kwargs)
 
 
+def _brief(value: Any) -> str:
+    """A parameter's value as a repr shows it: numbers with :g, anything else by its repr."""
+    if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
+        return f"{value:g}"
+    return shown(value)
+
+
 def _check_sea_state(hs: Any, tp: Any) -> tuple[float, float]:
     hs = finite_float("hs", hs)
     tp = finite_float("tp", tp)
@@ -360,17 +451,48 @@ def _grid(frequency: ArrayLike | None, tp: float) -> FloatArray:
 
 
 def _pm_shape(w: FloatArray, hs: float, wp: float) -> FloatArray:
-    # 5/16·Hs²·ωp⁴·ω⁻⁵·exp(-5/4·(ω/ωp)⁻⁴), written in r = ωp/ω to keep the powers small
+    # 5/16·Hs²·ωp⁴·ω⁻⁵·exp(-5/4·(ω/ωp)⁻⁴), written in r = ωp/ω to keep the powers small;
+    # hs·hs, not hs**2, which raises OverflowError (an overflow is named by _checked_density)
     r = wp / w
-    return np.asarray(5.0 / 16.0 * hs**2 / wp * r**5 * np.exp(-1.25 * r**4))
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.asarray(5.0 / 16.0 * (hs * hs) / wp * r**5 * np.exp(-1.25 * r**4))
+
+
+def _checked_density(density: FloatArray, hs: float, tp: float) -> FloatArray:
+    """The density, or an error naming hs and tp when it overflows or underflows to nothing."""
+    if not np.all(np.isfinite(density)):
+        raise InvalidArgumentError(
+            f"hs = {shown(hs)}, tp = {shown(tp)}: the spectral density (of order "
+            "5/16·Hs²·Tp/(2π) m²·s/rad) overflows a float (give Hs in m and Tp in s)"
+        )
+    if not np.any(density > 0):
+        raise InvalidArgumentError(
+            f"hs = {shown(hs)}, tp = {shown(tp)}: the spectral density underflows to 0 on the "
+            "grid (give Hs in m and Tp in s, and a grid around ωp = 2π/Tp)"
+        )
+    return density
+
+
+def _with_tail(spectrum: Spectrum, scale: float, wp: float, *, pm_beyond: bool) -> Spectrum:
+    """``spectrum`` with the tail C·ω⁻⁵·exp(−B·ω⁻⁴) beyond its grid, C = scale·5/16·Hs²·ωp⁴ and
+    B = 5/4·ωp⁴, when the density beyond the grid is that form (``pm_beyond``).
+    """
+    if pm_beyond:
+        hs = spectrum.parameters["hs"]
+        c = scale * 5.0 / 16.0 * (hs * hs) * wp**4
+        b = 1.25 * wp**4
+        if math.isfinite(c) and math.isfinite(b):
+            object.__setattr__(spectrum, "_tail", (c, b))
+    return spectrum
 
 
 def _check_hs(spectrum: Spectrum, hs: float, what: str) -> Spectrum:
-    found = spectrum.hs
+    # the grid's own Hs (without the tail): what a seaway on this grid realises
+    w = spectrum.frequency
+    found = 4.0 * math.sqrt(float(np.trapezoid(spectrum.density, w)))
     if abs(found / hs - 1.0) > _HS_TOLERANCE:
-        w = spectrum.frequency
         warnings.warn(
-            f"{what}: Hs from the moments over {w[0]:.4g}..{w[-1]:.4g} rad/s is {found:.4g} m, "
+            f"{what}: Hs over the grid {w[0]:.4g}..{w[-1]:.4g} rad/s is {found:.4g} m, "
             f"{found / hs - 1.0:+.1%} off hs = {hs:g} m (a grid that does not hold the spectrum, "
             "or γ outside 1..7 where A_γ normalises it)",
             RangeWarning,
@@ -399,19 +521,28 @@ def pierson_moskowitz(hs: float, tp: float, *, frequency: ArrayLike | None = Non
     Returns
     -------
     Spectrum
-        In m²·s/rad. Its ``hs`` is that of the grid; a :class:`~rollmotion.RangeWarning` says
-        when it is more than 1 % off ``hs`` (a grid that cuts the spectrum).
+        In m²·s/rad. Its moments (``hs``, ``tz``, ``t1``) are those of the closed form: the
+        grid's plus the exact integral of the tail beyond it (see :meth:`Spectrum.moment`), so
+        that Tz = 0.7104·Tp (DNV) on the default grid. A seaway realises the grid alone, whose
+        variance on the default grid is 0.1 % below m0.
+
+    Warns
+    -----
+    RangeWarning
+        The Hs of the grid alone is more than 1 % off ``hs`` (a grid that cuts the spectrum).
 
     Raises
     ------
     InvalidArgumentError
-        hs or tp not finite and > 0, a bad frequency grid.
+        hs or tp not finite and > 0, a density that overflows or underflows (hs of 1e200 m), a
+        bad frequency grid.
     """
     hs, tp = _check_sea_state(hs, tp)
     w = _grid(frequency, tp)
     wp = 2.0 * math.pi / tp
-    s = Spectrum(w, _pm_shape(w, hs, wp), parameters={"hs": hs, "tp": tp})
-    return _check_hs(s, hs, "pierson_moskowitz")
+    density = _checked_density(_pm_shape(w, hs, wp), hs, tp)
+    s = Spectrum(w, density, parameters={"hs": hs, "tp": tp})
+    return _check_hs(_with_tail(s, 1.0, wp, pm_beyond=True), hs, "pierson_moskowitz")
 
 
 def jonswap(
@@ -430,6 +561,10 @@ def jonswap(
     with :func:`pierson_moskowitz`'s S_PM. γ = 1 gives S_PM exactly. A_γ is DNV's normalising
     factor: the Hs of the result is within 0.2 % of ``hs`` for 1 <= γ <= 5 and 0.9 % at γ = 7;
     beyond that it drifts (3.5 % at γ = 10) and a :class:`~rollmotion.RangeWarning` says so.
+    A_γ <= 0 for γ >= e^(1/0.287) ≈ 32.6, which is refused. Beyond the grid (6·ωp by
+    default) the peak factor is 1 and the density A_γ·S_PM: its moments add that tail's exact
+    integral (see :meth:`Spectrum.moment`), so that Tz and T1 are those of the closed form
+    (Tz = 0.7774·Tp at γ = 3.3). A seaway realises the grid alone.
 
     Parameters
     ----------
@@ -447,10 +582,17 @@ def jonswap(
     Spectrum
         In m²·s/rad.
 
+    Warns
+    -----
+    RangeWarning
+        The Hs of the grid alone is more than 1 % off ``hs`` (a grid that cuts the spectrum,
+        or γ > 7).
+
     Raises
     ------
     InvalidArgumentError
-        hs or tp not finite and > 0, γ < 1 or not finite, a bad frequency grid.
+        hs or tp not finite and > 0, γ < 1, γ >= 32.6 (A_γ <= 0) or not finite, a density that
+        overflows or underflows, a bad frequency grid.
 
     References
     ----------
@@ -460,10 +602,19 @@ def jonswap(
     gamma = finite_float("gamma", gamma)
     if gamma < 1:
         raise InvalidArgumentError(f"gamma = {gamma}: must be >= 1 (1 is Pierson-Moskowitz)")
+    scale = 1.0 - 0.287 * math.log(gamma)
+    if not scale > 0:
+        raise InvalidArgumentError(
+            f"gamma = {shown(gamma)}: DNV's A_γ = 1 - 0.287·ln γ = {scale:.3g} is <= 0 for "
+            f"γ >= {_GAMMA_MAX:.3g} (DNV gives γ from 1 to 7)"
+        )
     w = _grid(frequency, tp)
     wp = 2.0 * math.pi / tp
     sigma = np.where(w <= wp, 0.07, 0.09)
     peak = gamma ** np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
-    density = (1.0 - 0.287 * math.log(gamma)) * _pm_shape(w, hs, wp) * peak
+    density = _checked_density(scale * _pm_shape(w, hs, wp) * peak, hs, tp)
     s = Spectrum(w, density, parameters={"hs": hs, "tp": tp, "gamma": gamma})
-    return _check_hs(s, hs, "jonswap")
+    # beyond a grid ending above ωp the peak factor only falls: the density is A_γ·S_PM there
+    # when it is 1 at the end
+    pm_beyond = bool(w[-1] > wp and abs(float(peak[-1]) - 1.0) <= _PEAK_FACTOR_ONE)
+    return _check_hs(_with_tail(s, scale, wp, pm_beyond=pm_beyond), hs, "jonswap")
