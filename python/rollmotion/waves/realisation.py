@@ -38,8 +38,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _rollcore
-from .._validation import finite_float, positive_int
-from ..errors import InvalidArgumentError, RangeWarning
+from .._validation import finite_float, float_array, positive_int
+from ..errors import InvalidArgumentError, OutputTooLargeError, RangeWarning
 from .excitation import Excitation
 
 if TYPE_CHECKING:
@@ -47,6 +47,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_COMPONENTS",
+    "MAX_COMPONENTS",
     "SEAWAY_KEY",
     "Realisation",
     "core_seaway",
@@ -62,8 +63,21 @@ DEFAULT_COMPONENTS = 100
 #: The second word of every seaway's Philox key ("seaway" and a format version), so that the
 #: same seed used for something else draws other numbers.
 SEAWAY_KEY: int = _rollcore.SEAWAY_KEY
+#: The most components a :class:`Seaway` takes (a sweep tile holds about 6 kB per component).
+MAX_COMPONENTS = 1_000_000
 #: A record whose autocorrelation comes back above this within its duration is flagged.
 REPEAT_LIMIT = 0.5
+#: The most (lag, component) pairs :meth:`Realisation.repeat_correlation` evaluates (a few
+#: seconds; at least 64 components are counted); a longer record is searched over its first
+#: lags only, with a warning.
+REPEAT_WORK = 2**31
+# the repeat check's blocks: lags per block, phasors per table (E and C, complex: 32 MB), and
+# values of ρ per group of blocks (16 MB)
+_LAG_BLOCK = 4096
+_TABLE_VALUES = 2**21
+_GROUP_VALUES = 2**20
+# bytes of one drawn component in the arrays of `realisations` (amplitude, frequency, phase)
+_COMPONENT_BYTES = 3 * 8
 
 AmplitudeKind = Literal["equal", "rayleigh"]
 
@@ -120,6 +134,18 @@ def core_seaway(
     return _core(excitation, seed, n, amplitudes)
 
 
+def _check_size(count: int, n: int, max_bytes: int) -> None:
+    """Refuses arrays of 3·count·n doubles beyond ``max_bytes``, before the core allocates."""
+    size = _COMPONENT_BYTES * count * (n + 1)  # and one realisation's scratch
+    if size > max_bytes:
+        asked = f"count = {count}, components = {n}" if count > 1 else f"components = {n}"
+        raise OutputTooLargeError(
+            f"{asked}: the components would take {size} bytes ({size / 2**30:.3f} GiB), more "
+            f"than max_bytes = {max_bytes} ({max_bytes / 2**30:.3f} GiB): ask for fewer "
+            "trajectories or components, or raise max_bytes"
+        )
+
+
 def realisations(
     excitation: Excitation,
     *,
@@ -128,6 +154,7 @@ def realisations(
     count: int,
     components: int | None = None,
     amplitudes: AmplitudeKind = "equal",
+    max_bytes: int = _rollcore.DEFAULT_MAX_BYTES,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(amplitude, frequency, phase), each (count, N), of trajectories ``first..first + count``
     of the seaway ``seed``, as the sweep draws them.
@@ -146,6 +173,9 @@ def realisations(
         N, the number of harmonics (default :data:`DEFAULT_COMPONENTS`).
     amplitudes : {"equal", "rayleigh"}
         √(2·m0/N) each, or Rayleigh with that mean square.
+    max_bytes : int
+        The most memory (bytes) the arrays may take, 3·8·count·N (default 2 GiB, as
+        :func:`rollmotion.sweep`).
 
     Returns
     -------
@@ -155,7 +185,11 @@ def realisations(
     Raises
     ------
     InvalidArgumentError
-        Not an Excitation, one without energy, a bad seed, index, count or number of components.
+        Not an Excitation, one without energy, a bad seed, index, count, number of components
+        or max_bytes.
+    OutputTooLargeError
+        Arrays beyond ``max_bytes``, refused before anything is allocated; the message names
+        ``count`` and ``components`` and gives the size.
     """
     excitation = _check_excitation(excitation)
     n = DEFAULT_COMPONENTS if components is None else positive_int("components", components)
@@ -163,6 +197,7 @@ def realisations(
     first = index_value(first)
     if first + count > 2**64:
         raise InvalidArgumentError(f"first + count = {first + count}: must be <= 2**64")
+    _check_size(count, n, positive_int("max_bytes", max_bytes))
     core = core_seaway(excitation, seed_value(seed), n, _kind(amplitudes))
     return core.components(first, count)
 
@@ -174,6 +209,7 @@ def draw_components(
     index: int,
     components: int | None = None,
     amplitudes: AmplitudeKind = "equal",
+    max_bytes: int = _rollcore.DEFAULT_MAX_BYTES,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(amplitude, frequency, phase) of trajectory ``index`` of the seaway ``seed``: arrays of N
     components, in rad/s², rad/s and rad; see the module's description of how they are drawn.
@@ -190,6 +226,8 @@ def draw_components(
         N, the number of harmonics (default :data:`DEFAULT_COMPONENTS`).
     amplitudes : {"equal", "rayleigh"}
         √(2·m0/N) each, or Rayleigh with that mean square.
+    max_bytes : int
+        The most memory (bytes) the arrays may take, 3·8·N (default 2 GiB).
 
     Returns
     -------
@@ -199,10 +237,14 @@ def draw_components(
     Raises
     ------
     InvalidArgumentError
-        Not an Excitation, one without energy, a bad seed, index or number of components.
+        Not an Excitation, one without energy, a bad seed, index, number of components or
+        max_bytes.
+    OutputTooLargeError
+        Arrays beyond ``max_bytes`` (N above 89 million by default), refused before anything is
+        allocated.
     """
     a, w, p = realisations(excitation, seed=seed, first=index, count=1, components=components,
-                           amplitudes=amplitudes)  # fmt: skip
+                           amplitudes=amplitudes, max_bytes=max_bytes)  # fmt: skip
     return a[0], w[0], p[0]
 
 
@@ -242,8 +284,13 @@ class Realisation:
         -------
         ndarray
             F(t) (rad/s², a moment per unit roll inertia), of the shape of ``t``.
+
+        Raises
+        ------
+        InvalidArgumentError
+            ``t`` not an array of finite real numbers.
         """
-        t = np.asarray(t, dtype=np.float64)
+        t = float_array("t", t, ndim=None, finite=True)
         flat = t.ravel()
         out = np.empty_like(flat)
         step = max(1, 2_000_000 // max(1, len(self)))
@@ -285,41 +332,56 @@ class Realisation:
         The largest autocorrelation ρ(τ) = Σa²·cos(ωτ) / Σa² over lags τ from twice the time
         ρ first falls below 1/2 up to the duration: 1 for a record that repeats exactly (an
         equally spaced set of frequencies at τ = 2π/Δω), about √(2·ln(B·T)/N) for N random
-        frequencies over a band B.
+        frequencies over a band B. A record shorter than that (ρ does not fall below 1/2
+        within it: shorter than its correlation time) has no lag at which to repeat: 0.
+
+        The lags are spaced π/(8·ω_max) (ρ within 2 % of its maxima) and ρ is evaluated as
+        complex phasor products, in blocks. At most ``REPEAT_WORK`` (lag, component) pairs
+        are evaluated: a longer record is searched over its first lags only, with a warning,
+        and the result is then a lower bound.
 
         Parameters
         ----------
         duration : float, optional
-            The record length (s); by default the realisation's own.
+            The record length (s), > 0; by default the realisation's own.
 
         Returns
         -------
         float
             The largest ρ(τ), between 0 and 1.
 
+        Warns
+        -----
+        RangeWarning
+            The record is too long to search in full (more than ``REPEAT_WORK`` lags ×
+            components): the lags searched and the duration are given.
+
         Raises
         ------
         InvalidArgumentError
-            A ``duration`` that is not finite.
+            A ``duration`` that is not finite and > 0.
         """
         duration = self.duration if duration is None else finite_float("duration", duration)
+        if not duration > 0:
+            raise InvalidArgumentError(f"duration = {duration}: must be > 0 (s)")
         weights = self.amplitude**2 / np.sum(self.amplitude**2)
         w = self.frequency
+        n = len(w)
         # lags fine enough for the highest frequency (a quarter of its period / π)
-        dtau = math.pi / (8.0 * float(np.max(w)))
-        tau = np.arange(0.0, duration + dtau, dtau)
-        rho = np.empty_like(tau)
-        step = max(1, 2_000_000 // len(w))
-        for start in range(0, len(tau), step):
-            rho[start : start + step] = (
-                np.cos(np.multiply.outer(tau[start : start + step], w)) @ weights
+        dtau = math.pi / (8.0 * max(float(np.max(np.abs(w))), 1e-300))
+        lags = int(min(duration / dtau, 2.0**62)) + 1
+        most = max(2, REPEAT_WORK // max(n, 64))  # few components: the per-lag work counts
+        if lags > most:
+            warnings.warn(
+                f"repeat_correlation: searched lags up to {(most - 1) * dtau:.4g} s of the "
+                f"duration {duration:g} s only ({lags} lags of {n} components is more than "
+                f"REPEAT_WORK = {REPEAT_WORK}); the value is a lower bound",
+                RangeWarning,
+                stacklevel=2,
             )
-        below = np.flatnonzero(rho < 0.5)
-        if below.size == 0:
-            return 1.0
-        first = int(below[0])
-        rest = rho[2 * first :]
-        return float(rest.max()) if rest.size else 0.0
+            lags = most
+        # 0 when ρ never falls below 1/2: shorter than its correlation time, no lag to repeat at
+        return _repeat_peak(weights, w, dtau, lags)
 
     def __repr__(self) -> str:
         return (
@@ -327,6 +389,36 @@ class Realisation:
             f"{self.frequency.min():.4g}..{self.frequency.max():.4g} rad/s, "
             f"std {math.sqrt(self.variance):.4g} rad/s²)"
         )
+
+
+def _repeat_peak(weights: FloatArray, w: FloatArray, dtau: float, lags: int) -> float:
+    """The largest ρ(j·dτ) = Σ_k weights_k·cos(ω_k·j·dτ) over j from twice the first j where
+    ρ < 1/2 up to lags - 1 (0 when there is none), streamed over blocks of lags.
+
+    Each block is Re(E·C): E[i, k] = e^(iω_k·i·dτ) over the block's lags, C[k, g] =
+    weights_k·e^(iω_k·τ_g) at each block's start τ_g, so that the work is a matrix product.
+    """
+    n = len(w)
+    block = max(1, min(_LAG_BLOCK, _TABLE_VALUES // n, lags))
+    group = max(1, min(_GROUP_VALUES // block, _TABLE_VALUES // n))
+    table = np.exp(1j * np.multiply.outer(np.arange(block) * dtau, w))
+    starts = np.arange(0, lags, block)
+    crossing: int | None = None
+    best = 0.0
+    for i in range(0, len(starts), group):
+        first = starts[i : i + group]
+        phasors = weights[:, None] * np.exp(1j * np.multiply.outer(w, first * dtau))
+        lo = int(first[0])
+        rho = (table @ phasors).real.T.ravel()[: lags - lo]
+        if crossing is None:
+            below = np.flatnonzero(rho < 0.5)
+            if below.size == 0:
+                continue
+            crossing = lo + int(below[0])
+        rest = rho[max(0, 2 * crossing - lo) :]
+        if rest.size:
+            best = max(best, float(rest.max()))
+    return best
 
 
 def realisation(
@@ -362,6 +454,12 @@ def realisation(
     Returns
     -------
     Realisation
+
+    Warns
+    -----
+    RangeWarning
+        With ``check``: the record comes back above 0.5 of itself within ``duration``, or is
+        too long for the check to search in full.
 
     Raises
     ------

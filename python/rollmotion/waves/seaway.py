@@ -19,6 +19,7 @@ from ..errors import InvalidArgumentError
 from .excitation import Excitation
 from .realisation import (
     DEFAULT_COMPONENTS,
+    MAX_COMPONENTS,
     AmplitudeKind,
     Realisation,
     _check_excitation,
@@ -30,6 +31,16 @@ from .realisation import (
 )
 
 __all__ = ["Seaway"]
+
+# The seaway state of one sweep tile (``rollcore::seaway::lanes::SeawayLanes``), per component
+# and lane, in f64: the components (amplitude, frequency, phase) and the recurrences' y0, y1,
+# 2·cos(ωΔ), e^(iωΔ), e^(iω·AΔ) and the anchor phasor (9 more); "direct" adds the canonical
+# evaluation's amplitude and unit cosines (frequency, phase, rotation and carried phasor: 7).
+_TILE_WORDS = {"interpolated": 12, "direct": 19}
+# and one realisation's components, drawn lane by lane (3 f64 per component)
+_DRAW_BYTES = 3 * 8
+# what Seaway.realisation takes from the seaway, not from its caller
+_FIXED = frozenset({"excitation", "seed", "components", "amplitudes"})
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,7 +54,9 @@ class Seaway:
     seed : int
         Fixes every realisation, with the trajectory's index; in [0, 2⁶⁴).
     components : int, optional
-        Harmonics per realisation (default 100, :data:`DEFAULT_COMPONENTS`).
+        Harmonics per realisation, from 1 to 10⁶ (``realisation.MAX_COMPONENTS``); default
+        100 (:data:`DEFAULT_COMPONENTS`). A sweep holds about 6 kB per component for each tile
+        of 64 trajectories it runs at a time (:attr:`tile_bytes`).
     duration : float, optional
         The record length (s) the realisations are checked not to repeat within; by default
         the sweep's ``t_end``. A sweep longer than it is refused.
@@ -64,7 +77,8 @@ class Seaway:
     Raises
     ------
     InvalidArgumentError
-        Not an Excitation, a bad seed, component count, duration, amplitude kind or warm-up.
+        Not an Excitation, a bad seed, component count (not an integer from 1 to 1e6),
+        duration, amplitude kind or warm-up.
     """
 
     excitation: Excitation
@@ -79,7 +93,13 @@ class Seaway:
         _check_excitation(self.excitation)
         object.__setattr__(self, "seed", seed_value(self.seed))
         n = DEFAULT_COMPONENTS if self.components is None else self.components
-        object.__setattr__(self, "components", positive_int("components", n))
+        n = positive_int("components", n)
+        if n > MAX_COMPONENTS:
+            raise InvalidArgumentError(
+                f"components = {n}: must be <= {MAX_COMPONENTS} (a sweep holds about 6 kB per "
+                "component for each tile of 64 trajectories; a few hundred hold the spectrum)"
+            )
+        object.__setattr__(self, "components", n)
         if self.duration is not None:
             duration = finite_float("duration", self.duration)
             if duration <= 0:
@@ -118,12 +138,30 @@ class Seaway:
         Raises
         ------
         InvalidArgumentError
-            A ``dt`` that is not finite (or that the core refuses).
+            A ``dt`` that is not finite and > 0.
         """
+        step = finite_float("dt", dt)
+        if not step > 0:
+            raise InvalidArgumentError(f"dt = {step}: the step must be finite and > 0 (s)")
         if self.evaluation == "direct":
             return {"ratio": 1, "taps": 0, "bound": 0.0}
-        ratio, taps, bound = self.core.plan(finite_float("dt", dt))
+        ratio, taps, bound = self.core.plan(step)
         return {"ratio": ratio, "taps": taps, "bound": bound}
+
+    @property
+    def tile_bytes(self) -> int:
+        """The memory (bytes) of the realisations of one sweep tile of ``LANES`` (64)
+        trajectories: 8·64·12 bytes per component with "interpolated" (6.2 kB), 8·64·19 with
+        "direct" (9.8 kB), and 24 per component for drawing them. A sweep holds one tile per
+        thread at a time, on top of its outputs.
+
+        Returns
+        -------
+        int
+            Bytes, N·(8·LANES·words + 24).
+        """
+        words = _TILE_WORDS[self.evaluation]
+        return self.n_components * (8 * _rollcore.LANES * words + _DRAW_BYTES)
 
     @property
     def n_components(self) -> int:
@@ -142,17 +180,36 @@ class Seaway:
         duration : float, optional
             The record length (s) it must not repeat within; by default the seaway's.
         **kwargs
-            Passed to :func:`rollmotion.waves.realisation` (``check``).
+            Passed to :func:`rollmotion.waves.realisation`: ``check`` only (the seaway fixes
+            the others).
 
         Returns
         -------
         Realisation
 
+        Warns
+        -----
+        RangeWarning
+            The record comes back above 0.5 of itself within ``duration`` (see
+            :func:`rollmotion.waves.realisation`).
+
         Raises
         ------
         InvalidArgumentError
-            No duration (neither given nor the seaway's), or a bad index.
+            No duration (neither given nor the seaway's), a bad index, a keyword other than
+            ``check`` (the seaway's seed, components or amplitudes).
         """
+        for name, value in kwargs.items():
+            if name == "check":
+                continue
+            if name in _FIXED:
+                why = f"fixed by the seaway ({name}={getattr(self, name)!r})"
+            else:
+                why = "not an argument"
+            raise InvalidArgumentError(
+                f"{name} = {value!r}: {why}; Seaway.realisation takes index, duration and check "
+                "(make another Seaway for another seed, component count or amplitudes)"
+            )
         duration = self.duration if duration is None else duration
         if duration is None:
             raise InvalidArgumentError("duration: the seaway has none; give one (s)")
