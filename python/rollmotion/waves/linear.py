@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._validation import finite_float, positive_int
+from .._validation import finite_float, positive_int, shown
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from .excitation import Excitation, restoring_stiffness
 from .spectra import Spectrum
@@ -146,6 +146,18 @@ def _excitation(excitation: Any) -> Excitation:
     return excitation
 
 
+def _model(model: Any) -> Any:
+    """``model``, or an error naming it when it has no damping (with a linear term) or
+    restoring: a RollModel, or anything shaped like one.
+    """
+    damping = getattr(model, "damping", None)
+    if getattr(damping, "linear", None) is None or getattr(model, "restoring", None) is None:
+        raise InvalidArgumentError(
+            f"model = {shown(model)}: must be a rollmotion.RollModel (with damping and restoring)"
+        )
+    return model
+
+
 def _grid(excitation: Excitation, d: float, k: float, per_width: int) -> FloatArray:
     """The excitation's grid with ``per_width`` points per half-power width of the resonance."""
     w = excitation.frequency
@@ -220,8 +232,9 @@ def linear_response(model: Any, excitation: Excitation) -> LinearResponse:
     Raises
     ------
     InvalidArgumentError
-        d1 <= 0 or k0 <= 0 (no stationary response), not an Excitation.
+        d1 <= 0 or k0 <= 0 (no stationary response), not a RollModel, not an Excitation.
     """
+    model = _model(model)
     excitation = _excitation(excitation)
     d = float(model.damping.linear)
     k = restoring_stiffness(model)
@@ -392,8 +405,9 @@ def equivalent_linearisation(
         with a probability above 1e-6 (R is not known there), or (with ``strict``) no
         convergence.
     InvalidArgumentError
-        s2 != 0, a bad ``tol`` or ``max_iter``, not an Excitation.
+        s2 != 0, a bad ``tol`` or ``max_iter``, not a RollModel, not an Excitation.
     """
+    model = _model(model)
     excitation = _excitation(excitation)
     tol = finite_float("tol", tol)
     if tol <= 0:

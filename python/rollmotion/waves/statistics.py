@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _rollcore
-from .._validation import finite_array, finite_float
+from .._validation import finite_array, finite_float, float_array, integer, shown
 from ..errors import InvalidArgumentError, RangeWarning
 from .spectra import Spectrum
 
@@ -47,6 +47,14 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+# the largest count (trials, events) taken: 2⁶³, far beyond any sweep, within a float's range
+_MAX_COUNT = 2**63
+# a Welch segment of fewer kept points than this is refused
+_MIN_SEGMENT_POINTS = 8
+# a Welch spectrum that peaks below its frequency of this index (fewer periods of the peak per
+# segment) is flagged: too short a segment, whose removed mean takes the slow roll with it
+_MIN_PEAK_BIN = 2
 
 
 @dataclass(frozen=True)
@@ -89,6 +97,19 @@ def _confidence(confidence: Any) -> float:
     return c
 
 
+def _successes(k: ArrayLike, n: int) -> NDArray[np.float64]:
+    """``k`` as an array of integers in [0, n], or an error naming the first that is not."""
+    counts = float_array("k", k, ndim=None, finite=True)
+    bad = np.flatnonzero((counts != np.floor(counts)) | (counts < 0) | (counts > n))
+    if bad.size:
+        index = tuple(int(i) for i in np.unravel_index(int(bad[0]), counts.shape))
+        where = f"[{', '.join(map(str, index))}]" if index else ""
+        raise InvalidArgumentError(
+            f"k{where} = {shown(np.asarray(k)[index])}: must be an integer from 0 to n = {n}"
+        )
+    return counts
+
+
 def clopper_pearson(k: ArrayLike, n: int, confidence: float = 0.95) -> tuple[Any, Any]:
     """The Clopper–Pearson interval of a binomial proportion k/n (elementwise in k).
 
@@ -102,7 +123,7 @@ def clopper_pearson(k: ArrayLike, n: int, confidence: float = 0.95) -> tuple[Any
     k : array_like of int
         Successes (capsizes, exceedances), 0 <= k <= n.
     n : int
-        Trials (realisations).
+        Trials (realisations), >= 1.
     confidence : float
         The interval's confidence level, in (0, 1).
 
@@ -114,12 +135,14 @@ def clopper_pearson(k: ArrayLike, n: int, confidence: float = 0.95) -> tuple[Any
     Raises
     ------
     InvalidArgumentError
-        ``confidence`` not in (0, 1).
+        ``n`` not an integer >= 1, ``k`` not integers from 0 to n, ``confidence`` not in
+        (0, 1).
     """
     from scipy.stats import beta
 
     alpha = 1.0 - _confidence(confidence)
-    k_arr = np.asarray(k, dtype=np.float64)
+    n = integer("n", n, low=1, high=_MAX_COUNT)
+    k_arr = _successes(k, n)
     with np.errstate(invalid="ignore", divide="ignore"):
         low = np.where(k_arr > 0, beta.ppf(alpha / 2, k_arr, n - k_arr + 1), 0.0)
         high = np.where(k_arr < n, beta.ppf(1 - alpha / 2, k_arr + 1, n - k_arr), 1.0)
@@ -146,13 +169,14 @@ def garwood(k: int, confidence: float = 0.95) -> tuple[float, float]:
     Raises
     ------
     InvalidArgumentError
-        ``confidence`` not in (0, 1).
+        ``k`` not an integer >= 0, ``confidence`` not in (0, 1).
     """
     from scipy.stats import chi2
 
     alpha = 1.0 - _confidence(confidence)
-    low = 0.0 if k == 0 else float(chi2.ppf(alpha / 2, 2 * k)) / 2.0
-    high = float(chi2.ppf(1 - alpha / 2, 2 * k + 2)) / 2.0
+    events = float(integer("k", k, low=0, high=_MAX_COUNT))  # scipy takes floats, not big ints
+    low = 0.0 if events == 0 else float(chi2.ppf(alpha / 2, 2 * events)) / 2.0
+    high = float(chi2.ppf(1 - alpha / 2, 2 * events + 2)) / 2.0
     return low, high
 
 
@@ -169,6 +193,11 @@ def _events(result: Any) -> NDArray[np.bool_]:
     """Capsized trajectories; those whose state diverged or that left a GZ table count too,
     with a warning.
     """
+    if getattr(result, "status", None) is None:
+        raise InvalidArgumentError(
+            f"result = {shown(result)}: must be a SweepResult (from rollmotion.sweep); it has no "
+            "status"
+        )
     status = np.asarray(result.status)
     diverged = int(np.count_nonzero(status == _rollcore.NON_FINITE))
     if diverged:
@@ -407,9 +436,15 @@ def exceedance(result: Any, thresholds: ArrayLike, *, confidence: float = 0.95) 
     Raises
     ------
     InvalidArgumentError
-        A non-finite threshold, a result without trajectories, a bad confidence.
+        A non-finite threshold, not a SweepResult, a result without trajectories, a bad
+        confidence.
     """
     theta = finite_array("thresholds", thresholds)
+    if getattr(result, "max_abs_x", None) is None:
+        raise InvalidArgumentError(
+            f"result = {shown(result)}: must be a SweepResult (from rollmotion.sweep); it has no "
+            "max_abs_x"
+        )
     max_abs = np.asarray(result.max_abs_x, dtype=np.float64)
     n = len(max_abs)
     if n == 0:
@@ -460,8 +495,9 @@ def roll_spectrum(result: Any, *, warmup: float = 0.0, segment: float | None = N
     warmup : float
         Seconds at the start left out (the transient from the initial state).
     segment : float, optional
-        Welch segment length (s); by default a quarter of the record after the warm-up.
-        Longer segments resolve the roll resonance more finely and average less.
+        Welch segment length (s), at least 8 kept points; by default a quarter of the record
+        after the warm-up. Longer segments resolve the roll resonance more finely and average
+        less.
 
     Returns
     -------
@@ -469,10 +505,18 @@ def roll_spectrum(result: Any, *, warmup: float = 0.0, segment: float | None = N
         S_x(ω) in rad²·s/rad against ω in rad/s (scipy.signal.welch's one-sided density per Hz,
         divided by 2π), Hann windows overlapping by half, the mean removed.
 
+    Warns
+    -----
+    RangeWarning
+        The spectrum peaks at its first or second frequency: a segment that holds fewer than
+        2 periods of the roll (the mean of each segment, removed, takes the slow part of the
+        roll with it, and m0 falls short of the records' variance).
+
     Raises
     ------
     InvalidArgumentError
-        No kept trajectories, too few points, a bad segment.
+        No kept trajectories, too few points, a segment longer than the record or of fewer
+        than 8 kept points.
     """
     from scipy.signal import welch
 
@@ -484,11 +528,31 @@ def roll_spectrum(result: Any, *, warmup: float = 0.0, segment: float | None = N
         raise InvalidArgumentError(
             f"segment = {seconds}: must be in (0, {duration:g}] s (the record after the warm-up)"
         )
-    nperseg = max(8, round(seconds / step))
+    points = round(seconds / step)
+    if segment is not None and points < _MIN_SEGMENT_POINTS:
+        raise InvalidArgumentError(
+            f"segment = {seconds:g}: holds {points} kept points ({step:g} s apart); needs at "
+            f"least {_MIN_SEGMENT_POINTS} (>= {_MIN_SEGMENT_POINTS * step:g} s, and several roll "
+            "periods to resolve the resonance)"
+        )
+    nperseg = max(_MIN_SEGMENT_POINTS, points)
     f, p = welch(x, fs=1.0 / step, nperseg=min(nperseg, x.shape[1]), axis=1)
     density = p.mean(axis=0) / (2.0 * math.pi)
-    return Spectrum(2.0 * math.pi * f, density, quantity="roll angle (Welch)", unit="rad²·s/rad",
-                    parameters={"trajectories": float(len(x)), "segment": seconds})  # fmt: skip
+    out = Spectrum(2.0 * math.pi * f, density, quantity="roll angle (Welch)", unit="rad²·s/rad",
+                   parameters={"trajectories": float(len(x)), "segment": seconds})  # fmt: skip
+    peak = int(np.argmax(density))
+    if peak < _MIN_PEAK_BIN:
+        variance = float(np.mean(np.var(x, axis=1)))
+        warnings.warn(
+            f"roll_spectrum: segments of {nperseg * step:g} s hold fewer than {_MIN_PEAK_BIN} "
+            f"periods of the spectrum's peak (its frequency {peak} of {len(f)}, "
+            f"{2 * math.pi * f[peak]:.4g} rad/s), which they do not resolve: its m0 = "
+            f"{out.m0:.4g} rad² against the records' variance {variance:.4g} rad²; give a longer "
+            "segment",
+            RangeWarning,
+            stacklevel=2,
+        )
+    return out
 
 
 def _amplitudes_one_third(row: FloatArray) -> float:
