@@ -1,0 +1,366 @@
+"""rm.waves, fixes of the waves audit: sizes refused before the core allocates, Tz and T1 of the
+closed-form spectra (DNV-RP-C205) against quadrature to infinity, named errors for γ, k, n and
+objects that are not what they should be, spectra that own their arrays, the repeat check of
+short and long records against its definition, Welch segments too short."""
+
+from __future__ import annotations
+
+import importlib
+import math
+import pickle
+import warnings
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+from scipy.special import gamma as gamma_function
+from scipy.stats import binomtest, chi2
+
+import rollmotion as rm
+
+W = rm.waves
+realisation_module = importlib.import_module("rollmotion.waves.realisation")
+SHIP = rm.RollModel(rm.Damping(linear=0.03, quadratic=0.1), rm.Restoring(c1=0.4, c3=-0.5))
+EXC = W.beam_sea(W.jonswap(6.0, 10.0), SHIP, effective_slope=0.8)
+
+
+def dnv_jonswap(w, hs, tp, gamma):
+    """DNV-RP-C205 (3.5.5): A_γ·S_PM·γ^exp(−(ω − ωp)²/(2σ²ωp²)), written out independently."""
+    wp = 2 * math.pi / tp
+    pm = 5 / 16 * hs**2 * wp**4 * w**-5 * math.exp(-5 / 4 * (w / wp) ** -4)
+    sigma = 0.07 if w <= wp else 0.09
+    return (
+        (1 - 0.287 * math.log(gamma))
+        * pm
+        * gamma ** math.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
+    )
+
+
+def closed_form_moment(n, hs, tp, gamma):
+    """∫_0^∞ ωⁿ·S_J(ω) dω by adaptive quadrature, split at ωp."""
+    wp = 2 * math.pi / tp
+    f = lambda w: w**n * dnv_jonswap(w, hs, tp, gamma)  # noqa: E731
+    low = quad(f, 0.0, wp, limit=400, epsabs=0, epsrel=1e-12)[0]
+    return low + quad(f, wp, np.inf, limit=400, epsabs=0, epsrel=1e-12)[0]
+
+
+# -- 1: sizes ---------------------------------------------------------------------------------
+
+
+def test_draw_components_refuses_a_huge_component_count_before_allocating():
+    # used to abort the interpreter ("memory allocation of 8000000000000 bytes failed")
+    with pytest.raises(rm.OutputTooLargeError, match=r"^components = 1000000000000: .* max_bytes"):
+        W.draw_components(EXC, seed=1, index=0, components=10**12)
+    with pytest.raises(rm.OutputTooLargeError, match=r"^count = 100000000000, components = 100:"):
+        W.realisations(EXC, seed=1, first=0, count=10**11)
+
+
+def test_realisations_size_is_three_doubles_per_component_against_max_bytes():
+    limit = 24 * 1000 * (100 + 1)  # (amplitude, frequency, phase) of 1000 × 100, and a scratch row
+    a, w, p = W.realisations(EXC, seed=1, first=0, count=1000, components=100, max_bytes=limit)
+    assert a.shape == w.shape == p.shape == (1000, 100)
+    with pytest.raises(rm.OutputTooLargeError, match=f"more than max_bytes = {limit - 1} "):
+        W.realisations(EXC, seed=1, first=0, count=1000, components=100, max_bytes=limit - 1)
+    with pytest.raises(rm.InvalidArgumentError, match="max_bytes = 0: must be an integer >= 1"):
+        W.draw_components(EXC, seed=1, index=0, max_bytes=0)
+
+
+@pytest.mark.parametrize("n", [10**6 + 1, 10**12, 2**62])
+def test_seaway_refuses_absurd_component_counts(n):
+    # 2**62 used to panic in the sweep ("capacity overflow"), 10**12 to abort it
+    with pytest.raises(rm.InvalidArgumentError, match=f"^components = {n}: must be <= 1000000"):
+        W.Seaway(EXC, seed=1, components=n)
+
+
+def test_seaway_tile_bytes_count_the_core_tile_state():
+    # rollcore seaway/lanes.rs SeawayLanes: per component 64 lanes of 3 (the components) + 9
+    # (y0, y1, c2, rot re/im, hop re/im, z re/im) f64, one drawn realisation (3 f64); "direct"
+    # adds canonical.rs's amplitude and LaneCosines (frequency, phase, rotation, carried: 6)
+    assert rm._rollcore.LANES == 64
+    assert W.Seaway(EXC, seed=1, components=100).tile_bytes == 100 * (64 * 12 * 8 + 24)
+    direct = W.Seaway(EXC, seed=1, components=1000, evaluation="direct")
+    assert direct.tile_bytes == 1000 * (64 * 19 * 8 + 24)
+    assert W.Seaway(EXC, seed=1, components=10**6).tile_bytes == 10**6 * 6168  # the largest
+
+
+# -- 4: Tz and T1 of the closed form --------------------------------------------------------
+
+
+@pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0, 7.0])
+@pytest.mark.parametrize(("hs", "tp"), [(4.0, 10.0), (1.5, 6.0), (12.0, 16.0)])
+def test_tz_and_t1_are_those_of_the_closed_form_to_infinity(hs, tp, gamma):
+    s = W.jonswap(hs, tp, gamma)
+    m0, m1, m2 = (closed_form_moment(n, hs, tp, gamma) for n in (0, 1, 2))
+    # used to be +1.4 % (Tz, γ = 3.3) and +1.7 % (PM): the tail beyond 6·ωp holds 3.5 % of m2
+    assert s.tz == pytest.approx(2 * math.pi * math.sqrt(m0 / m2), rel=1e-5)
+    assert s.t1 == pytest.approx(2 * math.pi * m0 / m1, rel=1e-5)
+    assert s.hs == pytest.approx(4 * math.sqrt(m0), rel=1e-6)
+    assert s.moment(4) == math.inf  # ∫ω⁴·ω⁻⁵ diverges
+
+
+def test_pierson_moskowitz_periods_are_the_textbook_ratios():
+    # m_n = C/4·B^((n−4)/4)·Γ(1 − n/4) for S = C·ω⁻⁵·exp(−B/ω⁴), B = 5/4·ωp⁴:
+    # Tz/Tp = (5π/4)^(−1/4) = 0.7104, T1/Tp = (5/4)^(−1/4)/Γ(3/4) = 0.7718 (DNV-RP-C205 3.5.5)
+    for tp in (5.0, 10.0, 20.0):
+        s = W.pierson_moskowitz(3.0, tp)
+        assert s.tz / tp == pytest.approx((1.25 * math.pi) ** -0.25, rel=1e-6)
+        assert s.t1 / tp == pytest.approx(1.25**-0.25 / gamma_function(0.75), rel=1e-6)
+        assert round(s.tz / tp, 4) == 0.7104 and round(s.t1 / tp, 4) == 0.7718
+
+
+def test_the_grid_and_what_is_realised_are_unchanged():
+    s = W.jonswap(4.0, 10.0, 3.3)
+    wp = 2 * math.pi / 10.0
+    assert s.frequency[0] == pytest.approx(0.3 * wp) and s.frequency[-1] == pytest.approx(6 * wp)
+    grid_m0 = np.trapezoid(s.density, s.frequency)
+    # the tail beyond ωc = 6·ωp: ∫ C·ω⁻⁵·exp(−B/ω⁴) dω = C/(4B)·(1 − exp(−B/ωc⁴)), C = A_γ·5/16·
+    # Hs²·ωp⁴, B = 5/4·ωp⁴; 0.06 % of m0 at γ = 3.3
+    c, b = (1 - 0.287 * math.log(3.3)) * 5 / 16 * 16.0 * wp**4, 1.25 * wp**4
+    tail = c / (4 * b) * -math.expm1(-b / s.frequency[-1] ** 4)
+    assert s.m0 - grid_m0 == pytest.approx(tail, rel=1e-9)
+    assert tail / s.m0 == pytest.approx(6.3e-4, rel=0.01)
+    # the excitation is the grid's, with no tail; equal amplitudes give Σa²/2 = its m0 exactly
+    exc = W.beam_sea(s, SHIP)
+    assert exc.m0 == pytest.approx(float(np.trapezoid(exc.density, exc.frequency)), rel=1e-15)
+    a, _, _ = W.draw_components(exc, seed=3, index=0)
+    assert 0.5 * np.sum(a**2) == pytest.approx(exc.m0, rel=1e-12)
+    # arrays alone (no closed form) have the grid's moments; a pickle (dask) keeps the tail
+    bare = W.Spectrum(s.frequency, s.density)
+    assert bare.m0 == pytest.approx(grid_m0, rel=1e-15) and bare.tz > 1.01 * s.tz
+    assert pickle.loads(pickle.dumps(s)).tz == s.tz
+
+
+def test_a_jonswap_grid_ending_near_the_peak_gets_no_tail():
+    wp = 2 * math.pi / 10.0
+    with pytest.warns(rm.RangeWarning, match=r"Hs over the grid .* -16.2% off hs = 4 m"):
+        short = W.jonswap(4.0, 10.0, 3.3, frequency=np.linspace(0.3 * wp, 1.2 * wp, 500))
+    with pytest.warns(rm.RangeWarning, match="Hs over the grid"):
+        cut = W.jonswap(4.0, 10.0, 3.3, frequency=np.linspace(0.3 * wp, 0.9 * wp, 500))
+    for s in (short, cut):  # the peak factor is not 1 beyond: nothing is added
+        assert s.m0 == pytest.approx(float(np.trapezoid(s.density, s.frequency)), rel=1e-15)
+
+
+# -- 5, 6: named errors for γ, k and n --------------------------------------------------------
+
+
+@pytest.mark.parametrize("gamma", [32.7, 33.0, 1e3])
+def test_jonswap_refuses_gamma_where_a_gamma_is_not_positive(gamma):
+    with pytest.raises(rm.InvalidArgumentError, match=rf"^gamma = {gamma}: DNV's A_γ .* <= 0"):
+        W.jonswap(4.0, 10.0, gamma)
+
+
+def test_jonswap_below_the_limit_still_warns_of_its_drift():
+    with pytest.warns(rm.RangeWarning, match="off hs = 4 m"):
+        W.jonswap(4.0, 10.0, 32.0)
+
+
+@pytest.mark.parametrize(
+    ("k", "n", "match"),
+    [
+        (5, 3, "k = 5: must be an integer from 0 to n = 3"),
+        (-1, 3, "k = -1: must be an integer from 0 to n = 3"),
+        (np.array([0, 2, 7]), 4, r"k\[2\] = 7: must be an integer from 0 to n = 4"),
+        (1.5, 3, "k = 1.5: must be an integer"),
+        (np.nan, 3, "k = nan: must be finite"),
+        ("1", 3, "k = '1'"),
+        (0, 0, "n = 0: must be an integer >= 1"),
+        (1, 3.5, "n = 3.5: must be an integer"),
+        (1, "3", "n = '3': must be an integer, not a string"),
+    ],
+)
+def test_clopper_pearson_names_bad_k_and_n(k, n, match):
+    with pytest.raises(rm.InvalidArgumentError, match=match):
+        W.clopper_pearson(k, n)
+
+
+def test_clopper_pearson_of_valid_arrays_is_scipys_exact_interval():
+    low, high = W.clopper_pearson(np.array([[0, 3], [7, 10]]), 10)
+    for (i, j), k in np.ndenumerate(np.array([[0, 3], [7, 10]])):
+        ci = binomtest(int(k), 10).proportion_ci(confidence_level=0.95, method="exact")
+        assert low[i, j] == pytest.approx(ci.low, abs=5e-13)
+        assert high[i, j] == pytest.approx(ci.high, abs=5e-13)
+
+
+@pytest.mark.parametrize(
+    ("k", "match"),
+    [
+        (-1, "k = -1: must be an integer >= 0"),
+        (np.array([1, 2]), r"k = array\(\[1, 2\]\): must be an integer, not an array"),
+        (10**20, "k = 100000000000000000000: must be an integer <="),
+        (2.5, "k = 2.5: must be an integer"),
+    ],
+)
+def test_garwood_names_a_bad_k(k, match):
+    with pytest.raises(rm.InvalidArgumentError, match=match):
+        W.garwood(k)
+
+
+def test_garwood_takes_large_counts():
+    # scipy's gammaincinv takes no Python int beyond int64: k is passed as a float
+    low, high = W.garwood(10**18)
+    assert low == chi2.ppf(0.025, 2e18) / 2 and high == chi2.ppf(0.975, 2e18 + 2) / 2
+    assert low < 1e18 < high
+
+
+# -- 7, 8: spectra without energy, spectra that own their arrays ------------------------------
+
+
+def test_periods_of_spectra_without_energy_or_peaked_at_zero():
+    at_zero = W.Spectrum([0.0, 0.2], [1.0, 0.0])
+    assert at_zero.tp == math.inf and at_zero.t1 == math.inf and at_zero.tz == math.inf
+    assert "Tp inf s" in repr(at_zero)
+    for empty in (W.Spectrum([0.1, 0.2], [0.0, 0.0]), W.Spectrum([0.0, 0.2], [0.0, 0.0])):
+        assert "no energy" in repr(empty)  # used to raise ZeroDivisionError
+        for period in ("tp", "tz", "t1"):
+            with pytest.raises(rm.InvalidArgumentError, match=r"has no energy \(m0 = 0\)"):
+                getattr(empty, period)
+    assert "source='buoy'" in repr(
+        W.Spectrum([0.1, 0.2], [1.0, 1.0], parameters={"source": "buoy"})
+    )
+
+
+def test_a_spectrum_copies_the_arrays_it_is_given():
+    f, s = np.linspace(0.3, 3, 200), np.ones(200)
+    spectrum = W.Spectrum(f, s)
+    s[0] = 2.0  # used to be "assignment destination is read-only"
+    W.jonswap(4.0, 10.0, frequency=f)
+    assert f.flags.writeable
+    base = np.linspace(0.3, 3, 200)
+    through_view = W.Spectrum(base[:], np.ones(200))
+    base[:] = 0.0
+    assert through_view.frequency[0] == 0.3 and through_view.m0 == pytest.approx(2.7, rel=1e-12)
+    assert spectrum.density[0] == 1.0 and not spectrum.density.flags.writeable
+
+
+# -- 9: the repeat check ------------------------------------------------------------------------
+
+
+def brute_force_repeat(r, duration):
+    """The documented definition, on the same lags: max ρ(τ) for τ from twice the first lag where
+    ρ < 1/2 (0 when there is none)."""
+    weights = r.amplitude**2 / np.sum(r.amplitude**2)
+    dtau = math.pi / (8 * np.max(r.frequency))
+    tau = np.arange(int(duration / dtau) + 1) * dtau
+    rho = np.cos(np.multiply.outer(tau, r.frequency)) @ weights
+    below = np.flatnonzero(rho < 0.5)
+    if not below.size:
+        return 0.0
+    rest = rho[2 * below[0] :]
+    return max(0.0, float(rest.max())) if rest.size else 0.0
+
+
+@pytest.mark.parametrize(("components", "duration"), [(1, 200.0), (3, 2000.0), (100, 3000.0)])
+def test_repeat_correlation_is_its_definition(components, duration, monkeypatch):
+    r = W.realisation(EXC, seed=2, index=5, duration=duration, components=components, check=False)
+    expected = brute_force_repeat(r, duration)
+    assert r.repeat_correlation() == pytest.approx(expected, abs=1e-11)
+    # the same through blocks and groups of every size (the crossing in a later group)
+    monkeypatch.setattr(realisation_module, "_LAG_BLOCK", 7)
+    monkeypatch.setattr(realisation_module, "_GROUP_VALUES", 20)
+    assert r.repeat_correlation() == pytest.approx(expected, abs=1e-11)
+
+
+def test_a_record_shorter_than_its_correlation_time_does_not_repeat():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # used to warn "comes back to 1.00 of itself within 0.5 s"
+        r = W.realisation(EXC, seed=1, index=0, duration=0.5)
+    assert r.repeat_correlation() == 0.0
+    # a slow record decorrelates late: 0 before, its true repeats after
+    slow = realisation_module.Realisation(
+        np.ones(2), np.array([1e-3, 1.3e-3]), np.zeros(2), 0, 0, 100.0
+    )
+    assert slow.repeat_correlation() == 0.0
+    assert slow.repeat_correlation(2e5) == pytest.approx(brute_force_repeat(slow, 2e5), abs=1e-11)
+    with pytest.warns(rm.RangeWarning, match="comes back to 1.00 of itself"):
+        W.realisation(EXC, seed=1, index=0, duration=2000.0, components=2)
+
+
+@pytest.mark.parametrize("duration", [-5.0, 0.0, math.nan])
+def test_repeat_correlation_refuses_a_duration_not_positive(duration):
+    r = W.realisation(EXC, seed=1, index=0, duration=100.0)
+    with pytest.raises(rm.InvalidArgumentError, match="duration = "):
+        r.repeat_correlation(duration)
+
+
+def test_a_record_too_long_to_search_is_searched_in_part_with_a_warning(monkeypatch):
+    monkeypatch.setattr(realisation_module, "REPEAT_WORK", 2**20)
+    r = W.realisation(EXC, seed=1, index=0, duration=100.0)
+    with pytest.warns(rm.RangeWarning, match=r"searched lags up to .* of the duration 1e\+12 s"):
+        rho = r.repeat_correlation(1e12)  # used to be a MemoryError (69.6 TiB)
+    dtau = math.pi / (8 * np.max(r.frequency))
+    assert rho == pytest.approx(brute_force_repeat(r, (2**20 // 100 - 1) * dtau), abs=1e-11)
+
+
+# -- 10: Welch segments -----------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def kept_sweep():
+    sea = W.Seaway(EXC, seed=1)
+    return rm.sweep(SHIP, np.zeros(4), 0.0, t_end=600.0, dt=0.1, keep_every=5, sea=sea)
+
+
+def test_roll_spectrum_refuses_a_segment_under_eight_points(kept_sweep):
+    with pytest.raises(rm.InvalidArgumentError, match=r"segment = 0.01: holds 0 kept points"):
+        W.roll_spectrum(kept_sweep, segment=0.01)
+    with pytest.raises(rm.InvalidArgumentError, match=r"segment = 3.5: holds 7 kept points"):
+        W.roll_spectrum(kept_sweep, segment=3.5)
+
+
+def test_roll_spectrum_warns_of_a_segment_shorter_than_two_roll_periods(kept_sweep):
+    x = np.asarray(kept_sweep.x)
+    variance = float(np.mean(np.var(x, axis=1)))
+    # ωn = √0.4: a period of 9.9 s; 10 s segments lose 14 % of the variance
+    with pytest.warns(rm.RangeWarning, match="hold fewer than 2 periods of the spectrum's peak"):
+        short = W.roll_spectrum(kept_sweep, segment=10.0)
+    assert short.m0 < 0.9 * variance
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fine = W.roll_spectrum(kept_sweep, segment=40.0)
+    assert fine.m0 == pytest.approx(variance, rel=0.05)
+
+
+# -- 11, 12: objects that are not what they should be ---------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda: W.linear_response(None, EXC), r"^model = None: must be a rollmotion.RollModel"),
+        (lambda: W.equivalent_linearisation(None, EXC), r"^model = None: must be a rollmotion"),
+        (lambda: W.exceedance({"max_abs_x": [1]}, [0.3]), r"SweepResult .*it has no max_abs_x"),
+        (lambda: W.exceedance(SimpleNamespace(max_abs_x=[1]), [0.3]), r"it has no status"),
+        (lambda: W.exceedance(None, [0.3]), r"^result = None: must be a SweepResult"),
+        (
+            lambda: W.jonswap(1e200, 10),
+            r"^hs = 1e\+200, tp = 10.0: the spectral density .*overflows",
+        ),
+        (lambda: W.pierson_moskowitz(1e-200, 10), r"^hs = 1e-200, tp = 10.0: .* underflows to 0"),
+        (lambda: W.Spectrum([0.1, 0.2], [1, 1], parameters=None), r"^parameters = None: must be"),
+        (lambda: W.realisation(EXC, seed=1, index=0, duration=9.0).moment("abc"), r"^t = 'abc'"),
+        (lambda: W.realisation(EXC, seed=1, index=0, duration=9.0).moment([0, np.nan]), r"t\[1\]"),
+        (
+            lambda: W.Seaway(EXC, seed=1).realisation(0, duration=10.0, seed=3),
+            r"^seed = 3: fixed by the seaway \(seed=1\)",
+        ),
+        (
+            lambda: W.Seaway(EXC, seed=1).realisation(0, duration=10.0, cheque=False),
+            r"^cheque = False: not an argument",
+        ),
+        (lambda: W.Seaway(EXC, seed=1).plan(-0.1), r"^dt = -0.1: the step must be finite and > 0"),
+        (lambda: W.Seaway(EXC, seed=1).plan(0.0), r"^dt = 0.0: the step must be finite and > 0"),
+        (lambda: W.Seaway(EXC, seed=1, evaluation="direct").plan(0.0), r"^dt = 0.0: the step"),
+        (lambda: W.Seaway(EXC, seed=1).plan(math.inf), r"^dt = inf: must be finite"),
+    ],
+)
+def test_bad_objects_and_values_are_named(call, match):
+    with pytest.raises(rm.InvalidArgumentError, match=match):
+        call()
+
+
+def test_seaway_realisation_still_takes_check():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = W.Seaway(EXC, seed=1, components=2).realisation(0, duration=2000.0, check=False)
+    assert len(r) == 2
