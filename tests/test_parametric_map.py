@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -24,17 +25,55 @@ def cell_model(model: rm.RollModel, r: float, a: float, phase: float = 0.0) -> r
     )
 
 
-def test_cells_are_rm_simulate_bit_for_bit_without_settle() -> None:
+def simulate_legs(cell: rm.RollModel, x0: float, legs: list[tuple[float, float]]) -> list:
+    """rm.simulate of each leg (start, duration), from the state the last one reached, with the
+    phases of the parametric term and of the wave moment advanced to the leg's start."""
+    p = cell.parametric
+    assert p is not None
+    out, x, v = [], x0, 0.0
+    for start, duration in legs:
+        later = dataclasses.replace(
+            cell,
+            parametric=rm.Parametric(
+                p.amplitude,
+                p.frequency,
+                float(np.fmod(p.phase + np.array([p.frequency]) * start, 2 * math.pi)[0]),
+            ),
+        )
+        f = cell.forcing
+        if f is not None and start > 0:
+            later = dataclasses.replace(
+                later,
+                forcing=rm.Harmonic(
+                    f.amplitude, f.frequency, math.fmod(f.phase + f.frequency * start, 2 * math.pi)
+                ),
+            )
+        traj = rm.simulate(later if start > 0 else cell, x, v, t_end=duration, dt=0.1)
+        out.append(traj)
+        x, v = traj.x[-1], traj.v[-1]
+    return out  # fmt: skip
+
+
+@pytest.mark.filterwarnings("ignore::rollmotion.ConvergenceWarning")  # 150 s: not all settled
+def test_cells_are_two_rm_simulate_halves_bit_for_bit_without_settle() -> None:
     m = rm.parametric_roll(SHIP, RATIO, AMPLITUDE, x0=0.05, t_end=150.0, dt=0.1)
     assert m.steady_amplitude.shape == (3, 4)
     for i, a in enumerate(AMPLITUDE):
         for j, r in enumerate(RATIO):
-            traj = rm.simulate(cell_model(SHIP, r, a), 0.05, 0.0, t_end=150.0, dt=0.1)
-            assert m.steady_amplitude[i, j] == np.max(np.abs(traj.x))
-            assert m.x_end[i, j] == traj.x[-1] and m.v_end[i, j] == traj.v[-1]
+            cell = cell_model(SHIP, r, a)
+            first, second = simulate_legs(cell, 0.05, [(0.0, 75.0), (75.0, 75.0)])
+            assert m.steady_amplitude[i, j] == max(np.max(np.abs(first.x)),
+                                                   np.max(np.abs(second.x)))  # fmt: skip
+            assert m.x_end[i, j] == second.x[-1] and m.v_end[i, j] == second.v[-1]
+            # and within rounding of one run over the whole time
+            whole = rm.simulate(cell, 0.05, 0.0, t_end=150.0, dt=0.1)
+            peak = np.max(np.abs(whole.x))
+            assert abs(m.steady_amplitude[i, j] - peak) <= 1e-12 * peak
+            assert abs(m.x_end[i, j] - whole.x[-1]) <= 1e-12
 
 
-def test_cells_are_two_rm_simulate_legs_bit_for_bit_with_settle() -> None:
+@pytest.mark.filterwarnings("ignore::rollmotion.ConvergenceWarning")  # 150 s: not all settled
+def test_cells_are_three_rm_simulate_legs_bit_for_bit_with_settle() -> None:
     pe = 0.3
     ship = dataclasses.replace(SHIP, parametric=rm.Parametric(0.0, 0.0, pe),
                                forcing=rm.Harmonic(0.001, 0.4, 0.2))  # fmt: skip
@@ -45,24 +84,22 @@ def test_cells_are_two_rm_simulate_legs_bit_for_bit_with_settle() -> None:
     for k, x0 in enumerate((0.05, 0.5)):
         for i, a in enumerate(AMPLITUDE):
             for j, r in enumerate(RATIO):
-                cell = cell_model(ship, r, a)
-                first = rm.simulate(cell, x0, 0.0, t_end=m.settle, dt=0.1)
-                we = cell.parametric.frequency  # type: ignore[union-attr]
-                later = dataclasses.replace(
-                    cell,
-                    parametric=rm.Parametric(a, we, float(np.fmod(pe + np.array([we]) * m.settle,
-                                                                  2 * math.pi)[0])),
-                    forcing=rm.Harmonic(0.001, 0.4, math.fmod(0.2 + 0.4 * m.settle, 2 * math.pi)),
-                )  # fmt: skip
-                second = rm.simulate(later, first.x[-1], first.v[-1], t_end=150.0 - m.settle,
-                                     dt=0.1)  # fmt: skip
-                assert m.steady_amplitude[k, i, j] == np.max(np.abs(second.x))
+                cell = dataclasses.replace(cell_model(ship, r, a), parametric=rm.Parametric(
+                    a, cell_model(ship, r, a).parametric.frequency, pe))  # type: ignore[union-attr]  # fmt: skip
+                _, first, second = simulate_legs(cell, x0, [(0.0, m.settle), (m.settle, 25.0),
+                                                            (m.settle + 25.0, 25.0)])  # fmt: skip
+                assert m.steady_amplitude[k, i, j] == max(np.max(np.abs(first.x)),
+                                                          np.max(np.abs(second.x)))  # fmt: skip
+                assert m.x_end[k, i, j] == second.x[-1]
                 # and within rounding of one run over the whole time
                 whole = rm.simulate(cell, x0, 0.0, t_end=150.0, dt=0.1)
                 tail = np.max(np.abs(whole.x[whole.t >= m.settle - 1e-9]))
                 assert abs(m.steady_amplitude[k, i, j] - tail) <= 1e-9 * max(tail, 1e-3)
 
 
+@pytest.mark.filterwarnings(
+    "ignore::rollmotion.ConvergenceWarning"
+)  # the small disturbances still decay
 def test_tongue_grows_and_a_large_disturbance_shows_the_subcritical_region() -> None:
     ship = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25, c3=-0.1))
     m = rm.parametric_roll(ship, [1.5, 1.7, 2.0], [0.25], x0=[0.01, 0.6], t_end=600.0, dt=0.1,
@@ -77,6 +114,9 @@ def test_tongue_grows_and_a_large_disturbance_shows_the_subcritical_region() -> 
     assert small[0] < 0.1 and large[0] < 1.0
 
 
+@pytest.mark.filterwarnings(
+    "ignore::rollmotion.ConvergenceWarning"
+)  # no settle: the decay is measured
 def test_capsizes_are_flagged_and_have_no_amplitude() -> None:
     m = rm.parametric_roll(SHIP, [2.0], [0.0, 0.8], x0=0.3, t_end=300.0, dt=0.1,
                            capsize_angle=1.2)  # fmt: skip
@@ -84,6 +124,7 @@ def test_capsizes_are_flagged_and_have_no_amplitude() -> None:
     assert math.isnan(m.steady_amplitude[1, 0]) and m.status[1, 0] == 1
 
 
+@pytest.mark.filterwarnings("ignore::rollmotion.ConvergenceWarning")  # 400 s: not all settled
 def test_gz_in_waves_model_runs_through_the_map_and_the_chart() -> None:
     angle = np.arange(0, 71, 10.0)
     crest = [0, 0.05, 0.12, 0.18, 0.2, 0.15, 0.05, -0.08]
@@ -98,18 +139,22 @@ def test_gz_in_waves_model_runs_through_the_map_and_the_chart() -> None:
     assert m.capsized[1, 1] or m.steady_amplitude[1, 1] > 0.1
 
 
+@pytest.mark.filterwarnings("ignore::rollmotion.ConvergenceWarning")  # 60 s: not settled
 def test_tables_and_plot(tmp_path) -> None:
     m = rm.parametric_roll(SHIP, RATIO, AMPLITUDE, x0=[0.01, 0.4], t_end=60.0, dt=0.1)
     frame = m.to_pandas()
     assert len(frame) == 24 and {"x0", "frequency_ratio", "amplitude", "steady_amplitude",
-                                 "capsized"} <= set(frame.columns)  # fmt: skip
+                                 "steady", "capsized"} <= set(frame.columns)  # fmt: skip
+    assert frame["steady"].tolist() == m.steady.ravel().tolist()
     m.to_csv(tmp_path / "map.csv")
-    assert len((tmp_path / "map.csv").read_text().splitlines()) == 25
+    lines = (tmp_path / "map.csv").read_text().splitlines()
+    assert len(lines) == 25 and "steady_amplitude,steady," in lines[0]
     pytest.importorskip("matplotlib")
     figure = m.plot(tmp_path / "map.png")
     assert (tmp_path / "map.png").stat().st_size > 10_000
     assert len(figure.axes) == 3  # two panels and the colour bar
     assert "ωe/ω0" in figure.axes[0].get_xlabel()
+    assert "not settled: × growing, · decaying" in figure.axes[0].get_title()
 
 
 @pytest.mark.parametrize(
@@ -120,6 +165,14 @@ def test_tables_and_plot(tmp_path) -> None:
         ({"x0": [0.1, 0.2], "v0": [0.0, 0.0, 0.0]}, "v0 has 3 values: must have one per x0"),
         ({"settle": 100.0}, r"settle = 100.0: must be >= 0 and < t_end \(50.0\)"),
         ({"settle": -1.0}, "settle = -1.0"),
+        (
+            {"settle": 49.96},
+            r"settle = 49.96: rounded to a multiple of dt = 0.1 it is 50.0, not "
+            r"< t_end \(50.0\)",
+        ),
+        ({"steady_rtol": 0.0}, r"steady_rtol = 0.0: must be > 0"),
+        ({"steady_rtol": math.nan}, r"steady_rtol = nan: must be finite"),
+        ({"t_end": math.inf}, r"t_end = inf: the duration must be finite and >= 0"),
         ({"dt": 0.0}, "dt = 0.0: must be finite and > 0"),
         ({"capsize_angle": math.nan}, "capsize_angle"),
     ],
@@ -128,3 +181,81 @@ def test_bad_input_is_named(kwargs: dict, match: str) -> None:
     args = {"frequency_ratio": [1.5, 2.0], "amplitude": [0.1], "t_end": 50.0, "dt": 0.1, **kwargs}
     with pytest.raises(rm.InvalidArgumentError, match=match):
         rm.parametric_roll(SHIP, **args)
+
+
+# --- the steadiness self-check (audit parametric-response item 5) and settle's rounding (6) ---
+GROWING_SHIP = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25, c3=-0.1))
+
+
+@pytest.fixture(scope="module")
+def dop853_steady_amplitude() -> float:
+    """max |x| over 1400..1500 s of x'' + 0.02x' + (0.25x - 0.1x³)(1 + 0.15 cos t) = 0 from
+    (0.01, 0), at the extremes (events x' = 0) of a DOP853 run at rtol 1e-12."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        x, v = y
+        return [v, -0.02 * v - (0.25 * x - 0.1 * x**3) * (1 + 0.15 * math.cos(t))]
+
+    def extreme(t: float, y: np.ndarray) -> float:
+        return float(y[1])
+
+    opts = {"method": "DOP853", "rtol": 1e-12, "atol": 1e-14}
+    early = solve_ivp(rhs, (0.0, 1400.0), [0.01, 0.0], **opts)
+    late = solve_ivp(rhs, (1400.0, 1500.0), early.y[:, -1], events=extreme, **opts)
+    return float(np.max(np.abs(late.y_events[0][:, 0])))
+
+
+def test_a_run_still_growing_is_not_steady_and_warns(dop853_steady_amplitude: float) -> None:
+    # the audit's case: at t = 150 s the roll is still growing towards 0.44 rad
+    with pytest.warns(rm.ConvergenceWarning, match=r"1 of 1 runs did not settle \(max\|x\| over "
+                      r"t = 100\.\.125 s and 125\.\.150 s .* r = 2, a = 0\.15, x0 = 0\.01 rad: "
+                      r"0\.0205\d -> 0\.0256\d rad"):  # fmt: skip
+        m = rm.parametric_roll(GROWING_SHIP, [2.0], [0.15], t_end=150.0, dt=0.05, settle=100.0)
+    assert not m.steady[0, 0] and m.steady.shape == (1, 1)
+    assert m.steady_amplitude[0, 0] < 0.1 * dop853_steady_amplitude  # the transient it reports
+    assert "1 not settled" in repr(m)
+
+
+def test_a_settled_run_is_steady_and_matches_dop853(dop853_steady_amplitude: float) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        m = rm.parametric_roll(GROWING_SHIP, [2.0], [0.15], t_end=1500.0, dt=0.05, settle=1400.0)
+    assert m.steady[0, 0]
+    # RK4 states at the step times: max |x| within (ω·dt)²/8·A = 3e-5 rad of the extremes
+    assert m.steady_amplitude[0, 0] == pytest.approx(dop853_steady_amplitude, abs=3e-5)
+
+
+def test_growing_and_decaying_runs_are_named_apart() -> None:
+    # at 300..400 s: r = 2 from 0.01 rad still grows; r = 1.5 still decays (by more than 1 % of
+    # the disturbance); r = 2 from 0.44 rad is on its steady roll
+    with pytest.warns(rm.ConvergenceWarning, match=r"3 of 4 runs did not settle .*: 1 still "
+                      r"growing \(steady_amplitude too small\): r = 2, a = 0\.15, x0 = 0\.01 rad: "
+                      r"0\.145 -> 0\.2165 rad; 2 still decaying \(steady_amplitude too large\): "
+                      r"r = 1\.5, a = 0\.15, x0 = 0\.44 rad") as record:  # fmt: skip
+        m = rm.parametric_roll(GROWING_SHIP, [1.5, 2.0], [0.15], x0=[0.01, 0.44], t_end=400.0,
+                               dt=0.05, settle=300.0)  # fmt: skip
+    assert len(record) == 1
+    assert m.steady[:, 0, :].tolist() == [[False, False], [False, True]]
+    # decayed to upright, and steady, once the change is below 1 % of the disturbance
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        late = rm.parametric_roll(GROWING_SHIP, [1.5], [0.15], x0=0.01, t_end=900.0, dt=0.05,
+                                  settle=800.0)  # fmt: skip
+    assert late.steady[0, 0] and late.steady_amplitude[0, 0] < 1e-4
+
+
+def test_halves_shorter_than_the_period_are_not_checked() -> None:
+    # each half of 0..10 s lasts 5 s, the natural period 2π/0.5 = 12.6 s
+    message = r"1 of 1 runs were not checked: each half of t = 0\.\.10 s lasts 5 s, less than"
+    with pytest.warns(rm.ConvergenceWarning, match=message + r" their period \(up to 12\.57 s"):
+        m = rm.parametric_roll(GROWING_SHIP, [2.0], [0.15], t_end=10.0, dt=0.05)
+    assert not m.steady[0, 0] and np.isfinite(m.steady_amplitude[0, 0])
+
+
+@pytest.mark.parametrize(("dt", "settle"), [(0.6, 0.9), (0.5, 0.99)])
+def test_settle_is_checked_after_its_rounding(dt: float, settle: float) -> None:
+    # 0.9 rounds to 1.2 and 0.99 to 1.0: neither is < t_end = 1.0 (an amplitude over no time)
+    with pytest.raises(rm.InvalidArgumentError, match=rf"settle = {settle}: rounded to a "
+                       rf"multiple of dt = {dt} it is 1\.\d+, not < t_end \(1\.0\)"):  # fmt: skip
+        rm.parametric_roll(GROWING_SHIP, [2.0], [0.3], t_end=1.0, dt=dt, settle=settle)

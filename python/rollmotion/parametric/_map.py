@@ -5,9 +5,11 @@
     x'' + D(x') + R_0(x) + a \\cos(\\omega_e t + \\varphi_e) R_1(x) = F(t),
     \\qquad \\omega_e = r\\,\\omega_0
 
-One :func:`rollmotion.sweep` over the whole grid (and every initial disturbance), with the
-parametric amplitude a and frequency ωe per trajectory: each cell is bit for bit
-:func:`rollmotion.simulate` of the model with those values.
+A :func:`rollmotion.sweep` over the whole grid (and every initial disturbance) per leg of the
+run, with the parametric amplitude a and frequency ωe per trajectory: each leg of each cell is
+bit for bit :func:`rollmotion.simulate` of the model with those values (and the phases advanced
+to the leg's start). The measured part is run in two halves, whose max |x| are compared: the
+self-check of the steady amplitude.
 """
 
 from __future__ import annotations
@@ -15,14 +17,15 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import float_array, real_number
-from ..errors import InvalidArgumentError
+from .._validation import finite_float, float_array, real_number
+from ..errors import ConvergenceWarning, InvalidArgumentError
 from ..models import Harmonic, Harmonics, Parametric, RollModel
 from ._chart import MAX_RATIO, _csv_text, _grid
 
@@ -58,13 +61,26 @@ class ParametricRollMap:
         left a GZ table.
     status : ndarray of uint8
         0 completed, 1 capsized, 2 not finite, 3 out of a GZ table's range (as
-        the ``status`` of :class:`rollmotion.SweepResult`), in either leg of the run.
+        the ``status`` of :class:`rollmotion.SweepResult`), in any leg of the run.
+    steady : ndarray of bool
+        The self-check of ``steady_amplitude``: True where the run completed and max |x| over
+        the second half of ``settle <= t <= t_end`` differs from max |x| over the first half by
+        at most ``steady_rtol`` of the largest of the two and of the disturbance
+        √(x0² + (v0/ω0)²) (so a motion that dies out counts as settled once its change is
+        that small); False where it changed more (still growing or decaying: the amplitude
+        is a transient), where each half is shorter than the cell's period (the natural
+        period, two encounter periods and the wave periods), or where the run stopped.
+    amplitude_change : ndarray
+        max |x| over the second half minus max |x| over the first half (rad): > 0 still
+        growing (``steady_amplitude`` too small), < 0 still decaying; NaN where the run stopped.
     x_end, v_end : ndarray
         The final states (rad, rad/s).
     natural_frequency : float
         ω0 = √R0'(0) (rad/s).
     settle, t_end, dt : float
         The run (s): the amplitude is measured from ``settle`` on.
+    steady_rtol : float
+        The tolerance of ``steady`` (-).
     model : RollModel
         The model swept (its parametric amplitude and frequency replaced per cell).
     """
@@ -75,12 +91,15 @@ class ParametricRollMap:
     v0: FloatArray
     steady_amplitude: FloatArray = field(repr=False)
     status: NDArray[np.uint8] = field(repr=False)
+    steady: NDArray[np.bool_] = field(repr=False)
+    amplitude_change: FloatArray = field(repr=False)
     x_end: FloatArray = field(repr=False)
     v_end: FloatArray = field(repr=False)
     natural_frequency: float
     settle: float
     t_end: float
     dt: float
+    steady_rtol: float
     model: RollModel = field(repr=False)
     scalar_x0: bool = field(default=True, repr=False)
 
@@ -112,7 +131,7 @@ class ParametricRollMap:
 
     def columns(self) -> dict[str, NDArray[Any]]:
         """One row per cell and disturbance: x0, v0, frequency_ratio, amplitude,
-        steady_amplitude (rad), capsized, status.
+        steady_amplitude (rad), steady, amplitude_change (rad), capsized, status.
         """
         shape = (self.x0.size, self.amplitude.size, self.frequency_ratio.size)
         d, a, r = np.meshgrid(np.arange(self.x0.size), self.amplitude, self.frequency_ratio,
@@ -120,6 +139,8 @@ class ParametricRollMap:
         return {"x0": self.x0[d].ravel(), "v0": self.v0[d].ravel(),
                 "frequency_ratio": r.ravel(), "amplitude": a.ravel(),
                 "steady_amplitude": self.steady_amplitude.reshape(shape).ravel(),
+                "steady": self.steady.reshape(shape).ravel(),
+                "amplitude_change": self.amplitude_change.reshape(shape).ravel(),
                 "capsized": self.capsized.reshape(shape).ravel(),
                 "status": self.status.reshape(shape).ravel().astype(np.int64)}  # fmt: skip
 
@@ -172,7 +193,8 @@ class ParametricRollMap:
     def __repr__(self) -> str:
         return (f"ParametricRollMap({self.x0.size} disturbances x {self.amplitude.size} "
                 f"amplitudes x {self.frequency_ratio.size} ratios, "
-                f"{int(self.capsized.sum())} capsized)")  # fmt: skip
+                f"{int(self.capsized.sum())} capsized, "
+                f"{int((~self.steady & (self.status == 0)).sum())} not settled)")  # fmt: skip
 
 
 def _with_parametric(model: RollModel) -> RollModel:
@@ -197,6 +219,143 @@ def _shifted(model: RollModel, settle: float) -> RollModel:
     return dataclasses.replace(model, forcing=forcing)
 
 
+def _settle_time(settle: float | None, t_end: float, dt: float) -> float:
+    """``settle`` (s) rounded to a multiple of ``dt``, checked after the rounding:
+    0 <= it < t_end.
+    """
+    if settle is None:
+        return 0.0
+    given = real_number("settle", settle)
+    if not (0.0 <= given < t_end):
+        raise InvalidArgumentError(f"settle = {given!r}: must be >= 0 and < t_end ({t_end!r})")
+    rounded = round(given / dt) * dt
+    if not rounded < t_end:
+        raise InvalidArgumentError(
+            f"settle = {given!r}: rounded to a multiple of dt = {dt!r} it is {rounded!r}, not "
+            f"< t_end ({t_end!r}) (give a smaller settle or dt)"
+        )
+    return rounded
+
+
+def _legs(settle: float, t_end: float, dt: float) -> list[tuple[float, float]]:
+    """The legs (start, duration) of the run (s): 0 to ``settle``, then the measured part in two
+    halves of whole steps (the second takes the rest), or in one leg if shorter than 2 steps.
+    """
+    legs = [(0.0, settle)] if settle > 0 else []
+    half = round((t_end - settle) / dt / 2)
+    if half < 1:
+        return [*legs, (settle, t_end - settle)]
+    middle = settle + half * dt
+    return [*legs, (settle, half * dt), (middle, t_end - middle)]
+
+
+def _run_legs(base: RollModel, x0: FloatArray, v0: FloatArray, lanes: dict[str, FloatArray],
+              legs: list[tuple[float, float]], common: dict[str, Any],
+              ) -> tuple[NDArray[np.uint8], FloatArray, FloatArray, list[FloatArray]]:  # fmt: skip
+    """One sweep per leg, each from the states the last one reached, with the phases of the
+    parametric term and of the wave moment advanced to the leg's start: the status (the first
+    stop), the final states (of the leg that stopped) and max |x| of every leg.
+    """
+    from .._sweep import sweep
+
+    pe = base.parametric.phase if base.parametric is not None else 0.0
+    status = np.zeros(x0.size, dtype=np.uint8)
+    x_end, v_end, peaks = x0, v0, []
+    for start, duration in legs:
+        params = dict(lanes)
+        if start > 0:
+            params["parametric_phase"] = np.fmod(pe + lanes["parametric_frequency"] * start,
+                                                 2 * math.pi)  # fmt: skip
+        leg = sweep(_shifted(base, start), x_end, v_end, t_end=duration, params=params,
+                    **common)  # fmt: skip
+        running = status == 0
+        status = np.where(running, leg.status, status).astype(np.uint8)
+        x_end = np.where(running, leg.x_end, x_end)
+        v_end = np.where(running, leg.v_end, v_end)
+        peaks.append(leg.max_abs_x)
+    return status, x_end, v_end, peaks
+
+
+def _periods(model: RollModel, natural_frequency: float, we: FloatArray,
+             amplitude: FloatArray) -> FloatArray:  # fmt: skip
+    """Per lane, the longest period a window of max |x| must span (s): the natural period, two
+    encounter periods (a parametric roll's own period) where a > 0, and the wave periods.
+    """
+    need = np.where(amplitude > 0, 4 * math.pi / we, 0.0)
+    need = np.maximum(need, 2 * math.pi / natural_frequency)
+    if model.forcing is not None:
+        w = np.atleast_1d(np.asarray(model.forcing.frequency, dtype=np.float64))
+        if np.any(w > 0):
+            need = np.maximum(need, 2 * math.pi / float(np.min(w[w > 0])))
+    return np.asarray(need)
+
+
+@dataclass(frozen=True)
+class _Check:
+    """The steadiness check of the measured part of the runs (see ``ParametricRollMap.steady``)."""
+
+    first: FloatArray  # max |x| over the first half (rad)
+    second: FloatArray  # over the second half (rad)
+    disturbance: FloatArray  # √(x0² + (v0/ω0)²) (rad)
+    need: FloatArray  # the period each half must span (s)
+    window: float  # the shorter half (s), 0 without halves
+    times: tuple[float, float, float]  # settle, the middle, t_end (s)
+    rtol: float
+
+    def steady(self, completed: NDArray[np.bool_]) -> NDArray[np.bool_]:
+        """Completed, long enough, and changed by at most rtol."""
+        scale = np.maximum(np.maximum(self.first, self.second), self.disturbance)
+        small = np.abs(self.second - self.first) <= self.rtol * scale
+        return np.asarray(completed & (self.window >= self.need) & small)
+
+    def _named(self, runs: NDArray[np.intp], cells: tuple[FloatArray, ...]) -> str:
+        """The runs, the largest relative change first (five of them): r, a, x0 and both maxima."""
+        relative = np.abs(self.second - self.first) / np.maximum(self.first, self.second)
+        worst = runs[np.argsort(-relative[runs], kind="stable")]
+        shown = "; ".join(
+            f"r = {cells[0][k]:.4g}, a = {cells[1][k]:.4g}, x0 = {cells[2][k]:.4g} rad: "
+            f"{self.first[k]:.4g} -> {self.second[k]:.4g} rad"
+            for k in worst[:5]
+        )
+        return shown + (f"; and {worst.size - 5} more" if worst.size > 5 else "")
+
+    def warn(self, completed: NDArray[np.bool_], steady: NDArray[np.bool_],
+             cells: tuple[FloatArray, FloatArray, FloatArray]) -> None:  # fmt: skip
+        """One ConvergenceWarning naming the completed runs that did not pass: those still
+        growing (their amplitude too small) first, then those still decaying (too large).
+        """
+        short = completed & (self.window < self.need)
+        changed = completed & ~steady & ~short
+        settle, middle, t_end = self.times
+        total = int(completed.sum())
+        parts = []
+        if changed.any():
+            growing = np.flatnonzero(changed & (self.second > self.first))
+            decaying = np.flatnonzero(changed & (self.second <= self.first))
+            kinds = [f"{runs.size} still {kind}: {self._named(runs, cells)}"
+                     for runs, kind in ((growing, "growing (steady_amplitude too small)"),
+                                        (decaying, "decaying (steady_amplitude too large)"))
+                     if runs.size]  # fmt: skip
+            parts.append(
+                f"{int(changed.sum())} of {total} runs did not settle (max|x| over t = "
+                f"{settle:g}..{middle:g} s and {middle:g}..{t_end:g} s differ by more than "
+                f"steady_rtol = {self.rtol:g} of the larger, or of the disturbance): "
+                + "; ".join(kinds)
+                + " (raise t_end and settle)"
+            )
+        if short.any():
+            parts.append(
+                f"{int(short.sum())} of {total} runs were not checked: each half of t = "
+                f"{settle:g}..{t_end:g} s lasts {self.window:.4g} s, less than their period (up "
+                f"to {float(np.max(self.need[short])):.4g} s: the natural period, two encounter "
+                f"periods, the wave period) (give a longer t_end - settle)"
+            )
+        if parts:
+            message = "; also ".join(parts)
+            warnings.warn(f"parametric_roll: {message} (see ParametricRollMap.steady)",
+                          ConvergenceWarning, stacklevel=3)  # fmt: skip
+
+
 def parametric_roll(
     model: RollModel,
     frequency_ratio: ArrayLike,
@@ -208,18 +367,27 @@ def parametric_roll(
     dt: float,
     settle: float | None = None,
     capsize_angle: float | None = None,
+    steady_rtol: float = 0.01,
     threads: int | None = None,
     progress: bool | None = None,
 ) -> ParametricRollMap:
     """The nonlinear parametric-roll map: the steady roll amplitude from small disturbances.
 
-    Every cell (r, a) and every disturbance (x0[k], v0[k]) is one trajectory of one
+    Every cell (r, a) and every disturbance (x0[k], v0[k]) is one trajectory of
     :func:`rollmotion.sweep` of ``model`` with its parametric frequency ωe = r·ω0 (ω0 = √R0'(0))
-    and amplitude a per trajectory. With ``settle`` the run has two legs, each one sweep: 0 to
-    ``settle`` and, from the states reached, ``settle`` to ``t_end`` with the phases of the
-    parametric term and of the wave moment advanced by ω·settle (each leg bit for bit
-    :func:`rollmotion.simulate` of that leg); the amplitude is max |x| over the second leg.
-    Without ``settle`` it is max |x| over the whole run.
+    and amplitude a per trajectory. The run has legs, one sweep each: 0 to ``settle`` (with
+    ``settle``), then the measured part ``settle`` to ``t_end`` in two halves; each leg starts
+    from the states the last one reached, with the phases of the parametric term and of the
+    wave moment advanced by ω·(its start), and is bit for bit :func:`rollmotion.simulate` of
+    that leg (the whole run agrees with one simulate to rounding, 1e-14). The amplitude is
+    max |x| over the measured part (the whole run without ``settle``).
+
+    It is steady only if the motion has settled: a run still growing towards its steady roll,
+    or still decaying, reports a transient. Every run is checked (``ParametricRollMap.steady``):
+    max |x| over the second half of the measured part must be within ``steady_rtol`` of max
+    |x| over the first half, relative to the larger of the two or to the disturbance
+    √(x0² + (v0/ω0)²), and each half must span the natural period, two encounter periods and
+    the wave periods. The runs that fail are named in one ConvergenceWarning.
 
     A softening GZ curve or quadratic damping makes the map differ from the linear chart: the
     amplitude saturates inside the tongue, and outside it (the subcritical region) a large
@@ -240,10 +408,13 @@ def parametric_roll(
     t_end, dt : float
         The run (s), as for :func:`rollmotion.simulate`.
     settle : float, optional
-        Measure the amplitude from this time on (s), rounded to a multiple of ``dt``;
-        0 <= settle < t_end. Default: the whole run.
+        Measure the amplitude from this time on (s), rounded to a multiple of ``dt``; 0 <=
+        settle < t_end after the rounding. Default: the whole run.
     capsize_angle : float, optional
         A run stops, capsized, when |x| exceeds this angle (rad).
+    steady_rtol : float
+        The tolerance of the steadiness check (-), > 0: the change of max |x| between the two
+        halves of the measured part, relative to the larger or to the disturbance.
     threads : int, optional
         Threads of the kernel.
     progress : bool, optional
@@ -257,17 +428,25 @@ def parametric_roll(
     ------
     InvalidArgumentError
         Not a RollModel, R0'(0) <= 0, a bad grid, disturbances of different lengths, a bad run
-        (``t_end``, ``dt``, ``settle``), or a bad ``capsize_angle``.
+        (``t_end``, ``dt``, ``settle``, also once rounded to a multiple of ``dt``), a bad
+        ``capsize_angle``, or ``steady_rtol`` <= 0.
+
+    Warns
+    -----
+    ConvergenceWarning
+        Runs that completed but did not pass the steadiness check (their number, the worst
+        five with max |x| over both halves), and runs whose halves are too short to check.
 
     Examples
     --------
     >>> import numpy as np, rollmotion as rm
     >>> ship = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25, c3=-0.1))
-    >>> m = rm.parametric_roll(ship, [1.5, 2.0], [0.3], t_end=300.0, dt=0.1, settle=200.0)
+    >>> m = rm.parametric_roll(ship, [1.5, 2.0], [0.3], t_end=1200.0, dt=0.1, settle=900.0)
     >>> bool(m.steady_amplitude[0, 1] > 0.1), bool(m.steady_amplitude[0, 0] < 0.01)
     (True, True)
+    >>> m.steady.tolist()
+    [[True, True]]
     """
-    from .._sweep import sweep
     from ._chart import linearisation
 
     lin = linearisation(model)
@@ -284,37 +463,41 @@ def parametric_roll(
     dt = real_number("dt", dt)
     if not (math.isfinite(dt) and dt > 0):
         raise InvalidArgumentError(f"dt = {dt!r}: must be finite and > 0")
-    settle_time = 0.0
-    if settle is not None:
-        settle_time = real_number("settle", settle)
-        if not (0.0 <= settle_time < t_end):
-            raise InvalidArgumentError(
-                f"settle = {settle_time!r}: must be >= 0 and < t_end ({t_end!r})"
-            )
-        settle_time = round(settle_time / dt) * dt
+    if not (math.isfinite(t_end) and t_end >= 0):
+        raise InvalidArgumentError(f"t_end = {t_end!r}: the duration must be finite and >= 0")
+    if not t_end / dt < 2.0**53:
+        raise InvalidArgumentError(
+            f"t_end / dt = {t_end / dt:e}: more steps than one run can count (2^53): raise dt"
+        )
+    rtol = finite_float("steady_rtol", steady_rtol)
+    if not rtol > 0:
+        raise InvalidArgumentError(f"steady_rtol = {rtol!r}: must be > 0 (a relative change)")
+    settle_time = _settle_time(settle, t_end, dt)
     shape = (x0s.size, amp.size, ratio.size)
     d, a, r = np.meshgrid(np.arange(x0s.size), amp, ratio, indexing="ij")
     we = (r * lin.natural_frequency).ravel()
     base = _with_parametric(model)
-    pe = base.parametric.phase if base.parametric is not None else 0.0
     lanes = {"parametric_amplitude": a.ravel(), "parametric_frequency": we}
     common: dict[str, Any] = {"dt": dt, "capsize_angle": capsize_angle, "threads": threads,
                               "progress": progress}  # fmt: skip
-    first = sweep(base, x0s[d].ravel(), v0s[d].ravel(), t_end=settle_time or t_end,
-                  params=lanes, **common)  # fmt: skip
-    status = first.status.copy()
-    x_end, v_end, peak = first.x_end, first.v_end, first.max_abs_x
-    if settle_time > 0:
-        lanes["parametric_phase"] = np.fmod(pe + we * settle_time, 2 * math.pi)
-        second = sweep(_shifted(base, settle_time), x_end, v_end, t_end=t_end - settle_time,
-                       params=lanes, **common)  # fmt: skip
-        status = np.where(status != 0, status, second.status).astype(np.uint8)
-        x_end, v_end, peak = second.x_end, second.v_end, second.max_abs_x
-    steady = np.where(status == 0, peak, np.nan)
+    legs = _legs(settle_time, t_end, dt)
+    status, x_end, v_end, peaks = _run_legs(base, x0s[d].ravel(), v0s[d].ravel(), lanes, legs,
+                                            common)  # fmt: skip
+    halves = legs[-1][0] > settle_time
+    first, second = (peaks[-2], peaks[-1]) if halves else (peaks[-1], peaks[-1])
+    check = _Check(first, second, np.hypot(x0s[d], v0s[d] / lin.natural_frequency).ravel(),
+                   _periods(base, lin.natural_frequency, we, a.ravel()),
+                   min(legs[-2][1], legs[-1][1]) if halves else 0.0,
+                   (settle_time, legs[-1][0] if halves else t_end, t_end), rtol)  # fmt: skip
+    completed = status == 0
+    steady = check.steady(completed)
+    check.warn(completed, steady, (r.ravel(), a.ravel(), x0s[d].ravel()))
+    amplitude_out = np.where(completed, np.maximum(first, second), np.nan)
+    change = np.where(completed, second - first, np.nan)
 
     def out(array: NDArray[Any]) -> NDArray[Any]:
         return array.reshape(shape[1:]) if scalar else array.reshape(shape)
 
-    return ParametricRollMap(ratio, amp, x0s, v0s, out(steady), out(status), out(x_end),
-                             out(v_end), lin.natural_frequency, settle_time, t_end, dt, base,
-                             scalar)  # fmt: skip
+    return ParametricRollMap(ratio, amp, x0s, v0s, out(amplitude_out), out(status), out(steady),
+                             out(change), out(x_end), out(v_end), lin.natural_frequency,
+                             settle_time, t_end, dt, rtol, base, scalar)  # fmt: skip

@@ -83,7 +83,9 @@ def stability_chart(chart: StabilityChart, path: str | os.PathLike[str] | None =
 def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | None = None, *,
                     chart: bool = True, units: str = "deg") -> Figure:  # fmt: skip
     """Heat maps of the steady roll amplitude, one panel per initial disturbance, capsized cells
-    in black, with the boundary of the linear chart's unstable set drawn over them.
+    in black, cells that did not settle (:attr:`~rollmotion.ParametricRollMap.steady` False)
+    marked (still growing: a red cross, still decaying: a white dot), with the boundary of the
+    linear chart's unstable set drawn over them.
 
     Parameters
     ----------
@@ -115,6 +117,8 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
         (result.x0.size, result.amplitude.size, result.frequency_ratio.size)
     )
     capsized = result.capsized.reshape(amplitude.shape)
+    unsettled = (~result.steady & (result.status == 0)).reshape(amplitude.shape)
+    growing = unsettled & (result.amplitude_change > 0).reshape(amplitude.shape)
     if units == "deg":
         amplitude = np.degrees(amplitude)
     panels = result.x0.size
@@ -131,12 +135,25 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
         if capsized[k].any():
             ax.pcolormesh(r, a, np.where(capsized[k], 1.0, np.nan), shading="nearest",
                           cmap="Greys", vmin=0.0, vmax=1.0)  # fmt: skip
+        notes = ["capsized: black"] if capsized[k].any() else []
+        marks = []
+        for cells, marker, colour, note in (
+            (growing[k], "x", "tab:red", "× growing"),
+            (unsettled[k] & ~growing[k], ".", "w", "· decaying"),
+        ):
+            rows, columns = np.nonzero(cells)
+            if rows.size:
+                ax.plot(r[columns], a[rows], marker, color=colour, markersize=5,
+                        markeredgewidth=1.0)  # fmt: skip
+                marks.append(note)
+        if marks:
+            notes.append("not settled: " + ", ".join(marks))
         if linear is not None:
             ax.contour(r, a, linear.unstable.astype(float), levels=[0.5], colors="w",
                        linewidths=1.0, linestyles="--")  # fmt: skip
         x0 = result.x0[k] if units == "rad" else np.degrees(result.x0[k])
-        ax.set_title(f"x0 = {x0:.3g} {units}" + (", capsized: black" if capsized[k].any() else ""),
-                     fontsize="medium")  # fmt: skip
+        title = f"x0 = {x0:.3g} {units}" + ("\n" + "; ".join(notes) if notes else "")
+        ax.set_title(title, fontsize="medium")
         ax.set_xlabel(_RATIO)
     axes[0][0].set_ylabel("parametric amplitude a (-)")
     if mesh is not None:
