@@ -136,6 +136,25 @@ def test_liouville_over_a_whole_chart() -> None:
     )
 
 
+def test_undamped_threshold_is_0_at_ratio_2_over_n() -> None:
+    # audit parametric-response 9: the margin at a = 0 is -3e-14 (rounding), and Brent from
+    # there returned 2.8e-7 at r = 2 and 5.5e-4 at r = 1. The tongues b_n < α < a_n start at
+    # q = 0 from α = n² (scipy: a_n(0) = b_n(0) = n²), i.e. at r = 2/n: threshold 0.
+    for n in (1, 2):
+        assert characteristic("a", n, 0.0) == characteristic("b", n, 0.0) == n**2
+        assert characteristic("b", n, 1e-3) < n**2 < characteristic("a", n, 1e-3)
+    chart = rm.stability_chart(undamped(), [1.0, 1.5, 2.0], [0.0, 0.1])
+    assert chart.threshold[0] == 0.0 and chart.threshold[2] == 0.0
+    assert math.isnan(chart.threshold[1])
+    assert not chart.unstable[0].any() and chart.unstable[1, [0, 2]].all()
+    # as the docstring says: damping ratios near the rounding at r = 2
+    w0 = math.sqrt(K0)
+    for zeta, expected, rtol in ((1e-6, 4e-6, 5e-3), (3e-7, 0.0, 0.0)):
+        model = rm.RollModel(rm.Damping(linear=2 * zeta * w0), rm.Restoring(c1=K0))
+        h = rm.stability_chart(model, [2.0], [0.0, 0.1]).threshold[0]
+        assert h == pytest.approx(expected, rel=rtol, abs=0.0)
+
+
 @pytest.mark.parametrize("zeta", [1e-2, 1e-3, 1e-4])
 def test_damped_threshold_at_ratio_2_approaches_4_zeta(zeta: float) -> None:
     w0 = math.sqrt(K0)

@@ -335,9 +335,15 @@ class StabilityChart:
 
         Found by Brent's method on the margin |tr M| - (1 + e^(-d1·T)) (zero where
         max|μ| = 1, and smooth there) in the amplitude, bracketed by the first unstable row of
-        the grid and the row below it (or 0), to 1e-12 in the amplitude; each evaluation is a
-        run of the Rust kernel. A column unstable at amplitude 0 (d1 < 0, or undamped exactly at
-        r = 2/n) has threshold 0.
+        the grid and the row below it (or 0), to 1e-12 in the amplitude where the margin
+        crosses zero with a slope; each evaluation is a run of the Rust kernel. A column
+        unstable at amplitude 0 (d1 < 0), or whose margin at amplitude 0 is zero to within its
+        rounding, 1e-12·(1 + e^(-d1·T)) (undamped exactly at r = 2/n, where the tongue touches
+        a = 0), has threshold 0. Near a = 0 the margin of the n-th tongue is flat (of order
+        a^(2n) less a term in d1²), so there its rounding (about 5e-14), not Brent, limits the
+        threshold: undamped, Brent from a = 0 would return 3e-7 at r = 2 and 6e-4 at r = 1
+        instead of 0; at r = 2 a damping ratio ζ below about 4e-7 gives 0 and one of 1e-6 a
+        threshold within 0.5 % of 4ζ.
         """
         cached = self.__dict__.get("_threshold_cache")
         if cached is None:
@@ -558,7 +564,10 @@ def _thresholds(chart: StabilityChart) -> FloatArray:
 
         hi = float(amp[i])
         lo = float(amp[i - 1]) if i > 0 else 0.0
-        if i == 0 and (hi == 0.0 or margin(0.0) >= 0.0):
+        # at a = 0 the margin of an undamped column at r = 2/n is 0 up to RK4's rounding
+        # (-3e-14 to -5e-14 measured), not a bracket end Brent should start from
+        rounding = 1e-12 * (1.0 + float(liouville[j]))
+        if hi == 0.0 or (lo == 0.0 and margin(0.0) >= -rounding):
             out[j] = 0.0
             continue
         out[j] = brentq(margin, lo, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
