@@ -59,6 +59,27 @@ def test_bad_curves_are_named() -> None:
         rm.Restoring.gz_in_waves(ANGLE, CREST, TROUGH, natural_period=16.0, units="grad")
 
 
+def test_bad_curves_name_the_arguments_of_gz_in_waves() -> None:
+    # audit parametric-response 13: the messages named `gz`, which gz_in_waves does not take,
+    # and a bad angle was reported as a length mismatch of crest
+    zero_mean = [-v for v in CREST]
+    with pytest.raises(rm.InvalidArgumentError, match=r"^\(crest \+ trough\)/2 = a curve of "
+                       r"slope 0\.0 m/rad at 0: .* give gm"):  # fmt: skip
+        rm.Restoring.gz_in_waves(ANGLE, CREST, zero_mean, natural_period=16.0, units="deg")
+    with pytest.raises(rm.InvalidArgumentError, match=r"^angle = 'abc': must be"):
+        rm.Restoring.gz_in_waves("abc", CREST, TROUGH, natural_period=16.0, units="deg")
+    with pytest.raises(rm.InvalidArgumentError, match=r"^crest\[0\] = 0\.1: must be 0"):
+        rm.Restoring.gz_in_waves(ANGLE, [0.1, *CREST[1:]], [-0.1, *TROUGH[1:]],
+                                 natural_period=16.0, units="deg")  # fmt: skip
+    with pytest.raises(rm.InvalidArgumentError, match=r"^trough\[0\] = -0\.1: must be 0"):
+        rm.Restoring.gz_in_waves(ANGLE, CREST, [-0.1, *TROUGH[1:]], natural_period=16.0,
+                                 units="deg")  # fmt: skip
+    # the given gm still goes to both curves
+    w = rm.Restoring.gz_in_waves(ANGLE, CREST, zero_mean, natural_period=16.0, gm=1.0,
+                                 units="deg")  # fmt: skip
+    assert w.restoring.gm == w.variation.gm == 1.0
+
+
 def test_encounter_frequency_conventions() -> None:
     w, u = 0.6, 8.0
     head = rm.waves.encounter_frequency(w, u, 180.0)

@@ -14,9 +14,8 @@ the sum of the two interpolants (PCHIP is not linear in the data).
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
-import numpy as np
 from numpy.typing import ArrayLike
 
 from .._gz import GzRestoring
@@ -109,9 +108,9 @@ def gz_in_waves(
     Raises
     ------
     InvalidArgumentError
-        Curves of another length than ``angle``, non-finite values, a mean curve with no
-        positive slope at 0 and no ``gm``, or anything :meth:`rollmotion.Restoring.from_gz`
-        refuses.
+        Curves of another length than ``angle``, non-finite values, a crest or trough value
+        other than 0 at angle 0, a mean curve (crest + trough)/2 with no positive slope at 0
+        and no ``gm``, or anything :meth:`rollmotion.Restoring.from_gz` refuses.
 
     Examples
     --------
@@ -124,19 +123,34 @@ def gz_in_waves(
     >>> model = rm.RollModel(rm.Damping(linear=0.01), ship.restoring,
     ...                      parametric=ship.parametric(frequency=0.63))
     """
+    angles = float_array("angle", angle, finite=False)  # the core checks the values
     crest_a = float_array("crest", crest)
     trough_a = float_array("trough", trough)
-    size = np.size(angle)
     for name, values in (("crest", crest_a), ("trough", trough_a)):
-        if values.size != size:
+        if values.size != angles.size:
             raise InvalidArgumentError(
-                f"{name} has {values.size} values: must have one per angle ({size})"
+                f"{name} has {values.size} values: must have one per angle ({angles.size})"
             )
-    mean = (crest_a + trough_a) / 2
-    swing = (crest_a - trough_a) / 2
+        if values.size and values[0] != 0.0:
+            raise InvalidArgumentError(
+                f"{name}[0] = {float(values[0])!r}: must be 0 (GZ vanishes upright)"
+            )
     kwargs = {"natural_frequency": natural_frequency, "natural_period": natural_period,
               "units": units}  # fmt: skip
-    r0 = GzRestoring.from_table(angle, mean, gm=None if gm is None else real_number("gm", gm),
-                                **kwargs)  # type: ignore[arg-type]  # fmt: skip
-    r1 = GzRestoring.from_table(angle, swing, gm=r0.gm, **kwargs)  # type: ignore[arg-type]
+    given = None if gm is None else real_number("gm", gm)
+    r0 = _table("(crest + trough)/2", angles, (crest_a + trough_a) / 2, gm=given, **kwargs)
+    r1 = _table("(crest - trough)/2", angles, (crest_a - trough_a) / 2, gm=r0.gm, **kwargs)
     return WaveRestoring(r0, r1)
+
+
+def _table(name: str, angle: ArrayLike, levers: ArrayLike, **kwargs: Any) -> GzRestoring:
+    """:meth:`GzRestoring.from_table` of a derived curve, its errors naming the curve (the core
+    names its lever argument ``gz``, which gz_in_waves does not have).
+    """
+    try:
+        return GzRestoring.from_table(angle, levers, **kwargs)
+    except InvalidArgumentError as error:
+        text = str(error)
+        if not text.startswith("gz"):
+            raise
+        raise InvalidArgumentError(name + text[2:]) from None
