@@ -309,3 +309,29 @@ def test_nearly_undamped_series_converge_like_the_undamped_one(d1: float) -> Non
             exact = rm.simulate(m, 0.25, 0.0, t_end=20.0, dt=5e-4).x[::200]
             errors.append(np.max(np.abs(rm.hpm(m, 0.25, 0.0, order=order).x(t) - exact)))
         assert errors[0] < 3 * errors[1], (order, errors)
+
+
+def test_strict_raises_on_every_evaluation_over_a_span_that_failed() -> None:
+    # audit core-cli 1: the first x([20.0]) raised, the second returned the diverged series
+    from scipy.integrate import solve_ivp
+
+    model = rm.RollModel(rm.Damping(0.1), rm.Restoring(1.0, -1.0))
+    series = rm.hpm(model, 0.9, 0.0, order=4, strict=True)
+    for evaluate in (series.x, series.x, series.v, series.a, series.restoring, series.damping,
+                     series.x):  # fmt: skip
+        with pytest.raises(rm.ConvergenceError, match=r"estimated error 0\.68\d rad .* does not "
+                           r"converge there"):  # fmt: skip
+            evaluate([20.0])
+    with pytest.raises(rm.ConvergenceError):
+        series.x([0.1, 20.0])  # a span that holds the failed one
+    # where it converges it still evaluates (to DOP853 within its estimate, 1e-11 rad), and
+    # the span that passed is the one recorded; the values it refuses are wrong: x(20) =
+    # -0.0358 rad (DOP853), the series says -0.674
+    exact = solve_ivp(lambda t, y: [y[1], -0.1 * y[1] - y[0] + y[0] ** 3], (0.0, 20.0),
+                      [0.9, 0.0], method="DOP853", rtol=1e-12, atol=1e-14, t_eval=[0.1, 20.0],
+                      ).y[0]  # fmt: skip
+    assert series.x([0.1])[0] == pytest.approx(exact[0], abs=1e-10)
+    assert series.error_estimate().t_end == pytest.approx(0.1)
+    with pytest.warns(rm.ConvergenceWarning):
+        loose = rm.hpm(model, 0.9, 0.0, order=4).x([20.0])[0]
+    assert abs(loose - exact[1]) > 0.5

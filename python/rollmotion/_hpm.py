@@ -530,12 +530,13 @@ class HpmSeries:
     def _check(self, lo: float, hi: float, stacklevel: int = 4) -> None:
         """Extends the estimate to [lo, hi] and warns (or raises) when it exceeds ``rtol``;
         ``stacklevel`` points the warning at the user's call (x -> _evaluate -> _check: 4).
+        A span that raised is not recorded as checked, so every later evaluation over it raises
+        again.
         """
         state = self._checked
         if "lo" in state and state["lo"] <= lo and hi <= state["hi"]:
             return
         lo, hi = min(lo, state.get("lo", lo)), max(hi, state.get("hi", hi))
-        state["lo"], state["hi"] = lo, hi
         estimate = self._estimate(lo, hi)
         if not estimate.acceptable:
             message = (f"HPM series (order {self.order}"
@@ -547,6 +548,7 @@ class HpmSeries:
             if not state.get("warned"):
                 state["warned"] = True
                 warnings.warn(message, ConvergenceWarning, stacklevel=stacklevel)
+        state["lo"], state["hi"] = lo, hi
         uncovered = estimate.t_end < hi or estimate.t_start > lo
         if uncovered and not state.get("range_warned"):
             state["range_warned"] = True
