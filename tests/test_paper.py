@@ -44,6 +44,26 @@ def test_table2_numerical_column_to_2e7_with_the_corrected_row():
     assert abs(printed - table["rk4"][row])[0] > 0.02
 
 
+@pytest.mark.parametrize(
+    ("table", "example", "dt", "tolerance"),
+    [
+        # RK4's own error at these steps (O(dt⁴)): 5e-10, 3.5e-6 and 1.5e-8
+        (rm.paper.table1, rm.paper.example1, 0.03, 1e-8),
+        (rm.paper.table1, rm.paper.example1, 0.3, 1e-5),
+        (rm.paper.table2, rm.paper.example2, 0.007, 1e-7),
+    ],
+)
+def test_rk4_column_is_at_the_table_times_when_dt_does_not_divide_them(
+    table, example, dt, tolerance
+):
+    # audit core-cli 2: dt = 0.03 put x(0.09) in the t = 0.1 row (4e-4 off), dt = 0.3 put x(0)
+    ex = example()
+    rk4 = np.asarray(table(dt=dt)["rk4"])
+    exact = rm.paper.reference_solution(ex, ex.table_times[1:])
+    assert rk4[0] == ex.x0
+    np.testing.assert_allclose(rk4[1:], exact, atol=tolerance, rtol=0)
+
+
 def test_published_data_is_the_papers_transcription():
     for number in (1, 2):
         packaged = rm.paper.published_table(number, corrected=False)

@@ -217,10 +217,20 @@ def published_table(
 
 
 def _rk4_at(example: Example, dt: float) -> NDArray[np.float64]:
+    """RK4's x at exactly the table times: read from one run at the times on its grid (i·dt,
+    within the grid's 1e-9 of a step), each other time the end of its own run (whose last step
+    is the shorter one left, as :func:`rollmotion.simulate` takes it).
+    """
     times = example.table_times
     traj = simulate(example.model, example.x0, example.v0, t_end=float(times[-1]), dt=dt)
-    index = np.rint(times / dt).astype(int)
-    return np.asarray(traj.x[index], dtype=np.float64)
+    with np.errstate(over="ignore", invalid="ignore"):
+        index = np.rint(times / dt)
+    on_grid = (index < traj.t.size) & (np.abs(index * dt - times) <= 1e-9 * dt)
+    x = np.asarray(traj.x[np.where(on_grid, index, 0).astype(int)], dtype=np.float64)
+    for k in np.flatnonzero(~on_grid):
+        x[k] = simulate(example.model, example.x0, example.v0, t_end=float(times[k]),
+                        dt=dt).x[-1]  # fmt: skip
+    return x
 
 
 def _rk4_and_hpm_columns(
@@ -254,7 +264,9 @@ def table1(dt: float = 0.01) -> Table:
     Parameters
     ----------
     dt : float
-        The RK4 step (s), > 0; 0.01 reproduces the published numerical column to 3e-8.
+        The RK4 step (s), > 0; 0.01 reproduces the published numerical column to 3e-8. A step
+        that does not divide the table times ends each of them with a shorter step, so that
+        the ``rk4`` column is x at exactly the times of its row.
 
     Returns
     -------
@@ -291,7 +303,9 @@ def table2(dt: float = 0.001) -> Table:
     Parameters
     ----------
     dt : float
-        The RK4 step (s), > 0; 0.001 reproduces the published numerical column to 1e-7.
+        The RK4 step (s), > 0; 0.001 reproduces the published numerical column to 1e-7. A step
+        that does not divide the table times ends each of them with a shorter step (see
+        :func:`table1`).
 
     Returns
     -------
