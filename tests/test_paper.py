@@ -92,3 +92,24 @@ def test_table_formats(tmp_path):
     assert csv_text == (tmp_path / "t1.csv").read_text()
     frame = table.to_pandas()
     assert frame.shape == (11, len(table.names)) and frame.attrs["title"] == table.title
+
+
+def test_figures_label_the_differences_with_their_unit(tmp_path, monkeypatch):
+    # audit core-cli 13: the lower panel's label was "|HPM - RK4|", with no unit
+    pytest.importorskip("matplotlib")
+    from rollmotion import plotting
+
+    labels = {}
+
+    def keep(fig, path):
+        labels[path.name] = [ax.get_ylabel() for ax in fig.axes]
+
+    monkeypatch.setattr(plotting, "save_figure", keep)
+    rm.paper.figures(tmp_path, orders=(2,))
+    assert labels["example1_roll_angle.png"] == ["roll angle x (rad)", "|HPM - RK4| (rad)"]
+    assert labels["example2_velocity.png"][1] == "|HPM - RK4| (rad/s)"
+    assert labels["example1_restoring.png"][1] == "|HPM - RK4| (1/s²)"
+    assert labels["example2_damping.png"][1] == "|HPM - RK4| (1/s²)"
+    figure = plotting.hpm_comparison_figure([0.0, 1.0], {"a": [0.0, 1.0]}, [0.0, 1.0],
+                                               ylabel="x", title="t", unit="deg")  # fmt: skip
+    assert figure.axes[1].get_ylabel() == "|HPM - RK4| (deg)"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
@@ -22,6 +23,7 @@ def hpm_comparison_figure(
     ylabel: str,
     title: str,
     reference_label: str = "RK4",
+    unit: str | None = None,
 ) -> Figure:
     """A quantity of HPM series against a reference (the paper's Figs. 2 and 4-10): the
     curves above, their differences from the reference below (log scale).
@@ -40,6 +42,9 @@ def hpm_comparison_figure(
         The figure's title.
     reference_label : str
         The reference's legend label.
+    unit : str, optional
+        The unit of the differences (the lower panel's label); default: the unit in
+        parentheses at the end of ``ylabel`` ("rad" from "roll angle x (rad)").
 
     Returns
     -------
@@ -65,7 +70,10 @@ def hpm_comparison_figure(
     top.set_ylabel(ylabel)
     top.set_title(title)
     top.legend(loc="upper right", fontsize="small")
-    bottom.set_ylabel(f"|HPM - {reference_label}|")
+    if unit is None:
+        found = re.search(r"\(([^()]*)\)\s*$", ylabel)
+        unit = found.group(1) if found else None
+    bottom.set_ylabel(f"|HPM - {reference_label}|" + (f" ({unit})" if unit else ""))
     bottom.set_xlabel("t (s)")
     for ax in (top, bottom):
         ax.grid(True, alpha=0.3)
