@@ -239,7 +239,8 @@ def _settle_time(settle: float | None, t_end: float, dt: float) -> float:
 
 def _legs(settle: float, t_end: float, dt: float) -> list[tuple[float, float]]:
     """The legs (start, duration) of the run (s): 0 to ``settle``, then the measured part in two
-    halves of whole steps (the second takes the rest), or in one leg if shorter than 2 steps.
+    halves of whole steps (the second takes the rest), or in one leg if it lasts one step or
+    less.
     """
     legs = [(0.0, settle)] if settle > 0 else []
     half = round((t_end - settle) / dt / 2)
