@@ -44,6 +44,26 @@ def test_table2_numerical_column_to_2e7_with_the_corrected_row():
     assert abs(printed - table["rk4"][row])[0] > 0.02
 
 
+@pytest.mark.parametrize(
+    ("table", "example", "dt", "tolerance"),
+    [
+        # RK4's own error at these steps (O(dt⁴)): 5e-10, 3.5e-6 and 1.5e-8
+        (rm.paper.table1, rm.paper.example1, 0.03, 1e-8),
+        (rm.paper.table1, rm.paper.example1, 0.3, 1e-5),
+        (rm.paper.table2, rm.paper.example2, 0.007, 1e-7),
+    ],
+)
+def test_rk4_column_is_at_the_table_times_when_dt_does_not_divide_them(
+    table, example, dt, tolerance
+):
+    # audit core-cli 2: dt = 0.03 put x(0.09) in the t = 0.1 row (4e-4 off), dt = 0.3 put x(0)
+    ex = example()
+    rk4 = np.asarray(table(dt=dt)["rk4"])
+    exact = rm.paper.reference_solution(ex, ex.table_times[1:])
+    assert rk4[0] == ex.x0
+    np.testing.assert_allclose(rk4[1:], exact, atol=tolerance, rtol=0)
+
+
 def test_published_data_is_the_papers_transcription():
     for number in (1, 2):
         packaged = rm.paper.published_table(number, corrected=False)
@@ -72,3 +92,24 @@ def test_table_formats(tmp_path):
     assert csv_text == (tmp_path / "t1.csv").read_text()
     frame = table.to_pandas()
     assert frame.shape == (11, len(table.names)) and frame.attrs["title"] == table.title
+
+
+def test_figures_label_the_differences_with_their_unit(tmp_path, monkeypatch):
+    # audit core-cli 13: the lower panel's label was "|HPM - RK4|", with no unit
+    pytest.importorskip("matplotlib")
+    from rollmotion import plotting
+
+    labels = {}
+
+    def keep(fig, path):
+        labels[path.name] = [ax.get_ylabel() for ax in fig.axes]
+
+    monkeypatch.setattr(plotting, "save_figure", keep)
+    rm.paper.figures(tmp_path, orders=(2,))
+    assert labels["example1_roll_angle.png"] == ["roll angle x (rad)", "|HPM - RK4| (rad)"]
+    assert labels["example2_velocity.png"][1] == "|HPM - RK4| (rad/s)"
+    assert labels["example1_restoring.png"][1] == "|HPM - RK4| (1/s²)"
+    assert labels["example2_damping.png"][1] == "|HPM - RK4| (1/s²)"
+    figure = plotting.hpm_comparison_figure([0.0, 1.0], {"a": [0.0, 1.0]}, [0.0, 1.0],
+                                               ylabel="x", title="t", unit="deg")  # fmt: skip
+    assert figure.axes[1].get_ylabel() == "|HPM - RK4| (deg)"
