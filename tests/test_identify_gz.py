@@ -80,3 +80,51 @@ def test_a_bad_restoring_is_refused() -> None:
     t, x = dop853_decay(0.3, lambda x: x)
     with pytest.raises(rm.InvalidArgumentError, match="restoring = 3"):
         rm.identify(t, x, restoring=3)
+
+
+# -- a fixed restoring that cannot follow the record (audit ikeda-identify-gz, item 1) -------------
+#: The audit's table: GZ = 0.9·sin(2.2φ)·(1 - 0.3φ) every 5° to 80°, T_n = 12 s.
+WIDE_ANGLE = np.radians(np.arange(0.0, 81.0, 5.0))
+WIDE_GZ = 0.9 * np.sin(2.2 * WIDE_ANGLE) * (1.0 - 0.3 * WIDE_ANGLE)
+
+
+def audit_decay(restoring: rm.GzRestoring) -> tuple[np.ndarray, np.ndarray]:
+    """DOP853 (rtol 1e-12) of the decay from 0.4 rad (22.9°) with d1 = 0.01, d2 = 0.2."""
+
+    def rhs(_t, y):
+        return [y[1], -(0.01 * y[1] + 0.2 * abs(y[1]) * y[1]) - float(restoring.moment(y[0]))]
+
+    t = np.arange(0.0, 200.0, 0.1)
+    sol = solve_ivp(rhs, (0.0, t[-1]), [0.4, 0.0], method="DOP853", t_eval=t, rtol=1e-12,
+                    atol=1e-14)  # fmt: skip
+    return t, sol.y[0]
+
+
+def test_a_gz_table_short_of_the_record_is_refused() -> None:
+    full = rm.Restoring.from_gz(WIDE_ANGLE, WIDE_GZ, natural_period=12.0)
+    t, x = audit_decay(full)
+    # to 20°: the release at 22.9° is beyond it (it gave x0 = 20 rad, d1, d2 = the start, silently)
+    short = rm.Restoring.from_gz(WIDE_ANGLE[:5], WIDE_GZ[:5], natural_period=12.0, gm=full.gm)
+    with pytest.raises(rm.InvalidArgumentError, match=r"excursion 0\.39.* rad .* beyond the GZ "
+                       r"table's last angle 0\.3491 rad \(20 deg\)"):  # fmt: skip
+        rm.identify(t, x, restoring=short)
+    # a table to 25° covers the record: the damping comes back
+    covering = rm.Restoring.from_gz(WIDE_ANGLE[:6], WIDE_GZ[:6], natural_period=12.0, gm=full.gm)
+    fit = rm.identify(t, x, restoring=covering)
+    assert fit.coefficients == pytest.approx({"d1": 0.01, "d2": 0.2}, rel=1e-4)
+    # (within 1e-4 rad: PCHIP ends the 25° table with another slope than the full one)
+    assert fit.x0 == pytest.approx(x[np.searchsorted(t, fit.t_start)], abs=1e-4)
+    assert fit.simulate().status is rm.Status.COMPLETED
+    # the short table with the fit started where the decay is inside it (below 18°)
+    late = t[np.flatnonzero(np.abs(x) > np.radians(18.0))[-1] + 1]
+    fit = rm.identify(t, x, restoring=short, t_start=float(late))
+    assert fit.coefficients == pytest.approx({"d1": 0.01, "d2": 0.2}, rel=1e-3)
+
+
+def test_a_fit_whose_decay_does_not_complete_is_an_error() -> None:
+    # a fixed restoring with no restoring moment: every simulated decay diverges; the fit used
+    # to return x0 = 15 rad and an offset cancelling it, with only a NegativeDampingWarning
+    t, x = audit_decay(rm.Restoring.from_gz(WIDE_ANGLE, WIDE_GZ, natural_period=12.0))
+    with pytest.raises(rm.ConvergenceError, match="the fitted decay does not complete: its "
+                       "simulation ended capsized at t = 0 s"):  # fmt: skip
+        rm.identify(t, x, restoring=rm.Restoring(c1=-1.0))

@@ -48,7 +48,7 @@ from ._validation import finite_float, positive_int
 from .decay import DecayAnalysis, analyze_record, as_record, warn_if_not_radians
 from .errors import ConvergenceError, InvalidArgumentError, NegativeDampingWarning
 from .models import GzRestoring, Restoring, RollModel
-from .simulate import simulate
+from .simulate import Status, Trajectory, simulate
 
 __all__ = ["DAMPING_TERMS", "RESTORING_TERMS", "DecayFit", "NegativeDampingWarning", "identify"]
 
@@ -117,10 +117,13 @@ def identify(
     InvalidArgumentError
         A bad argument (it names the argument and the value), a record whose angles are beyond
         what floating point can fit (excursions outside 1e-60 to 1e60 rad), or one that is too
-        short, too noisy or not a decay (from ``analyze``).
+        short, too noisy or not a decay (from ``analyze``). With a fixed GZ table, a record
+        whose largest excursion in the fit window (about its offset, less three times its
+        noise) is beyond the table's last angle.
     ConvergenceError
-        The least squares did not converge, or its result does not follow the record; the
-        message names the cause.
+        The least squares did not converge; its fitted decay does not run to the end of the
+        window (it left a GZ table, diverged or overflowed); or it does not follow the record
+        (an rms above 25 % of the record's amplitude). The message names the cause.
 
     Warns
     -----
@@ -152,6 +155,8 @@ def identify(
     space = _ModelSpace(_fit_terms(damping, () if fixed else restoring, fixed=fixed), fixed)
     max_nfev = positive_int("max_nfev", max_nfev)
     record = _fit_record(t, x, t_start, t_end, n_params=3 + len(space.names))
+    if isinstance(fixed, GzRestoring):
+        _check_table_covers(fixed, record)
     problem = _Problem.build(record, space)
     solution = _solve(problem, max_nfev)
     _check_solution(problem, solution, max_nfev)
@@ -308,6 +313,28 @@ def _check_scale(x: FloatArray) -> float:
     return excursion
 
 
+#: A record may pass a GZ table's last angle by this many times its noise (a noisy sample).
+TABLE_NOISE_MARGIN = 3.0
+
+
+def _check_table_covers(table: GzRestoring, record: _Record) -> None:
+    """An error when the record's largest excursion about its offset, less its noise, is
+    beyond the last angle of a fixed GZ table: the decay of the model would leave the table
+    (its simulation stops OUT_OF_RANGE) and nothing could be fitted.
+    """
+    analysis = record.analysis
+    excursion = float(np.max(np.abs(record.x - analysis.offset)))
+    if excursion - TABLE_NOISE_MARGIN * analysis.noise <= table.max_angle:
+        return
+    raise InvalidArgumentError(
+        f"restoring = {table!r}: the record's largest excursion {excursion:.4g} rad "
+        f"({math.degrees(excursion):.4g} deg, about its offset {analysis.offset:.3g} rad, from "
+        f"t = {record.t[0]:.4g} s) is beyond the GZ table's last angle {table.max_angle:.4g} "
+        f"rad ({math.degrees(table.max_angle):.4g} deg), where the moment is unknown (extend "
+        "the table to cover the record, or start the fit later with t_start)"
+    )
+
+
 def _uniform(t: FloatArray, x: FloatArray) -> tuple[FloatArray, FloatArray, float, str | None]:
     """The record on a uniform grid: as it is when it already is one (within 1e-6 of a step),
     otherwise interpolated by a cubic spline onto ``t0 + i·h`` with h the mean step.
@@ -360,15 +387,21 @@ class _Problem:
     def parameter_names(self) -> tuple[str, ...]:
         return ("x0", "v0", "offset", *self.space.names)
 
+    def run_of(self, p: FloatArray) -> Trajectory:
+        """The simulated decay of the parameters ``p`` on the window (normalised record)."""
+        h, size = self.record.h, self.record.t.size
+        return simulate(self.space.model(p[3:].tolist()), float(p[0]), float(p[1]),
+                        t_end=(size - 1) * h, dt=h / self.substeps, keep_every=self.substeps,
+                        capsize_angle=self.limit)  # fmt: skip
+
     def decay_of(self, p: FloatArray) -> FloatArray:
         """The decay of the parameters ``p`` on the window, about the offset."""
-        h, size = self.record.h, self.record.t.size
-        run = simulate(self.space.model(p[3:].tolist()), float(p[0]), float(p[1]),
-                       t_end=(size - 1) * h, dt=h / self.substeps, keep_every=self.substeps,
-                       capsize_angle=self.limit)  # fmt: skip
+        size = self.record.t.size
+        run = self.run_of(p)
         if run.x.size == size:
             return run.x
-        # Diverged: the residual stays finite but large.
+        # Diverged or left a GZ table: the residual stays finite but large. The offset can
+        # cancel this constant, so a solution that ends here is refused by _check_solution.
         return np.concatenate([run.x, np.full(size - run.x.size, self.limit)])
 
     def residual(self, p: FloatArray) -> FloatArray:
@@ -463,12 +496,15 @@ def _check_solution(problem: _Problem, solution: Any, max_nfev: int) -> None:
             f"identify: the fit went to c1 = {c1:.3g} <= 0, no restoring moment: the record "
             "is not a decay of this model"
         )
-    release = scale * (abs(float(solution.x[0])) or abs(float(problem.p0[0])))
-    if rms > MAX_RELATIVE_RMS * release:
+    _check_run(problem, solution.x)
+    # The record's own amplitude, not the fitted x0: a fit that went astray can make x0 as
+    # large as it likes (and the offset cancel it).
+    amplitude = record_amplitude(problem.record.analysis)
+    if rms > MAX_RELATIVE_RMS * amplitude:
         raise ConvergenceError(
             f"identify: the fitted decay does not follow the record (rms {rms:.3g} is "
-            f"{100 * rms / release:.3g} % of the release amplitude {release:.3g}): not a free "
-            "decay of this model family, or a wrong release (pass t_start)"
+            f"{100 * rms / amplitude:.3g} % of the record's amplitude {amplitude:.3g}): not a "
+            "free decay of this model family, or a wrong release (pass t_start)"
         )
     physical = solution.x * problem.space.to_physical(scale)
     if not np.all(np.isfinite(physical)):
@@ -476,6 +512,29 @@ def _check_solution(problem: _Problem, solution: Any, max_nfev: int) -> None:
             f"identify: the fitted coefficients of a record of scale {scale:.3g} rad are beyond "
             "floating point"
         )
+
+
+def _check_run(problem: _Problem, p: FloatArray) -> None:
+    """A ConvergenceError when the decay of the fitted parameters ``p`` does not run to the
+    end of the window: it left a GZ table, capsized past the divergence limit or overflowed.
+    """
+    run = problem.run_of(p)
+    if run.status is Status.COMPLETED and run.x.size == problem.record.t.size:
+        return
+    window = (problem.record.t.size - 1) * problem.record.h
+    scale = problem.record.scale
+    raise ConvergenceError(
+        f"identify: the fitted decay does not complete: its simulation ended {run.status} at "
+        f"t = {run.t_status:.4g} s of the {window:.4g} s window (x0 = {scale * p[0]:.4g}, "
+        f"offset = {scale * p[2]:.4g}); the record is not a decay of this model (a fixed "
+        "restoring that does not fit it, or a GZ table that does not cover it)"
+    )
+
+
+def record_amplitude(analysis: DecayAnalysis) -> float:
+    """The record's amplitude about its offset: the larger of the release and the first peak."""
+    largest = float(np.max(analysis.amplitudes)) if analysis.amplitudes.size else 0.0
+    return max(abs(analysis.x_release), largest)
 
 
 # -- the result ----------------------------------------------------------------------------------
