@@ -45,6 +45,7 @@ def test_moment_and_stiffness_match_scipy() -> None:
     assert float(gz.moment(0.3)) == pytest.approx(scale * pchip(0.3), rel=1e-13)
 
 
+@pytest.mark.filterwarnings("ignore:angle. the table's last angle:rollmotion.RangeWarning")
 @settings(max_examples=40, deadline=None)
 @given(
     steps=st.lists(st.floats(0.01, 0.3), min_size=2, max_size=40),
@@ -97,6 +98,39 @@ def test_period_and_degrees() -> None:
     assert by_period.natural_frequency == pytest.approx(OMEGA, rel=1e-15)
     radians = rm.Restoring.from_gz(np.deg2rad(DEGREES), GZ, natural_frequency=OMEGA, gm=GM)
     assert radians == ship()
+
+
+def test_a_table_in_degrees_read_as_radians_warns() -> None:
+    # the audit's table (item 2): 0..80 without units="deg" was a table to 80 rad, GM 0.018 m
+    gz = [0, 0.18, 0.38, 0.55, 0.60, 0.50, 0.30, 0.05, -0.2]
+    with pytest.warns(rm.RangeWarning, match=r"last angle 80 rad \(4584 deg\) is beyond π .* "
+                      r"Pass units='deg'; GM from the slope at 0 is 0\.018.* m, in degrees it "
+                      r"would be 1\.03.* m"):  # fmt: skip
+        wrong = rm.Restoring.from_gz(np.arange(0, 81, 10.0), gz, natural_period=12.0)
+    right = rm.Restoring.from_gz(np.arange(0, 81, 10.0), gz, natural_period=12.0, units="deg")
+    assert right.gm == pytest.approx(math.degrees(wrong.gm), rel=1e-12)
+    with pytest.warns(rm.RangeWarning, match=r"last angle 80 rad .* units='deg'$"):  # gm given
+        rm.Restoring.from_gz(np.arange(0, 81, 10.0), gz, natural_period=12.0, gm=1.0)
+
+
+@pytest.mark.filterwarnings("error::rollmotion.RangeWarning")
+@pytest.mark.parametrize("last", [math.pi / 2, math.pi, 3.1416, 1.01 * math.pi])
+def test_a_table_in_radians_to_180_degrees_does_not_warn(last: float) -> None:
+    angle = np.linspace(0.0, last, 13)
+    table = rm.Restoring.from_gz(angle, 0.5 * np.sin(angle), natural_frequency=0.5)
+    assert table.max_angle == last
+    rm.Restoring.from_gz(np.linspace(0, 180, 13), 0.5 * np.sin(angle), natural_frequency=0.5,
+                         units="deg")  # fmt: skip
+
+
+def test_a_curve_with_no_range_of_stability_has_no_default_polynomial_range() -> None:
+    # GZ < 0 at the first angle: vanishing angle 0.0 (the fit used to take the whole table)
+    table = rm.Restoring.from_gz([0, 0.3, 0.6], [0, -0.1, 0.2], natural_frequency=0.5, gm=1.0)
+    assert table.angle_of_vanishing_stability == 0.0
+    with pytest.raises(rm.InvalidArgumentError, match=r"max_angle = None: .* vanishing stability, "
+                       r"0 here \(GZ = -0\.1 m <= 0 at the first angle 0\.3 rad"):  # fmt: skip
+        table.to_polynomial()
+    assert table.to_polynomial(max_angle=0.6).max_angle == 0.6
 
 
 def test_to_polynomial_fits_a_quintic_table() -> None:

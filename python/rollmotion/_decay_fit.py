@@ -285,8 +285,9 @@ class DampingCheck(NamedTuple):
         The |velocity| intervals (rad/s) where ``d1 + d2·|v| + d3·v² < 0`` (the moment pushes
         with the motion).
     checked_up_to : float
-        The largest amplitude checked (rad): the angle of vanishing stability of a softening
-        restoring, or π/2.
+        The largest amplitude checked (rad): the smallest of π/2, a GZ table's last angle and
+        the angle of vanishing stability (of a softening polynomial, or of a GZ table where it
+        is > 0; a table with none, GZ <= 0 at its first angle, is checked to its end).
     record_range : (float, float)
         The record's cycle amplitudes (rad), smallest and largest.
     """
@@ -346,8 +347,8 @@ def check_damping(model: RollModel, record_range: tuple[float, float]) -> Dampin
     if isinstance(r, Restoring):
         if r.c3 < 0 and r.c5 == 0 and r.c1 > 0:
             limit = min(limit, math.sqrt(-r.c1 / r.c3))  # vanishing stability
-    elif r.angle_of_vanishing_stability:  # a fixed GZ restoring
-        limit = min(limit, r.angle_of_vanishing_stability)
+    elif (vanishing := r.angle_of_vanishing_stability) is not None and vanishing > 0:
+        limit = min(limit, vanishing)  # a fixed GZ restoring (0: no range; check the table's)
     amplitudes = np.linspace(0.0, limit, 4001)[1:]
     zeta = equivalent_damping_ratio(model, amplitudes)
     top = max(float(np.max(np.abs(natural_frequency(model, amplitudes)) * amplitudes)), 1e-12)

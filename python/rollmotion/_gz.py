@@ -14,6 +14,7 @@ moment is NaN and the integrators end a run there with ``Status.OUT_OF_RANGE``.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, NamedTuple
 
@@ -22,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
 from ._validation import float_array, real_number
-from .errors import InvalidArgumentError
+from .errors import InvalidArgumentError, RangeWarning
 
 if TYPE_CHECKING:
     from .models import Restoring
@@ -30,6 +31,10 @@ if TYPE_CHECKING:
 __all__ = ["GzRestoring", "PolynomialFit"]
 
 FloatArray = NDArray[np.float64]
+
+#: A table in rad ends at 180° = π at most (the ship upside down); beyond π by this factor it
+#: is a table in degrees read as radians (whose last angle is 5, 10, ..., 180).
+DEGREES_LIMIT = 1.01 * math.pi
 
 #: Terms a polynomial fit may use.
 _POLYNOMIAL_TERMS = {"c1": 1, "c3": 3, "c5": 5}
@@ -63,6 +68,21 @@ class PolynomialFit(NamedTuple):
     restoring: Restoring
     max_error: float
     max_angle: float
+
+
+def _warn_degrees(last: float, slope_gm: float | None) -> None:
+    """The RangeWarning of a table in rad whose last angle is beyond π (from_table)."""
+    gm = "" if slope_gm is None else (
+        f"; GM from the slope at 0 is {slope_gm:.4g} m, in degrees it would be "
+        f"{math.degrees(slope_gm):.4g} m"
+    )  # fmt: skip
+    warnings.warn(
+        f"angle: the table's last angle {last:.4g} rad ({math.degrees(last):.4g} deg) is "
+        f"beyond π = 3.142 rad (180 deg), where a GZ curve ends: is the table in degrees? "
+        f"Pass units='deg'{gm}",
+        RangeWarning,
+        stacklevel=4,
+    )
 
 
 @dataclass(frozen=True)
@@ -140,6 +160,12 @@ class GzRestoring:
             A table that is not strictly increasing from 0, gz[0] != 0, non-finite values,
             fewer than 3 points, angles too unevenly spaced, unknown units, both or neither of
             ``natural_frequency`` and ``natural_period``, or ``gm`` <= 0.
+
+        Warns
+        -----
+        RangeWarning
+            With ``units="rad"``, a last angle beyond π (by more than 1 %): a table in degrees
+            read as radians (pass ``units="deg"``).
         """
         if units not in ("rad", "deg"):
             raise InvalidArgumentError(f"units = {units!r}: must be 'rad' or 'deg'")
@@ -162,6 +188,8 @@ class GzRestoring:
         levers = _vector("gz", gz)
         given = None if gm is None else real_number("gm", gm)
         core = _rollcore.CoreGzTable(angles, levers, omega, given)
+        if units == "rad" and angles[-1] > DEGREES_LIMIT:
+            _warn_degrees(float(angles[-1]), None if given is not None else core.gm)
         return cls(tuple(angles.tolist()), tuple(levers.tolist()), omega, core.gm)
 
     # -- moments -------------------------------------------------------------------------------
@@ -283,7 +311,8 @@ class GzRestoring:
         ----------
         max_angle : float, optional
             A (rad), in (0, self.max_angle]; default: the angle of vanishing stability, or the
-            last angle when GZ stays positive.
+            last angle when GZ stays positive (a curve with no range of stability, GZ <= 0 at
+            the first angle, has no default: pass it).
         terms : tuple of str
             Any of "c1", "c3", "c5".
 
@@ -296,7 +325,8 @@ class GzRestoring:
         Raises
         ------
         InvalidArgumentError
-            ``max_angle`` out of range, or unknown or repeated terms.
+            ``max_angle`` out of range (or not given for a curve with no range of stability),
+            or unknown or repeated terms.
         """
         from .models import Restoring
 
@@ -307,7 +337,13 @@ class GzRestoring:
             )
         if max_angle is None:
             vanishing = self.angle_of_vanishing_stability
-            top = vanishing if vanishing else self.max_angle
+            if vanishing == 0.0:
+                raise InvalidArgumentError(
+                    f"max_angle = None: the default range ends at the angle of vanishing "
+                    f"stability, 0 here (GZ = {self.gz[1]:.4g} m <= 0 at the first angle "
+                    f"{self.angle[1]:.4g} rad: no range of stability); pass max_angle (rad)"
+                )
+            top = self.max_angle if vanishing is None else vanishing
         else:
             top = real_number("max_angle", max_angle)
         if not (0 < top <= self.max_angle):
