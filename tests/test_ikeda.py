@@ -385,7 +385,86 @@ def test_overflowing_regression_is_an_error_not_inf():
         quiet(**base_ship(amplitude=1e-200))
 
 
+def test_empty_amplitude_or_frequency_is_a_clear_error():
+    # audit ikeda-identify-gz item 3: it was numpy's "zero-size array to reduction operation"
+    with pytest.raises(rm.InvalidArgumentError, match=r"amplitude = \[\]: empty \(shape \(0,\)\)"):
+        quiet(**base_ship(amplitude=[]))
+    with pytest.raises(rm.InvalidArgumentError, match=r"natural_frequency = .*: empty"):
+        quiet(**base_ship(natural_frequency=np.zeros((2, 0))))
+
+
+HULL = {"beam_draft": 4.0, "cb": 0.65, "cmid": 0.98, "og_draft": -0.2}
+FRICTION = {"lpp": 300.0, "beam": 50.0, "draft": 12.5, "cb": 0.65, "og": -2.5, "amplitude": 0.1,
+            "frequency": 0.3}  # fmt: skip
+KEELS = {"amplitude": 0.1, "breadth_beam": 0.025, "length_lpp": 0.2}
+
+
+@pytest.mark.parametrize(
+    ("component", "args", "message"),
+    [
+        (wave, {**HULL, "omega_hat": 0.0}, r"omega_hat = 0\.0: must be > 0"),
+        (wave, {**HULL, "omega_hat": [0.5, -0.5]}, r"omega_hat\[1\] = -0\.5: must be > 0"),
+        (wave, {**HULL, "beam_draft": 0.0, "omega_hat": 0.5}, r"beam_draft = 0\.0: must be > 0"),
+        (wave, {**HULL, "cmid": -0.1, "omega_hat": 0.5}, r"cmid = -0\.1: must be in \(0, 1\]"),
+        (eddy, {**HULL, "cb": 0.0, "omega_hat": 0.5, "amplitude": 0.1}, r"cb = 0\.0: must be in"),
+        (eddy, {**HULL, "omega_hat": 0.5, "amplitude": 0.0}, r"amplitude = 0\.0: must be in "
+         r"\(0, π/2\] \(rad; degrees"),
+        (eddy, {**HULL, "omega_hat": 0.5, "amplitude": 10.0}, r"amplitude = 10\.0: must be in"),
+        (friction, {**FRICTION, "frequency": 0.0}, r"frequency = 0\.0: must be > 0 \(rad/s\)"),
+        (friction, {**FRICTION, "amplitude": [[0.1], [0.0]]}, r"amplitude\[1, 0\] = 0\.0"),
+        (friction, {**FRICTION, "nu": -1e-6}, r"nu = -1e-06: must be > 0"),
+        (friction, {**FRICTION, "draft": 0.0}, r"draft = 0\.0: must be > 0 \(m\)"),
+        (bilge_keel, {**HULL, **KEELS, "omega_hat": 0.5, "length_lpp": -0.1},
+         r"length_lpp = -0\.1: must be >= 0"),
+    ],
+)  # fmt: skip
+def test_component_arguments_outside_their_domain_are_clear_errors(component, args, message):
+    # audit item 4: these gave nan or ±inf with numpy RuntimeWarnings only
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        component(**args)
+
+
+def test_component_domain_edges_are_accepted():
+    box = {**HULL, "cb": 1.0, "cmid": 1.0}  # Cb = Cm = 1, far outside the regression's range
+    assert np.isfinite(wave(**box, omega_hat=0.5)) and np.isfinite(eddy(**box, omega_hat=0.5,
+                                                                        amplitude=0.1))  # fmt: skip
+    assert float(eddy(**HULL, omega_hat=0.5, amplitude=0.5 * math.pi)) > 0.0
+    assert float(bilge_keel(**HULL, **dict(KEELS, length_lpp=0.0), omega_hat=0.5)) == 0.0
+
+
 # -- Damping.from_ikeda ---------------------------------------------------------------------------
+def test_from_ikeda_fit_error_of_a_negative_b44_is_its_true_deviation():
+    # audit item 5: Cb 0.9 (eddy < 0), keels of 0.5 m: B44 < 0 at every amplitude; fit_error
+    # was -0.002 (divided by the negative B44), so no ConvergenceWarning, while it is 11 %
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rm.RangeWarning)
+        ik = rm.ikeda.simplified(**base_ship(cb=0.9, natural_frequency=0.25, kg=15.0,
+                                             amplitude=np.radians([10, 20, 30, 40]),
+                                             bilge_keel_breadth=0.5), gm=2.0)  # fmt: skip
+    assert np.all(ik.b44 < 0)
+    # the line by an independent least squares (numpy's polyfit in u = 8/(3π)·ω·φa)
+    u = 8.0 / (3.0 * math.pi) * 0.25 * ik.amplitude
+    b2, b1 = np.polyfit(u, ik.b44, 1)
+    deviation = np.max(np.abs(b1 + b2 * u - ik.b44) / np.abs(ik.b44))
+    assert deviation == pytest.approx(0.1117, abs=1e-4)
+    with (
+        pytest.warns(rm.ConvergenceWarning, match=r"by up to 11\.2 %"),
+        pytest.warns(rm.NegativeDampingWarning, match=r"B2 = -4\.6.*e\+09 N m s\^2.* negative "
+                     r"for amplitudes above 0\.086.* rad"),
+    ):  # fmt: skip
+        fitted = rm.Damping.from_ikeda(ik)
+    assert fitted.fit_error == pytest.approx(deviation, rel=1e-9)
+    assert fitted.b1 == pytest.approx(b1, rel=1e-9) and fitted.b2 == pytest.approx(b2, rel=1e-9)
+    root = -b1 / b2 / (8.0 / (3.0 * math.pi) * 0.25)  # the φa where B_eq = 0
+    assert root == pytest.approx(0.0861, abs=1e-4)
+
+
+@pytest.mark.filterwarnings("error::rollmotion.NegativeDampingWarning")
+def test_from_ikeda_of_a_positive_estimate_does_not_warn_of_negative_damping():
+    fitted = rm.Damping.from_ikeda(rm.ikeda.simplified(**base_ship(amplitude=AMPLITUDES), gm=2.5))
+    assert fitted.linear > 0 and fitted.quadratic > 0 and fitted.fit_error >= 0
+
+
 AMPLITUDES = np.radians(np.linspace(2.0, 15.0, 14))
 
 

@@ -21,14 +21,17 @@ pciuh/roll-damping also follow. That program takes π = 3.14159, which moves the
 2e-6 relative; here π is exact. The bilge-keel regression takes the amplitude in degrees, the
 others in radians: that is how they were fitted.
 
-Each function takes numpy arrays (or floats) that broadcast together; none checks its range:
-:func:`rollmotion.ikeda.simplified` does, and warns.
+Each function takes numpy arrays (or floats) that broadcast together. Each checks that its
+arguments are in their domain (lengths, frequencies and ratios > 0, Cb and Cm in (0, 1], the
+amplitude in (0, π/2] rad, the bilge keel's ratios >= 0; OG any), where the formulas give NaN or
+±inf otherwise; none checks the regression's range: :func:`rollmotion.ikeda.simplified` does,
+and warns.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,11 +44,50 @@ __all__ = ["bilge_keel", "eddy", "friction", "wave"]
 FloatArray = NDArray[np.float64]
 
 
+def _positive(a: FloatArray) -> NDArray[np.bool_]:
+    return np.asarray(a > 0.0)
+
+
+def _fraction(a: FloatArray) -> NDArray[np.bool_]:
+    return np.asarray((a > 0.0) & (a <= 1.0))
+
+
+def _non_negative(a: FloatArray) -> NDArray[np.bool_]:
+    return np.asarray(a >= 0.0)
+
+
+def _amplitude(a: FloatArray) -> NDArray[np.bool_]:
+    return np.asarray((a > 0.0) & (a <= 0.5 * math.pi))
+
+
+#: The domain of each argument: where the formulas are defined (NaN or ±inf outside), with the
+#: rule said in an error. OG and OG/d take any value.
+_DOMAINS: dict[str, tuple[Callable[[FloatArray], NDArray[np.bool_]], str]] = {
+    **dict.fromkeys(("lpp", "beam", "draft"), (_positive, "must be > 0 (m)")),
+    "frequency": (_positive, "must be > 0 (rad/s)"),
+    "nu": (_positive, "must be > 0 (m²/s)"),
+    "g": (_positive, "must be > 0 (m/s²)"),
+    **dict.fromkeys(("beam_draft", "omega_hat"), (_positive, "must be > 0")),
+    **dict.fromkeys(("cb", "cmid"), (_fraction, "must be in (0, 1]")),
+    "amplitude": (_amplitude, "must be in (0, π/2] (rad; degrees given as radians?)"),
+    **dict.fromkeys(("breadth_beam", "length_lpp"), (_non_negative, "must be >= 0")),
+}
+
+
 def _inputs(**named: ArrayLike) -> list[FloatArray]:
-    """The arguments as finite float arrays whose shapes broadcast together (an error names the
-    argument otherwise).
+    """The arguments as finite float arrays in their domain (:data:`_DOMAINS`) whose shapes
+    broadcast together (an error names the argument otherwise).
     """
     arrays = [float_array(name, value, ndim=None) for name, value in named.items()]
+    for name, array in zip(named, arrays):
+        if name not in _DOMAINS:
+            continue
+        inside, rule = _DOMAINS[name]
+        bad = np.flatnonzero(~inside(array))
+        if bad.size:
+            index = tuple(int(i) for i in np.unravel_index(bad[0], array.shape))
+            where = f"[{', '.join(map(str, index))}]" if index else ""
+            raise InvalidArgumentError(f"{name}{where} = {float(array[index])!r}: {rule}")
     try:
         np.broadcast_shapes(*(a.shape for a in arrays))
     except ValueError:
@@ -107,19 +149,19 @@ def friction(
     Parameters
     ----------
     lpp, beam, draft : array_like
-        Length between perpendiculars, beam and draft (m).
+        Length between perpendiculars, beam and draft (m), > 0.
     cb : array_like
-        Block coefficient ∇/(Lpp·B·d) (-).
+        Block coefficient ∇/(Lpp·B·d) (-), in (0, 1].
     og : array_like
         OG = d - KG (m), positive when G is below the waterline.
     amplitude : array_like
-        Roll amplitude φa (rad).
+        Roll amplitude φa (rad), in (0, π/2].
     frequency : array_like
-        Roll frequency ω (rad/s).
+        Roll frequency ω (rad/s), > 0.
     nu : array_like
-        Kinematic viscosity of the water (m²/s).
+        Kinematic viscosity of the water (m²/s), > 0.
     g : array_like
-        Acceleration of gravity (m/s²).
+        Acceleration of gravity (m/s²), > 0.
 
     Returns
     -------
@@ -129,7 +171,8 @@ def friction(
     Raises
     ------
     InvalidArgumentError
-        An argument that is not finite, or shapes that do not broadcast together.
+        An argument that is not finite or outside its domain (module doc; the message names
+        it), or shapes that do not broadcast together.
     """
     lpp, beam, draft, cb, og, phi, omega, nu, g = _inputs(
         lpp=lpp,
@@ -246,9 +289,9 @@ def wave(
     Parameters
     ----------
     beam_draft : array_like
-        B/d (-).
+        B/d (-), > 0.
     cb, cmid : array_like
-        Block and midship coefficients (-).
+        Block and midship coefficients (-), in (0, 1].
     og_draft : array_like
         OG/d (-), OG positive downwards.
     omega_hat : array_like
@@ -262,7 +305,8 @@ def wave(
     Raises
     ------
     InvalidArgumentError
-        An argument that is not finite, or shapes that do not broadcast together.
+        An argument that is not finite or outside its domain (module doc; the message names
+        it), or shapes that do not broadcast together.
     """
     x1, x2, x3, x5, og = _inputs(
         beam_draft=beam_draft, cb=cb, cmid=cmid, omega_hat=omega_hat, og_draft=og_draft
@@ -311,15 +355,15 @@ def eddy(
     Parameters
     ----------
     beam_draft : array_like
-        B/d (-).
+        B/d (-), > 0.
     cb, cmid : array_like
-        Block and midship coefficients (-).
+        Block and midship coefficients (-), in (0, 1].
     og_draft : array_like
         OG/d (-), OG positive downwards.
     omega_hat : array_like
-        ω̂ = ω·√(B/(2g)) (-).
+        ω̂ = ω·√(B/(2g)) (-), > 0.
     amplitude : array_like
-        Roll amplitude φa (rad).
+        Roll amplitude φa (rad), in (0, π/2].
 
     Returns
     -------
@@ -329,7 +373,8 @@ def eddy(
     Raises
     ------
     InvalidArgumentError
-        An argument that is not finite, or shapes that do not broadcast together.
+        An argument that is not finite or outside its domain (module doc; the message names
+        it), or shapes that do not broadcast together.
     """
     bd, cb, cm, ogd, omega_hat, phi = _inputs(
         beam_draft=beam_draft,
@@ -388,19 +433,19 @@ def bilge_keel(
     Parameters
     ----------
     beam_draft : array_like
-        B/d (-).
+        B/d (-), > 0.
     cb, cmid : array_like
-        Block and midship coefficients (-).
+        Block and midship coefficients (-), in (0, 1].
     og_draft : array_like
         OG/d (-), OG positive downwards.
     omega_hat : array_like
-        ω̂ = ω·√(B/(2g)) (-).
+        ω̂ = ω·√(B/(2g)) (-), > 0.
     amplitude : array_like
-        Roll amplitude φa (rad).
+        Roll amplitude φa (rad), in (0, π/2].
     breadth_beam : array_like
-        b_BK/B, the bilge keel's breadth over the beam (-).
+        b_BK/B, the bilge keel's breadth over the beam (-), >= 0.
     length_lpp : array_like
-        l_BK/Lpp, the bilge keel's length over the ship's (-).
+        l_BK/Lpp, the bilge keel's length over the ship's (-), >= 0 (0: no term).
 
     Returns
     -------
@@ -410,7 +455,8 @@ def bilge_keel(
     Raises
     ------
     InvalidArgumentError
-        An argument that is not finite, or shapes that do not broadcast together.
+        An argument that is not finite or outside its domain (module doc; the message names
+        it), or shapes that do not broadcast together.
     """
     bd, cb, cm, ogd, omega_hat, b, ll, amplitude = _inputs(
         beam_draft=beam_draft,

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import finite_float
-from ..errors import ConvergenceWarning, InvalidArgumentError
+from ..errors import ConvergenceWarning, InvalidArgumentError, NegativeDampingWarning
 from ..models import Damping
 from ._simplified import IkedaDamping
 
@@ -44,8 +44,8 @@ class FittedDamping(Damping):
     Attributes
     ----------
     fit_error : float
-        The largest relative deviation of B1 + (8/3π)·ω·φa·B2 from the Ikeda B44 over the
-        amplitudes fitted (-).
+        The largest relative deviation ``|B_eq - B44| / |B44|`` of B_eq = B1 + (8/3π)·ω·φa·B2
+        from the Ikeda B44 over the amplitudes fitted (-), >= 0.
     inertia : float
         The roll inertia I + A (kg·m²) used to normalise.
     frequency : float
@@ -133,7 +133,11 @@ def from_ikeda(
     Warns
     -----
     ConvergenceWarning
-        When ``fit_error > tol``: the Ikeda B44 is not close to a line in φa over that range.
+        When ``fit_error > tol``: the Ikeda B44 is not close to a line in φa over that range
+        (``fit_error`` is relative to |B44|, so a negative B44 counts as a deviation too).
+    NegativeDampingWarning
+        When B1 or B2 < 0: the message gives the amplitudes (up to π/2) at which the line is
+        negative and the model gains energy (an Ikeda estimate out of its range, most often).
     """
     if not isinstance(result, IkedaDamping):
         raise InvalidArgumentError(
@@ -156,7 +160,9 @@ def from_ikeda(
         )
     design = np.column_stack([np.ones_like(phi), 8.0 / (3.0 * math.pi) * omega * phi])
     (b1, b2), *_ = np.linalg.lstsq(design, b44, rcond=None)
-    fit_error = float(np.max(np.abs(design @ np.array([b1, b2]) - b44) / b44))
+    # relative to |B44|: a negative B44 (an Ikeda regression out of its range) must not make
+    # the error negative, and so silent
+    fit_error = float(np.max(np.abs(design @ np.array([b1, b2]) - b44) / np.abs(b44)))
     tol = finite_float("tol", tol)
     if fit_error > tol:
         warnings.warn(
@@ -166,6 +172,8 @@ def from_ikeda(
             ConvergenceWarning,
             stacklevel=3,
         )
+    if b1 < 0.0 or b2 < 0.0:
+        _warn_negative(float(b1), float(b2), omega, phi)
     total_inertia = _inertia(result, inertia, natural_frequency, gm, displacement, omega)
     return FittedDamping(
         linear=float(b1) / total_inertia,
@@ -173,6 +181,30 @@ def from_ikeda(
         fit_error=fit_error,
         inertia=total_inertia,
         frequency=omega,
+    )
+
+
+def _warn_negative(b1: float, b2: float, omega: float, phi: np.ndarray[Any, Any]) -> None:
+    """The NegativeDampingWarning of a fitted B1 or B2 < 0, with the amplitudes (up to π/2)
+    where the line B_eq = B1 + (8/3π)·ω·φa·B2 is negative: there the model gains energy.
+    """
+    slope = 8.0 / (3.0 * math.pi) * omega * b2
+    root = -b1 / slope if slope != 0.0 else math.inf
+    if b1 < 0.0 and (b2 <= 0.0 or root >= 0.5 * math.pi):
+        where = "at every amplitude"
+    elif b1 < 0.0:
+        where = f"for amplitudes below {root:.3g} rad ({math.degrees(root):.3g} deg)"
+    elif root < 0.5 * math.pi:
+        where = f"for amplitudes above {root:.3g} rad ({math.degrees(root):.3g} deg)"
+    else:
+        where = "beyond π/2 only"
+    warnings.warn(
+        f"from_ikeda: negative damping coefficient (B1 = {b1:.4g} N m s, B2 = {b2:.4g} N m s^2, "
+        f"fitted over phi_a = {phi.min():.4g} to {phi.max():.4g} rad): the equivalent damping "
+        f"B1 + (8/3pi) w phi_a B2 is negative {where}, where the model gains energy; check the "
+        "Ikeda estimate's RangeWarnings (result.out_of_range)",
+        NegativeDampingWarning,
+        stacklevel=4,
     )
 
 

@@ -356,10 +356,11 @@ def simplified(
     Raises
     ------
     InvalidArgumentError
-        A particular that is not finite or outside its domain (the message names it), arrays
-        that do not broadcast, only one of the two bilge-keel sizes, an amplitude above π/2
-        (degrees given as radians?), a regression that overflows far outside its range, or,
-        with ``strict=True``, any quantity outside :data:`RANGES`.
+        A particular that is not finite or outside its domain (the message names it), an empty
+        ``amplitude`` or ``natural_frequency``, arrays that do not broadcast, only one of the
+        two bilge-keel sizes, an amplitude above π/2 (degrees given as radians?), a regression
+        that overflows far outside its range, or, with ``strict=True``, any quantity outside
+        :data:`RANGES`.
 
     Warns
     -----
@@ -523,6 +524,10 @@ def _amplitude_and_frequency(
             array = np.array(value, dtype=np.float64)
         except (TypeError, ValueError):
             raise InvalidArgumentError(f"{name} = {value!r}: must be numbers") from None
+        if array.size == 0:
+            raise InvalidArgumentError(
+                f"{name} = {value!r}: empty (shape {array.shape}): give at least one value"
+            )
         bad = np.flatnonzero(~(np.isfinite(array) & (array > low)).ravel())
         if bad.size:
             shown = array.ravel()[bad[0]]
