@@ -556,6 +556,40 @@ def test_from_ikeda_needs_an_ikeda_result_and_valid_inertia():
 
 
 # -- output ---------------------------------------------------------------------------------------
+def test_csv_keeps_units_conventions_particulars_and_warnings(tmp_path):
+    # audit item 6: the CSV of an extrapolated, unphysical estimate looked like a valid one
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ik = rm.ikeda.simplified(lpp=300.0, beam=50.0, draft=12.5, cb=0.9, cmid=0.98, kg=15.0,
+                                 natural_frequency=0.3, amplitude=[0.05, 0.1, 0.2],
+                                 gm=2.0)  # fmt: skip
+    warned = [str(w.message) for w in caught if issubclass(w.category, rm.RangeWarning)]
+    assert len(warned) == 2 and "not physical" in warned[1]
+    lines = ik.to_csv(tmp_path / "ik.csv").splitlines()
+    comments = [line for line in lines if line.startswith("#")]
+    assert lines[0].split(",")[-2:] == ["b44", "damping_ratio"]
+    assert comments[0] == "# Roll damping from hull particulars (simplified Ikeda method)"
+    assert comments[1].startswith("# units: amplitude rad, amplitude_deg deg, natural_frequency "
+                                  "rad/s, omega_hat -,") and "b44 N m s" in comments[1]  # fmt: skip
+    assert "OG = d - KG = -2.5 m (positive downwards)" in comments[2]
+    assert comments[3] == (
+        "# note: particulars: lpp = 300.0 m, beam = 50.0 m, draft = 12.5 m, cb = 0.9, "
+        "cmid = 0.98, kg = 15.0 m, bilge_keel_length = 0.0 m, bilge_keel_breadth = 0.0 m, "
+        "rho = 1025.0 kg/m^3, nu = 1.14e-06 m^2/s, g = 9.81 m/s^2, gm = 2.0 m"
+    )
+    assert comments[4:] == [f"# note: {m}" for m in warned]  # every RangeWarning, verbatim
+    data = np.genfromtxt(tmp_path / "ik.csv", delimiter=",", names=True)
+    np.testing.assert_array_equal(data["damping_ratio"], ik.damping_ratio)
+    assert ik.to_pandas().attrs["units"]["b44"] == "N m s"
+
+
+@pytest.mark.parametrize("path", [3, b"x.csv"])
+def test_ikeda_csv_path_must_be_a_path(path):
+    # audit item 8: TypeError from os.fspath / pathlib
+    with pytest.raises(rm.InvalidArgumentError, match=r"path = .*: must be a path"):
+        rm.ikeda.simplified(**base_ship()).to_csv(path)
+
+
 def test_table_csv_and_plot(tmp_path):
     ik = rm.ikeda.simplified(**base_ship(amplitude=AMPLITUDES), gm=2.5)
     text = ik.table().to_text()
@@ -564,6 +598,8 @@ def test_table_csv_and_plot(tmp_path):
     data = np.genfromtxt(tmp_path / "ikeda.csv", delimiter=",", names=True)
     np.testing.assert_array_equal(data["total"], ik.total)
     assert csv.splitlines()[0].startswith("amplitude,amplitude_deg")
+    pd = pytest.importorskip("pandas")
+    np.testing.assert_array_equal(pd.read_csv(tmp_path / "ikeda.csv", comment="#")["b44"], ik.b44)
     figure = ik.plot(tmp_path / "ikeda.png")
     assert (tmp_path / "ikeda.png").stat().st_size > 10_000
     assert "amplitude" in figure.axes[0].get_xlabel()

@@ -102,6 +102,17 @@ def test_kvlcc2_comparison_outputs(comparison, tmp_path):
     table = result.table()
     assert len(table) == result.analysis.n_cycles
     np.testing.assert_array_equal(table["ratio"], result.ratio)
+    # the CSV keeps the scale, the particulars at both scales and the RangeWarning (audit item 6)
+    text = table.to_csv(tmp_path / "comparison.csv")
+    assert "# units: amplitude_deg deg, zeta_measured -," in text
+    assert "# note: model scale 1:68;" in text and "OG = d - KG = " in text
+    ship, scale, *_ = kvlcc2_particulars()
+    assert f"# note: full-scale particulars: lpp = {ship['lpp']!r} m," in text
+    assert f"# note: model-scale particulars: lpp = {ship['lpp'] / scale!r} m," in text
+    assert "# note: Cm = 0.9954 is outside the range" in text
+    pd = pytest.importorskip("pandas")
+    frame = pd.read_csv(tmp_path / "comparison.csv", comment="#")
+    np.testing.assert_array_equal(frame["ratio"], result.ratio)
     figure = result.plot(tmp_path / "kvlcc2.png")
     assert (tmp_path / "kvlcc2.png").stat().st_size > 30_000
     assert len(figure.axes) >= 3

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 import rollmotion as rm
@@ -20,6 +21,69 @@ def test_text_markdown_csv():
     assert table.to_text().splitlines()[2].split() == ["t", "x"]
     assert "0.5" in table.to_text() and "note: a note" in table.to_text()
     assert "| 0.0 | 1.000 |" in table.to_markdown()
-    assert table.to_csv() == "t,x\n0.0,1.0\n0.5,\n"
+    # the title and notes as # lines after the header (audit ikeda-identify-gz item 6)
+    assert table.to_csv() == "t,x\n# T\n# note: a note\n0.0,1.0\n0.5,\n"
     wider = table.with_columns({"y": [2.0, 3.0]})
     assert wider.names == ["t", "x", "y"] and len(wider) == 2
+
+
+# -- CSV with units and notes (audit ikeda-identify-gz, items 6 and 8) ----------------------------
+def unit_table() -> rm.Table:
+    return rm.Table.from_columns(
+        "Decay", {"t": [0.0, 0.5], "x": [0.1, math.nan], "n": [1.0, 2.0]}, None,
+        ["extrapolated, not physical", "two\nlines"], {"t": "s", "x": "rad"},
+    )  # fmt: skip
+
+
+def test_csv_carries_title_units_and_notes_and_reads_back(tmp_path):
+    table = unit_table()
+    text = table.to_csv(tmp_path / "t.csv")
+    assert text.splitlines() == [
+        "t,x,n",
+        "# Decay",
+        "# units: t s, x rad",
+        "# note: extrapolated, not physical",
+        "# note: two",
+        "#   lines",
+        "0.0,0.1,1.0",
+        "0.5,,2.0",
+    ]
+    assert (tmp_path / "t.csv").read_text() == text
+    data = np.genfromtxt(tmp_path / "t.csv", delimiter=",", names=True)
+    assert data.dtype.names == ("t", "x", "n")
+    np.testing.assert_array_equal(data["x"], [0.1, math.nan])
+    pd = pytest.importorskip("pandas")
+    frame = pd.read_csv(tmp_path / "t.csv", comment="#")
+    assert list(frame.columns) == ["t", "x", "n"] and frame.dtypes.tolist() == [np.float64] * 3
+    np.testing.assert_array_equal(frame["n"], [1.0, 2.0])
+    assert table.to_pandas().attrs["units"] == {"t": "s", "x": "rad"}
+
+
+def test_units_follow_the_columns():
+    table = unit_table().with_columns({"v": [1.0, 2.0]}, units={"v": "rad/s"})
+    assert table.units == {"t": "s", "x": "rad", "v": "rad/s"}
+    assert "# units: t s, x rad, v rad/s" in table.to_csv()
+    plain = rm.Table.from_columns("T", {"a": [1.0]})
+    assert plain.units == {} and "units" not in plain.to_csv()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"units": {"y": "m"}}, r"units = .*: must map column names to units"),
+        ({"units": {"t": 1.0}}, r"units = .*: must map column names to units"),
+        ({"units": ["s"]}, r"units = .*: must map"),
+        ({"notes": "a note"}, r"notes = 'a note': must be a sequence of str"),
+        ({"notes": [1.0]}, r"notes = .*: must be a sequence of str"),
+    ],
+)
+def test_bad_units_and_notes_are_refused(kwargs, message):
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.Table("T", {"t": [0.0]}, **kwargs)
+
+
+@pytest.mark.parametrize("path", [3, b"x.csv", "", 2.5])
+def test_csv_path_must_be_a_path(path):
+    # it was a TypeError from os.fspath or pathlib
+    with pytest.raises(rm.InvalidArgumentError, match=r"path = .*: must be a path"):
+        unit_table().to_csv(path)

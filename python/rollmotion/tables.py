@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validation import float_array, shown
+from ._validation import float_array, path_like, shown
 from .errors import InvalidArgumentError
 
 if TYPE_CHECKING:
@@ -21,7 +21,7 @@ __all__ = ["Table"]
 
 @dataclass(frozen=True)
 class Table:
-    """Columns of equal length with a title, per-column formats and notes.
+    """Columns of equal length with a title, per-column formats, notes and units.
 
     ``formats`` maps a column to a format spec (``".9f"``, ``".2e"``); others print with ``".6g"``.
 
@@ -34,19 +34,24 @@ class Table:
     formats : mapping of str to str
         Format specs by column.
     notes : sequence of str
-        Lines printed below the table.
+        Lines printed below the table (and written as ``# note:`` lines in the CSV).
+    units : mapping of str to str
+        The unit of each column that has one (``"rad"``, ``"N m s"``, ``"-"`` for none), by
+        column name; in the CSV's ``# units:`` line and ``to_pandas().attrs["units"]``.
 
     Raises
     ------
     InvalidArgumentError
         A title that is not a str, column names that are not str, values that are not numbers,
-        or columns of different lengths.
+        columns of different lengths, notes that are not str, or units that are not str or
+        name no column.
     """
 
     title: str
     columns: Mapping[str, NDArray[np.float64]]
     formats: Mapping[str, str] = field(default_factory=dict)
     notes: Sequence[str] = ()
+    units: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not isinstance(self.title, str):
@@ -65,6 +70,16 @@ class Table:
         if len(set(lengths.values())) > 1:
             raise InvalidArgumentError(f"columns: lengths differ: {lengths}")
         object.__setattr__(self, "columns", columns)
+        if isinstance(self.notes, str) or not all(isinstance(n, str) for n in self.notes):
+            raise InvalidArgumentError(f"notes = {shown(self.notes)}: must be a sequence of str")
+        if not isinstance(self.units, Mapping) or not all(
+            isinstance(name, str) and name in columns and isinstance(unit, str)
+            for name, unit in self.units.items()
+        ):
+            raise InvalidArgumentError(
+                f"units = {shown(self.units)}: must map column names to units (str)"
+            )
+        object.__setattr__(self, "units", {n: self.units[n] for n in columns if n in self.units})
 
     @classmethod
     def from_columns(
@@ -73,6 +88,7 @@ class Table:
         columns: Mapping[str, ArrayLike],
         formats: Mapping[str, str] | None = None,
         notes: Sequence[str] = (),
+        units: Mapping[str, str] | None = None,
     ) -> Table:
         """A table from named columns (converted to float64 arrays).
 
@@ -86,6 +102,8 @@ class Table:
             Format specs by column.
         notes : sequence of str
             Lines printed below the table.
+        units : mapping of str to str, optional
+            The unit of each column that has one, by name (see :class:`Table`).
 
         Returns
         -------
@@ -96,7 +114,8 @@ class Table:
         InvalidArgumentError
             As for :class:`Table`.
         """
-        return cls(title, columns, dict(formats or {}), tuple(notes))  # type: ignore[arg-type]
+        return cls(title, columns, dict(formats or {}), tuple(notes),  # type: ignore[arg-type]
+                   dict(units or {}))  # fmt: skip
 
     def __getitem__(self, name: str) -> NDArray[np.float64]:
         return self.columns[name]
@@ -111,7 +130,8 @@ class Table:
 
     def with_columns(self, columns: Mapping[str, ArrayLike],
                      formats: Mapping[str, str] | None = None,
-                     notes: Sequence[str] = ()) -> Table:  # fmt: skip
+                     notes: Sequence[str] = (),
+                     units: Mapping[str, str] | None = None) -> Table:  # fmt: skip
         """A copy with columns added (or replaced).
 
         Parameters
@@ -122,6 +142,8 @@ class Table:
             Their format specs.
         notes : sequence of str
             Notes to add.
+        units : mapping of str to str, optional
+            Their units (a replaced column keeps its unit unless given here).
 
         Returns
         -------
@@ -134,7 +156,7 @@ class Table:
         """
         return Table.from_columns(
             self.title, {**self.columns, **columns}, {**self.formats, **(formats or {})},
-            (*self.notes, *notes),
+            (*self.notes, *notes), {**self.units, **(units or {})},
         )  # fmt: skip
 
     def _cells(self) -> list[list[str]]:
@@ -169,8 +191,23 @@ class Table:
         return "\n".join(out)
 
     def to_csv(self, path: str | os.PathLike[str] | None = None) -> str:
-        """CSV with full precision (``repr`` of each float); written atomically when ``path``
-        is given. Returns the text.
+        """CSV with full precision (``repr`` of each float): the header, then ``#`` comment
+        lines with the title, the units and the notes, then the rows; written atomically when
+        ``path`` is given. Returns the text.
+
+        The file reads like this::
+
+            amplitude,amplitude_deg,...,b44,damping_ratio
+            # Roll damping from hull particulars (simplified Ikeda method)
+            # units: amplitude rad, ..., b44 N m s, damping_ratio -
+            # note: B^44 = B44/(rho V B^2) sqrt(B/2g); B44 in N m s; OG = d - KG = ...
+            0.05,2.864788975654116,...
+
+        (no ``# units:`` line when no column has a unit, no ``# note:`` line without notes).
+        The comments follow the header so that both usual readers skip them: read it back
+        with ``pandas.read_csv(path, comment="#")`` or
+        ``numpy.genfromtxt(path, delimiter=",", names=True)``; an empty cell is NaN. The
+        comments are the lines that start with ``#``.
 
         Parameters
         ----------
@@ -184,27 +221,40 @@ class Table:
 
         Raises
         ------
+        InvalidArgumentError
+            ``path`` is not a path (a str or os.PathLike).
         OSError
             ``path`` cannot be written.
         """
-        lines = [",".join(self.names)]
+        target = None if path is None else path_like("path", path)
+        lines = [",".join(self.names), *self._comments()]
         lines += [
             ",".join(_csv_number(v[i]) for v in self.columns.values()) for i in range(len(self))
         ]
         text = "\n".join(lines) + "\n"
-        if path is not None:
+        if target is not None:
             from ._files import atomic_write_text
 
-            atomic_write_text(path, text)
+            atomic_write_text(target, text)
         return text
 
+    def _comments(self) -> list[str]:
+        """The ``#`` lines of the CSV: title, units, notes (a line break continues a note)."""
+        lines = [f"# {line}" for line in self.title.splitlines() or [""]]
+        if self.units:
+            lines.append("# units: " + ", ".join(f"{n} {u}" for n, u in self.units.items()))
+        lines += [f"# note: {note}".replace("\n", "\n#   ") for note in self.notes]
+        return lines
+
     def to_pandas(self) -> pandas.DataFrame:
-        """A DataFrame of the columns (needs pandas); title and notes go into ``attrs``."""
+        """A DataFrame of the columns (needs pandas); title, notes and units go into ``attrs``
+        (which most writers drop: :meth:`to_csv` keeps them).
+        """
         from ._optional import require
 
         pd = require("pandas", "pandas")
         frame = pd.DataFrame(dict(self.columns))
-        frame.attrs.update(title=self.title, notes=list(self.notes))
+        frame.attrs.update(title=self.title, notes=list(self.notes), units=dict(self.units))
         return frame
 
     def __str__(self) -> str:

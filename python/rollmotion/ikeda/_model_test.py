@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import finite_float
 from ..errors import InvalidArgumentError, RangeWarning
 from ._fit import FittedDamping, from_ikeda
-from ._simplified import IkedaDamping, simplified
+from ._simplified import IkedaDamping, particulars_note, simplified
 
 if TYPE_CHECKING:
     import pandas
@@ -153,7 +153,13 @@ class DecayComparison:
         return np.asarray(self.zeta_ikeda / self.zeta_measured)
 
     def table(self) -> Table:
-        """ζ against amplitude, measured and estimated, and the components, per cycle."""
+        """ζ against amplitude, measured and estimated, and the components, per cycle.
+
+        Its notes hold the scale, the fitted d1 and d2, the conventions, the particulars at
+        both scales and every RangeWarning of the estimate; ``table().to_csv(path)`` writes
+        them as ``#`` lines above the header (read it back with
+        ``pandas.read_csv(path, comment="#")``, see :meth:`rollmotion.Table.to_csv`).
+        """
         from ..tables import Table
 
         columns = {
@@ -172,13 +178,18 @@ class DecayComparison:
             f"the components are B^ at model scale; zeta_ikeda_ship at full scale",
             f"d1 = {self.damping.linear:.5g} 1/s, d2 = {self.damping.quadratic:.5g} 1/rad "
             f"(model scale), fit error {100 * self.damping.fit_error:.2g} %",
+            f"B^ = B44/(rho V B^2) sqrt(B/2g); OG = d - KG = {self.ship.og:.4g} m at full scale "
+            "(Ikeda's, positive downwards); simplified Ikeda method (Kawahara et al. 2009)",
+            f"full-scale particulars: {particulars_note(self.ship.particulars())}",
+            f"model-scale particulars: {particulars_note(self.model.particulars())}",
             *self.model.out_of_range,
         ]
         formats = {"amplitude_deg": ".3f", "ratio": ".3f"}
         formats |= dict.fromkeys(("zeta_measured", "zeta_ikeda", "zeta_ikeda_ship"), ".5f")
         formats |= dict.fromkeys(("friction", "wave", "eddy", "bilge_keel"), ".4e")
+        units = dict.fromkeys(columns, "-") | {"amplitude_deg": "deg"}
         return Table.from_columns(
-            "Simplified Ikeda method against the measured decay", columns, formats, notes
+            "Simplified Ikeda method against the measured decay", columns, formats, notes, units
         )
 
     def to_pandas(self) -> pandas.DataFrame:

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import os
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -199,13 +200,22 @@ class IkedaDamping:
         notes = [
             f"B^44 = B44/(rho V B^2) sqrt(B/2g); B44 in N m s; OG = d - KG = {self.og:.4g} m "
             "(positive downwards); simplified Ikeda method (Kawahara et al. 2009)",
+            f"particulars: {particulars_note(self.particulars())}",
             *self.out_of_range,
         ]
+        columns = self.columns()
+        units = dict.fromkeys(columns, "-") | {
+            "amplitude": "rad",
+            "amplitude_deg": "deg",
+            "natural_frequency": "rad/s",
+            "b44": "N m s",
+        }
         return Table.from_columns(
             "Roll damping from hull particulars (simplified Ikeda method)",
-            self.columns(),
+            columns,
             formats,
             notes,
+            units,
         )
 
     def to_pandas(self) -> pandas.DataFrame:
@@ -216,6 +226,12 @@ class IkedaDamping:
 
     def to_csv(self, path: str | os.PathLike[str] | None = None) -> str:
         """The columns as CSV, full precision; written atomically when ``path`` is given.
+
+        Comment lines (``#``) above the header carry the title, the columns' units, the
+        conventions (B̂44, OG), the particulars and every RangeWarning of the estimate (see
+        :meth:`rollmotion.Table.to_csv`); read it back with
+        ``pandas.read_csv(path, comment="#")`` or
+        ``numpy.genfromtxt(path, delimiter=",", names=True)``.
 
         Parameters
         ----------
@@ -229,6 +245,8 @@ class IkedaDamping:
 
         Raises
         ------
+        InvalidArgumentError
+            ``path`` is not a path (a str or os.PathLike).
         OSError
             ``path`` cannot be written.
         """
@@ -285,6 +303,22 @@ class IkedaDamping:
         )
         flag = "" if self.in_range else f", {len(self.out_of_range)} quantities out of range"
         return f"IkedaDamping(shape={total.shape}, total={span}{flag})"
+
+
+#: The unit of each particular, for the notes of a table.
+PARTICULAR_UNITS = {
+    "lpp": "m", "beam": "m", "draft": "m", "kg": "m", "gm": "m", "bilge_keel_length": "m",
+    "bilge_keel_breadth": "m", "rho": "kg/m^3", "nu": "m^2/s", "g": "m/s^2",
+}  # fmt: skip
+
+
+def particulars_note(particulars: Mapping[str, float | None]) -> str:
+    """``lpp = 300 m, ..., cb = 0.65, ...``: the particulars at full precision, with units."""
+    return ", ".join(
+        f"{name} = {'None' if value is None else repr(float(value))}"
+        + (f" {PARTICULAR_UNITS[name]}" if name in PARTICULAR_UNITS and value is not None else "")
+        for name, value in particulars.items()
+    )
 
 
 def simplified(
