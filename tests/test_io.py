@@ -46,12 +46,34 @@ def test_other_names_delimiter_bom_and_blank_lines(tmp_path):
         ("time,phi\n0,1\n", {}, "1 data row"),
         ("", {}, "columns: none"),
         ("time,phi\n0,1\n1,2\n", {"units": "grad"}, "units = 'grad'"),
+        # audit ikeda-identify-gz item 13: both were read without complaint
+        ("time,phi\n1,0.1\n0,0.2\n", {}, r"d\.csv, line 3: time = 0\.0 after 1\.0 \(line 2\): "
+         "times must increase strictly"),
+        ("time,phi\n0,0.1\n1,0.2\n1,0.3\n", {}, r"line 4: time = 1\.0 after 1\.0 \(line 3\)"),
+        ("time,phi,phi\n0,0.1,5\n1,0.2,6\n", {}, r"angle = 'phi': 2 columns of that name in .*"
+         r"\(columns: time, phi, phi\): rename them"),
     ],
-)
+)  # fmt: skip
 def test_bad_files(tmp_path, text, kwargs, message):
     path = write(tmp_path / "d.csv", text)
     with pytest.raises(rm.InvalidArgumentError, match=message):
         rm.io.read_decay(path, **kwargs)
+
+
+def test_comment_lines_are_skipped_as_rollmotion_writes_them(tmp_path):
+    # rollmotion's CSV exports put their title, units and notes in # lines (audit item 6)
+    columns = {"time": [0.0, 0.5, 1.0], "phi": [0.1, -0.05, 0.02]}
+    table = rm.Table.from_columns("a decay", columns, notes=["x in rad"],
+                                  units={"time": "s", "phi": "rad"})  # fmt: skip
+    path = tmp_path / "table.csv"
+    table.to_csv(path)
+    t, x = rm.io.read_decay(path)
+    np.testing.assert_array_equal(t, table["time"])
+    np.testing.assert_array_equal(x, table["phi"])
+    # comments before the header and between the rows too; the line numbers stay the file's
+    path = write(tmp_path / "c.csv", "# measured 2026\ntime,phi\n0,0.1\n# a gap\n1,x\n")
+    with pytest.raises(rm.InvalidArgumentError, match=r"line 5: time = '1', phi = 'x'"):
+        rm.io.read_decay(path)
 
 
 def test_missing_file(tmp_path):

@@ -44,6 +44,9 @@ def read_decay(
 ) -> DecayRecord:
     """Reads the time and roll-angle columns of a CSV file with a header row.
 
+    Lines that start with ``#`` are comments and skipped, wherever they are (rollmotion's own
+    CSV exports put their title, units and notes in such lines); so are empty lines.
+
     Parameters
     ----------
     path : path-like
@@ -63,8 +66,9 @@ def read_decay(
     Raises
     ------
     InvalidArgumentError
-        A missing column (the message lists those present), a value that is not a number (with
-        its line), fewer than two rows, or an unknown unit.
+        A missing column (the message lists those present) or one whose name appears twice, a
+        value that is not a number (with its line), times that do not increase strictly (with
+        the line), fewer than two rows, or an unknown unit.
     OSError
         The file cannot be read.
 
@@ -84,7 +88,7 @@ def read_decay(
             f"delimiter = {shown(delimiter)}: must be one character (not a quote or line break)"
         )
     try:
-        values = _read_columns(path, time, angle, delimiter)
+        values, lines = _read_columns(path, time, angle, delimiter)
     except (UnicodeDecodeError, csv.Error) as err:
         raise InvalidArgumentError(
             f"path = {os.fspath(path)!r}: not a CSV text file ({err})"
@@ -94,6 +98,14 @@ def read_decay(
             f"{os.fspath(path)}: {len(values)} data row(s); a decay record needs more"
         )
     data = np.asarray(values, dtype=np.float64)
+    back = np.flatnonzero(np.diff(data[:, 0]) <= 0)
+    if back.size:
+        i = int(back[0]) + 1
+        raise InvalidArgumentError(
+            f"{os.fspath(path)}, line {lines[i]}: {time} = {float(data[i, 0])!r} after "
+            f"{float(data[i - 1, 0])!r} (line {lines[i - 1]}): times must increase strictly "
+            "(sort the record, or drop the repeated rows)"
+        )
     x = np.radians(data[:, 1]) if units == "deg" else data[:, 1]
     if units == "rad":
         from .decay import warn_if_not_radians
@@ -102,11 +114,20 @@ def read_decay(
     return DecayRecord(np.ascontiguousarray(data[:, 0]), np.ascontiguousarray(x))
 
 
-def _read_columns(path: Path, time: str, angle: str, delimiter: str) -> list[tuple[float, float]]:
-    """The (time, angle) pairs of the file's rows, every value a finite number."""
+def _read_columns(
+    path: Path, time: str, angle: str, delimiter: str
+) -> tuple[list[tuple[float, float]], list[int]]:
+    """The (time, angle) pairs of the file's rows, every value a finite number, and the line
+    of each; ``#`` comment lines and empty lines are skipped.
+    """
     with open(path, newline="", encoding="utf-8-sig") as handle:
         reader = csv.reader(handle, delimiter=delimiter)
-        header = [name.strip() for name in next(reader, [])]
+        rows = (
+            (reader.line_num, row)
+            for row in reader
+            if row and any(cell.strip() for cell in row) and not row[0].lstrip().startswith("#")
+        )
+        header = [name.strip() for name in next(rows, (0, []))[1]]
         columns = []
         for option, name in (("time", time), ("angle", angle)):
             if name not in header:
@@ -114,20 +135,31 @@ def _read_columns(path: Path, time: str, angle: str, delimiter: str) -> list[tup
                     f"{option} = {name!r}: no such column in {os.fspath(path)} "
                     f"(columns: {', '.join(header) or 'none'})"
                 )
+            if header.count(name) > 1:
+                raise InvalidArgumentError(
+                    f"{option} = {name!r}: {header.count(name)} columns of that name in "
+                    f"{os.fspath(path)} (columns: {', '.join(header)}): rename them"
+                )
             columns.append(header.index(name))
         values: list[tuple[float, float]] = []
-        for line, row in enumerate(reader, start=2):
-            if not row or all(not cell.strip() for cell in row):
-                continue
-            try:
-                pair = (float(row[columns[0]]), float(row[columns[1]]))
-                if not (math.isfinite(pair[0]) and math.isfinite(pair[1])):
-                    raise ValueError  # noqa: TRY301 (reported as the unreadable cells)
-                values.append(pair)
-            except (IndexError, ValueError):
+        lines: list[int] = []
+        for line, row in rows:
+            pair = _pair(row, columns)
+            if pair is None:
                 cells = [row[c] if c < len(row) else "" for c in columns]
                 raise InvalidArgumentError(
                     f"{os.fspath(path)}, line {line}: {time} = {cells[0]!r}, {angle} = "
                     f"{cells[1]!r}: not numbers, or not finite"
-                ) from None
-    return values
+                )
+            values.append(pair)
+            lines.append(line)
+    return values, lines
+
+
+def _pair(row: list[str], columns: list[int]) -> tuple[float, float] | None:
+    """The row's (time, angle), or None when a cell is missing, not a number or not finite."""
+    try:
+        pair = (float(row[columns[0]]), float(row[columns[1]]))
+    except (IndexError, ValueError):
+        return None
+    return pair if math.isfinite(pair[0]) and math.isfinite(pair[1]) else None
