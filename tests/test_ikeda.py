@@ -555,6 +555,18 @@ def test_from_ikeda_needs_an_ikeda_result_and_valid_inertia():
         rm.Damping.from_ikeda(ik, inertia=-1.0)
 
 
+@pytest.mark.parametrize("particulars", [None, [("lpp", 1.0)], [1, 2], "lpp", {1: 2.0}])
+def test_particulars_that_are_not_a_mapping_are_clear_errors(particulars):
+    # audit item 9: AttributeError / TypeError
+    message = r"particulars = .*: must be a mapping of name -> value"
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.ikeda.froude_scale(particulars, 68.0)
+    t = np.arange(0.0, 60.0, 0.05)
+    x = 0.1 * np.exp(-0.05 * t) * np.cos(2.0 * t)
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.ikeda.compare_decay(t, x, particulars=particulars)
+
+
 # -- output ---------------------------------------------------------------------------------------
 def test_csv_keeps_units_conventions_particulars_and_warnings(tmp_path):
     # audit item 6: the CSV of an extrapolated, unphysical estimate looked like a valid one

@@ -78,13 +78,14 @@ def froude_scale(particulars: Mapping[str, float | None], scale: float) -> dict[
     Raises
     ------
     InvalidArgumentError
-        A name that is not one of the above, or a scale that is not finite and > 0.
+        ``particulars`` that is not a mapping, a name that is not one of the above, or a scale
+        that is not finite and > 0.
     """
     lam = finite_float("scale", scale)
     if lam <= 0.0:
         raise InvalidArgumentError(f"scale = {lam}: must be > 0")
     out: dict[str, float | None] = {}
-    for name, value in particulars.items():
+    for name, value in _mapping(particulars).items():
         if name not in FROUDE_POWERS:
             raise InvalidArgumentError(
                 f"{name} = {value!r}: not a particular that Froude scaling knows "
@@ -94,6 +95,18 @@ def froude_scale(particulars: Mapping[str, float | None], scale: float) -> dict[
             None if value is None else finite_float(name, value) / lam ** FROUDE_POWERS[name]
         )
     return out
+
+
+def _mapping(particulars: Any) -> Mapping[str, Any]:
+    """``particulars`` when it is a mapping of names, or an error."""
+    if isinstance(particulars, Mapping) and all(isinstance(k, str) for k in particulars):
+        return particulars
+    shown = repr(particulars)
+    shown = shown if len(shown) <= 80 else shown[:77] + "..."
+    raise InvalidArgumentError(
+        f"particulars = {shown}: must be a mapping of name -> value (a dict such as "
+        "{'lpp': 320.0, 'beam': 58.0, ...})"
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -260,7 +273,8 @@ def compare_decay(
     Raises
     ------
     InvalidArgumentError
-        A bad record (not a decay), a missing or bad particular (``gm`` is required).
+        A bad record (not a decay), ``particulars`` that is not a mapping, a missing or bad
+        particular (``gm`` is required).
 
     Warns
     -----
@@ -271,7 +285,7 @@ def compare_decay(
     from ..models import Restoring, RollModel
     from ..simulate import simulate
 
-    ship: dict[str, Any] = dict(particulars)
+    ship: dict[str, Any] = dict(_mapping(particulars))
     required = ("lpp", "beam", "draft", "cb", "cmid", "kg", "gm")
     missing = [name for name in required if ship.get(name) is None]
     unknown = sorted(set(ship) - {*required, "bilge_keel_length", "bilge_keel_breadth"})
