@@ -595,6 +595,48 @@ def test_csv_keeps_units_conventions_particulars_and_warnings(tmp_path):
     assert ik.to_pandas().attrs["units"]["b44"] == "N m s"
 
 
+KEELED = {"lpp": 300.0, "beam": 50.0, "draft": 12.5, "cmid": 0.98, "kg": 15.0,
+          "bilge_keel_length": 60.0, "bilge_keel_breadth": 1.25}  # fmt: skip
+DEGREES = np.linspace(2.0, 20.0, 10)
+
+
+def test_plot_of_a_2d_result_draws_one_curve_per_frequency():
+    # audit item 10: both frequencies' rows were flattened and sorted by amplitude (a sawtooth)
+    pytest.importorskip("matplotlib")
+    ik = rm.ikeda.simplified(**KEELED, cb=0.65, natural_frequency=[[0.2], [0.5]],
+                             amplitude=np.radians(DEGREES))  # fmt: skip
+    ax = ik.plot().axes[0]
+    assert not ax.collections  # no stack
+    lines = [line for line in ax.get_lines() if line.get_label().startswith("total")]
+    assert len(lines) == 2
+    for line, row in zip(lines, ik.total):
+        np.testing.assert_allclose(line.get_xdata(), DEGREES, rtol=1e-12)
+        np.testing.assert_array_equal(line.get_ydata(), row)
+    assert "0.2 rad/s" in lines[0].get_label() and "0.5 rad/s" in lines[1].get_label()
+
+
+def test_plot_with_a_negative_component_shows_it_and_a_readable_note():
+    # audit item 10: a stack with ylim (0, None) hid the negative eddy band; the note sat on red
+    pytest.importorskip("matplotlib")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rm.RangeWarning)
+        ik = rm.ikeda.simplified(**KEELED, cb=0.90, natural_frequency=0.3,
+                                 amplitude=np.radians(DEGREES))  # fmt: skip
+    assert np.all(ik.eddy < 0)
+    ax = ik.plot().axes[0]
+    assert not ax.collections  # lines, not a stack
+    by_label = {line.get_label(): line for line in ax.get_lines()}
+    np.testing.assert_array_equal(by_label["eddy making $\\hat B_E$"].get_ydata(), ik.eddy)
+    np.testing.assert_array_equal(by_label["total $\\hat B_{44}$"].get_ydata(), ik.total)
+    low, high = ax.get_ylim()
+    top = max(float(np.max(getattr(ik, c))) for c in (*rm.ikeda.COMPONENTS, "total"))
+    assert low <= float(np.min(ik.eddy)) and high > top + 0.1 * (high - low)  # room for the note
+    (note,) = [t for t in ax.texts if "not physical" in t.get_text()]
+    assert note.get_text() == "outside the regression's range: Cb\nnegative, not physical: eddy"
+    assert note.get_bbox_patch().get_facecolor()[:3] == (1.0, 1.0, 1.0)
+    assert note.get_position() == (0.99, 0.98) and note.get_va() == "top"
+
+
 @pytest.mark.parametrize("path", [3, b"x.csv"])
 def test_ikeda_csv_path_must_be_a_path(path):
     # audit item 8: TypeError from os.fspath / pathlib
