@@ -189,6 +189,34 @@ def test_pandas_series_with_a_time_index():
     np.testing.assert_allclose(table["damping_ratio"], 0.04, rtol=1e-3)
 
 
+def test_a_series_indexed_by_sample_numbers_is_refused():
+    # audit ikeda-identify-gz item 12: df["phi"] of read_csv has a RangeIndex; its sample
+    # numbers were read as seconds (T_d = 314.16 s for 3.1416 s), silently
+    pd = pytest.importorskip("pandas")
+    t = np.arange(0.0, 60.0, 0.01)
+    x = 0.2 * np.exp(-0.05 * t) * np.cos(2.0 * t)
+    message = r"x: a pandas Series indexed by 0, 1, \.\.\., 5999 \(a RangeIndex of step 1\): " \
+              r"sample numbers, not times in s"  # fmt: skip
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.decay.analyze(pd.Series(x))
+    # a slice of a frame keeps integers of step 1 (an Index, no longer a RangeIndex)
+    with pytest.raises(rm.InvalidArgumentError, match=r"indexed by 500, 501, .* \(a Index of step"):
+        rm.decay.analyze(pd.Series(x[500:], index=np.arange(500, 6000)))
+    with pytest.raises(rm.InvalidArgumentError, match="sample numbers"):
+        rm.identify(pd.Series(x))
+    with pytest.raises(rm.InvalidArgumentError, match="sample numbers"):
+        rm.decay.find_release(pd.Series(x), None)
+    # times as the index, or as integers of another step, or floats every second, are times
+    by_time = rm.decay.analyze(pd.Series(x, index=t))
+    assert by_time.damped_period == pytest.approx(math.pi, rel=1e-6)
+    slow = 0.2 * np.exp(-0.005 * np.arange(600.0)) * np.cos(0.2 * np.arange(600.0))
+    by_second = rm.decay.analyze(pd.Series(slow, index=np.arange(600.0)))
+    assert by_second.damped_period == pytest.approx(2 * math.pi / 0.2, rel=1e-3)
+    assert rm.decay.analyze(pd.Series(x, index=np.arange(0, 12000, 2))).damped_period == (
+        pytest.approx(200 * math.pi, rel=1e-6)
+    )
+
+
 @pytest.mark.parametrize(
     ("t", "x", "message"),
     [

@@ -90,8 +90,9 @@ def identify(
     ----------
     t, x : array_like or pandas.Series
         The record: times (s, strictly increasing) and roll angles (rad); or one pandas Series
-        indexed by time. A record that is not uniformly sampled is interpolated onto a uniform
-        grid (``DecayFit.resampled`` says so).
+        indexed by time (s; an index of sample numbers, integers of step 1, is refused). A
+        record that is not uniformly sampled is interpolated onto a uniform grid
+        (``DecayFit.resampled`` says so).
     damping : str or sequence of str
         Damping terms to fit, some of "linear" (d1·v), "quadratic" (d2·|v|·v), "cubic" (d3·v³).
     restoring : str or sequence of str, or Restoring or GzRestoring

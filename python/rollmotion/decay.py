@@ -51,7 +51,8 @@ IntArray = NDArray[np.intp]
 def as_record(t: Any, x: Any = None) -> tuple[FloatArray, FloatArray]:
     """``(t, x)`` as float arrays, from two array-likes or from one pandas Series indexed by time.
 
-    Checks that both are finite, of the same length, and that t increases strictly.
+    Checks that both are finite, of the same length, and that t increases strictly; and that a
+    Series is not indexed by sample numbers (integers of step 1, pandas' default RangeIndex).
     """
     if x is None:
         index = getattr(t, "index", None)
@@ -59,6 +60,7 @@ def as_record(t: Any, x: Any = None) -> tuple[FloatArray, FloatArray]:
             raise InvalidArgumentError(
                 "x is missing: pass (t, x), or one pandas Series indexed by time"
             )
+        _check_time_index(index)
         t, x = np.asarray(index, dtype=np.float64), t.to_numpy(dtype=np.float64)
     t_array = finite_array("t", t)
     x_array = finite_array("x", x)
@@ -74,6 +76,21 @@ def as_record(t: Any, x: Any = None) -> tuple[FloatArray, FloatArray]:
             f"t[{i}] = {t_array[i]}: times must increase strictly (t[{i - 1}] = {t_array[i - 1]})"
         )
     return t_array, x_array
+
+
+def _check_time_index(index: Any) -> None:
+    """An error when a Series' index holds integers of step 1: sample numbers (the RangeIndex
+    that ``pandas.read_csv`` gives), which read as seconds would scale every period.
+    """
+    values = np.asarray(index)
+    if values.dtype.kind not in "iu" or values.size < 2 or np.any(np.diff(values) != 1):
+        return
+    raise InvalidArgumentError(
+        f"x: a pandas Series indexed by {values[0]}, {values[1]}, ..., {values[-1]} (a "
+        f"{type(index).__name__} of step 1): sample numbers, not times in s; set the time "
+        "column as the index (df.set_index('time')['phi']), or pass (t, x) (for a record "
+        "sampled every second, t = series.index.astype(float))"
+    )
 
 
 #: The largest angle (rad) of a ship that stays upright; a record beyond it is not in radians.
@@ -112,7 +129,8 @@ def analyze(
     t, x : array_like or pandas.Series
         Times (s, strictly increasing) and roll angles (rad; any unit works, but angles beyond
         π/2 warn, as a record in degrees read as radians does) of the record; or a single
-        pandas Series of angles indexed by time, as ``analyze(series)``. Sampling should be
+        pandas Series of angles indexed by time (s, not sample numbers), as
+        ``analyze(series)``. Sampling should be
         close to uniform (the peak refinement works in samples), with at least 12 samples per
         period.
     t_start : "auto", float or None
@@ -136,7 +154,9 @@ def analyze(
     InvalidArgumentError
         A bad record, or one that is too short, too noisy or not a decay; the message says what
         was found: too few peaks above the floor (with the noise against the release
-        amplitude), amplitudes that grow, too few samples per period.
+        amplitude), amplitudes that grow, too few samples per period. A Series indexed by
+        sample numbers (integers of step 1, such as pandas' default RangeIndex) instead of
+        times.
 
     Warns
     -----
@@ -273,7 +293,7 @@ def find_release(t: ArrayLike, x: ArrayLike) -> int:
     ------
     InvalidArgumentError
         Values that are not finite, arrays of different lengths, times not strictly
-        increasing, or a record that is not a decay.
+        increasing, a Series indexed by sample numbers, or a record that is not a decay.
     """
     t_array, x_array = as_record(t, x)
     del t_array
