@@ -385,7 +385,86 @@ def test_overflowing_regression_is_an_error_not_inf():
         quiet(**base_ship(amplitude=1e-200))
 
 
+def test_empty_amplitude_or_frequency_is_a_clear_error():
+    # audit ikeda-identify-gz item 3: it was numpy's "zero-size array to reduction operation"
+    with pytest.raises(rm.InvalidArgumentError, match=r"amplitude = \[\]: empty \(shape \(0,\)\)"):
+        quiet(**base_ship(amplitude=[]))
+    with pytest.raises(rm.InvalidArgumentError, match=r"natural_frequency = .*: empty"):
+        quiet(**base_ship(natural_frequency=np.zeros((2, 0))))
+
+
+HULL = {"beam_draft": 4.0, "cb": 0.65, "cmid": 0.98, "og_draft": -0.2}
+FRICTION = {"lpp": 300.0, "beam": 50.0, "draft": 12.5, "cb": 0.65, "og": -2.5, "amplitude": 0.1,
+            "frequency": 0.3}  # fmt: skip
+KEELS = {"amplitude": 0.1, "breadth_beam": 0.025, "length_lpp": 0.2}
+
+
+@pytest.mark.parametrize(
+    ("component", "args", "message"),
+    [
+        (wave, {**HULL, "omega_hat": 0.0}, r"omega_hat = 0\.0: must be > 0"),
+        (wave, {**HULL, "omega_hat": [0.5, -0.5]}, r"omega_hat\[1\] = -0\.5: must be > 0"),
+        (wave, {**HULL, "beam_draft": 0.0, "omega_hat": 0.5}, r"beam_draft = 0\.0: must be > 0"),
+        (wave, {**HULL, "cmid": -0.1, "omega_hat": 0.5}, r"cmid = -0\.1: must be in \(0, 1\]"),
+        (eddy, {**HULL, "cb": 0.0, "omega_hat": 0.5, "amplitude": 0.1}, r"cb = 0\.0: must be in"),
+        (eddy, {**HULL, "omega_hat": 0.5, "amplitude": 0.0}, r"amplitude = 0\.0: must be in "
+         r"\(0, π/2\] \(rad; degrees"),
+        (eddy, {**HULL, "omega_hat": 0.5, "amplitude": 10.0}, r"amplitude = 10\.0: must be in"),
+        (friction, {**FRICTION, "frequency": 0.0}, r"frequency = 0\.0: must be > 0 \(rad/s\)"),
+        (friction, {**FRICTION, "amplitude": [[0.1], [0.0]]}, r"amplitude\[1, 0\] = 0\.0"),
+        (friction, {**FRICTION, "nu": -1e-6}, r"nu = -1e-06: must be > 0"),
+        (friction, {**FRICTION, "draft": 0.0}, r"draft = 0\.0: must be > 0 \(m\)"),
+        (bilge_keel, {**HULL, **KEELS, "omega_hat": 0.5, "length_lpp": -0.1},
+         r"length_lpp = -0\.1: must be >= 0"),
+    ],
+)  # fmt: skip
+def test_component_arguments_outside_their_domain_are_clear_errors(component, args, message):
+    # audit item 4: these gave nan or ±inf with numpy RuntimeWarnings only
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        component(**args)
+
+
+def test_component_domain_edges_are_accepted():
+    box = {**HULL, "cb": 1.0, "cmid": 1.0}  # Cb = Cm = 1, far outside the regression's range
+    assert np.isfinite(wave(**box, omega_hat=0.5)) and np.isfinite(eddy(**box, omega_hat=0.5,
+                                                                        amplitude=0.1))  # fmt: skip
+    assert float(eddy(**HULL, omega_hat=0.5, amplitude=0.5 * math.pi)) > 0.0
+    assert float(bilge_keel(**HULL, **dict(KEELS, length_lpp=0.0), omega_hat=0.5)) == 0.0
+
+
 # -- Damping.from_ikeda ---------------------------------------------------------------------------
+def test_from_ikeda_fit_error_of_a_negative_b44_is_its_true_deviation():
+    # audit item 5: Cb 0.9 (eddy < 0), keels of 0.5 m: B44 < 0 at every amplitude; fit_error
+    # was -0.002 (divided by the negative B44), so no ConvergenceWarning, while it is 11 %
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rm.RangeWarning)
+        ik = rm.ikeda.simplified(**base_ship(cb=0.9, natural_frequency=0.25, kg=15.0,
+                                             amplitude=np.radians([10, 20, 30, 40]),
+                                             bilge_keel_breadth=0.5), gm=2.0)  # fmt: skip
+    assert np.all(ik.b44 < 0)
+    # the line by an independent least squares (numpy's polyfit in u = 8/(3π)·ω·φa)
+    u = 8.0 / (3.0 * math.pi) * 0.25 * ik.amplitude
+    b2, b1 = np.polyfit(u, ik.b44, 1)
+    deviation = np.max(np.abs(b1 + b2 * u - ik.b44) / np.abs(ik.b44))
+    assert deviation == pytest.approx(0.1117, abs=1e-4)
+    with (
+        pytest.warns(rm.ConvergenceWarning, match=r"by up to 11\.2 %"),
+        pytest.warns(rm.NegativeDampingWarning, match=r"B2 = -4\.6.*e\+09 N m s\^2.* negative "
+                     r"for amplitudes above 0\.086.* rad"),
+    ):  # fmt: skip
+        fitted = rm.Damping.from_ikeda(ik)
+    assert fitted.fit_error == pytest.approx(deviation, rel=1e-9)
+    assert fitted.b1 == pytest.approx(b1, rel=1e-9) and fitted.b2 == pytest.approx(b2, rel=1e-9)
+    root = -b1 / b2 / (8.0 / (3.0 * math.pi) * 0.25)  # the φa where B_eq = 0
+    assert root == pytest.approx(0.0861, abs=1e-4)
+
+
+@pytest.mark.filterwarnings("error::rollmotion.NegativeDampingWarning")
+def test_from_ikeda_of_a_positive_estimate_does_not_warn_of_negative_damping():
+    fitted = rm.Damping.from_ikeda(rm.ikeda.simplified(**base_ship(amplitude=AMPLITUDES), gm=2.5))
+    assert fitted.linear > 0 and fitted.quadratic > 0 and fitted.fit_error >= 0
+
+
 AMPLITUDES = np.radians(np.linspace(2.0, 15.0, 14))
 
 
@@ -476,7 +555,95 @@ def test_from_ikeda_needs_an_ikeda_result_and_valid_inertia():
         rm.Damping.from_ikeda(ik, inertia=-1.0)
 
 
+@pytest.mark.parametrize("particulars", [None, [("lpp", 1.0)], [1, 2], "lpp", {1: 2.0}])
+def test_particulars_that_are_not_a_mapping_are_clear_errors(particulars):
+    # audit item 9: AttributeError / TypeError
+    message = r"particulars = .*: must be a mapping of name -> value"
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.ikeda.froude_scale(particulars, 68.0)
+    t = np.arange(0.0, 60.0, 0.05)
+    x = 0.1 * np.exp(-0.05 * t) * np.cos(2.0 * t)
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.ikeda.compare_decay(t, x, particulars=particulars)
+
+
 # -- output ---------------------------------------------------------------------------------------
+def test_csv_keeps_units_conventions_particulars_and_warnings(tmp_path):
+    # audit item 6: the CSV of an extrapolated, unphysical estimate looked like a valid one
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ik = rm.ikeda.simplified(lpp=300.0, beam=50.0, draft=12.5, cb=0.9, cmid=0.98, kg=15.0,
+                                 natural_frequency=0.3, amplitude=[0.05, 0.1, 0.2],
+                                 gm=2.0)  # fmt: skip
+    warned = [str(w.message) for w in caught if issubclass(w.category, rm.RangeWarning)]
+    assert len(warned) == 2 and "not physical" in warned[1]
+    lines = ik.to_csv(tmp_path / "ik.csv").splitlines()
+    comments = [line for line in lines if line.startswith("#")]
+    assert lines[0].split(",")[-2:] == ["b44", "damping_ratio"]
+    assert comments[0] == "# Roll damping from hull particulars (simplified Ikeda method)"
+    assert comments[1].startswith("# units: amplitude rad, amplitude_deg deg, natural_frequency "
+                                  "rad/s, omega_hat -,") and "b44 N m s" in comments[1]  # fmt: skip
+    assert "OG = d - KG = -2.5 m (positive downwards)" in comments[2]
+    assert comments[3] == (
+        "# note: particulars: lpp = 300.0 m, beam = 50.0 m, draft = 12.5 m, cb = 0.9, "
+        "cmid = 0.98, kg = 15.0 m, bilge_keel_length = 0.0 m, bilge_keel_breadth = 0.0 m, "
+        "rho = 1025.0 kg/m^3, nu = 1.14e-06 m^2/s, g = 9.81 m/s^2, gm = 2.0 m"
+    )
+    assert comments[4:] == [f"# note: {m}" for m in warned]  # every RangeWarning, verbatim
+    data = np.genfromtxt(tmp_path / "ik.csv", delimiter=",", names=True)
+    np.testing.assert_array_equal(data["damping_ratio"], ik.damping_ratio)
+    assert ik.to_pandas().attrs["units"]["b44"] == "N m s"
+
+
+KEELED = {"lpp": 300.0, "beam": 50.0, "draft": 12.5, "cmid": 0.98, "kg": 15.0,
+          "bilge_keel_length": 60.0, "bilge_keel_breadth": 1.25}  # fmt: skip
+DEGREES = np.linspace(2.0, 20.0, 10)
+
+
+def test_plot_of_a_2d_result_draws_one_curve_per_frequency():
+    # audit item 10: both frequencies' rows were flattened and sorted by amplitude (a sawtooth)
+    pytest.importorskip("matplotlib")
+    ik = rm.ikeda.simplified(**KEELED, cb=0.65, natural_frequency=[[0.2], [0.5]],
+                             amplitude=np.radians(DEGREES))  # fmt: skip
+    ax = ik.plot().axes[0]
+    assert not ax.collections  # no stack
+    lines = [line for line in ax.get_lines() if line.get_label().startswith("total")]
+    assert len(lines) == 2
+    for line, row in zip(lines, ik.total):
+        np.testing.assert_allclose(line.get_xdata(), DEGREES, rtol=1e-12)
+        np.testing.assert_array_equal(line.get_ydata(), row)
+    assert "0.2 rad/s" in lines[0].get_label() and "0.5 rad/s" in lines[1].get_label()
+
+
+def test_plot_with_a_negative_component_shows_it_and_a_readable_note():
+    # audit item 10: a stack with ylim (0, None) hid the negative eddy band; the note sat on red
+    pytest.importorskip("matplotlib")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rm.RangeWarning)
+        ik = rm.ikeda.simplified(**KEELED, cb=0.90, natural_frequency=0.3,
+                                 amplitude=np.radians(DEGREES))  # fmt: skip
+    assert np.all(ik.eddy < 0)
+    ax = ik.plot().axes[0]
+    assert not ax.collections  # lines, not a stack
+    by_label = {line.get_label(): line for line in ax.get_lines()}
+    np.testing.assert_array_equal(by_label["eddy making $\\hat B_E$"].get_ydata(), ik.eddy)
+    np.testing.assert_array_equal(by_label["total $\\hat B_{44}$"].get_ydata(), ik.total)
+    low, high = ax.get_ylim()
+    top = max(float(np.max(getattr(ik, c))) for c in (*rm.ikeda.COMPONENTS, "total"))
+    assert low <= float(np.min(ik.eddy)) and high > top + 0.1 * (high - low)  # room for the note
+    (note,) = [t for t in ax.texts if "not physical" in t.get_text()]
+    assert note.get_text() == "outside the regression's range: Cb\nnegative, not physical: eddy"
+    assert note.get_bbox_patch().get_facecolor()[:3] == (1.0, 1.0, 1.0)
+    assert note.get_position() == (0.99, 0.98) and note.get_va() == "top"
+
+
+@pytest.mark.parametrize("path", [3, b"x.csv"])
+def test_ikeda_csv_path_must_be_a_path(path):
+    # audit item 8: TypeError from os.fspath / pathlib
+    with pytest.raises(rm.InvalidArgumentError, match=r"path = .*: must be a path"):
+        rm.ikeda.simplified(**base_ship()).to_csv(path)
+
+
 def test_table_csv_and_plot(tmp_path):
     ik = rm.ikeda.simplified(**base_ship(amplitude=AMPLITUDES), gm=2.5)
     text = ik.table().to_text()
@@ -485,6 +652,8 @@ def test_table_csv_and_plot(tmp_path):
     data = np.genfromtxt(tmp_path / "ikeda.csv", delimiter=",", names=True)
     np.testing.assert_array_equal(data["total"], ik.total)
     assert csv.splitlines()[0].startswith("amplitude,amplitude_deg")
+    pd = pytest.importorskip("pandas")
+    np.testing.assert_array_equal(pd.read_csv(tmp_path / "ikeda.csv", comment="#")["b44"], ik.b44)
     figure = ik.plot(tmp_path / "ikeda.png")
     assert (tmp_path / "ikeda.png").stat().st_size > 10_000
     assert "amplitude" in figure.axes[0].get_xlabel()

@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import finite_float
 from ..errors import InvalidArgumentError, RangeWarning
 from ._fit import FittedDamping, from_ikeda
-from ._simplified import IkedaDamping, simplified
+from ._simplified import IkedaDamping, particulars_note, simplified
 
 if TYPE_CHECKING:
     import pandas
@@ -78,13 +78,14 @@ def froude_scale(particulars: Mapping[str, float | None], scale: float) -> dict[
     Raises
     ------
     InvalidArgumentError
-        A name that is not one of the above, or a scale that is not finite and > 0.
+        ``particulars`` that is not a mapping, a name that is not one of the above, or a scale
+        that is not finite and > 0.
     """
     lam = finite_float("scale", scale)
     if lam <= 0.0:
         raise InvalidArgumentError(f"scale = {lam}: must be > 0")
     out: dict[str, float | None] = {}
-    for name, value in particulars.items():
+    for name, value in _mapping(particulars).items():
         if name not in FROUDE_POWERS:
             raise InvalidArgumentError(
                 f"{name} = {value!r}: not a particular that Froude scaling knows "
@@ -94,6 +95,18 @@ def froude_scale(particulars: Mapping[str, float | None], scale: float) -> dict[
             None if value is None else finite_float(name, value) / lam ** FROUDE_POWERS[name]
         )
     return out
+
+
+def _mapping(particulars: Any) -> Mapping[str, Any]:
+    """``particulars`` when it is a mapping of names, or an error."""
+    if isinstance(particulars, Mapping) and all(isinstance(k, str) for k in particulars):
+        return particulars
+    shown = repr(particulars)
+    shown = shown if len(shown) <= 80 else shown[:77] + "..."
+    raise InvalidArgumentError(
+        f"particulars = {shown}: must be a mapping of name -> value (a dict such as "
+        "{'lpp': 320.0, 'beam': 58.0, ...})"
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -153,7 +166,13 @@ class DecayComparison:
         return np.asarray(self.zeta_ikeda / self.zeta_measured)
 
     def table(self) -> Table:
-        """ζ against amplitude, measured and estimated, and the components, per cycle."""
+        """ζ against amplitude, measured and estimated, and the components, per cycle.
+
+        Its notes hold the scale, the fitted d1 and d2, the conventions, the particulars at
+        both scales and every RangeWarning of the estimate; ``table().to_csv(path)`` writes
+        them as ``#`` lines above the header (read it back with
+        ``pandas.read_csv(path, comment="#")``, see :meth:`rollmotion.Table.to_csv`).
+        """
         from ..tables import Table
 
         columns = {
@@ -172,13 +191,18 @@ class DecayComparison:
             f"the components are B^ at model scale; zeta_ikeda_ship at full scale",
             f"d1 = {self.damping.linear:.5g} 1/s, d2 = {self.damping.quadratic:.5g} 1/rad "
             f"(model scale), fit error {100 * self.damping.fit_error:.2g} %",
+            f"B^ = B44/(rho V B^2) sqrt(B/2g); OG = d - KG = {self.ship.og:.4g} m at full scale "
+            "(Ikeda's, positive downwards); simplified Ikeda method (Kawahara et al. 2009)",
+            f"full-scale particulars: {particulars_note(self.ship.particulars())}",
+            f"model-scale particulars: {particulars_note(self.model.particulars())}",
             *self.model.out_of_range,
         ]
         formats = {"amplitude_deg": ".3f", "ratio": ".3f"}
         formats |= dict.fromkeys(("zeta_measured", "zeta_ikeda", "zeta_ikeda_ship"), ".5f")
         formats |= dict.fromkeys(("friction", "wave", "eddy", "bilge_keel"), ".4e")
+        units = dict.fromkeys(columns, "-") | {"amplitude_deg": "deg"}
         return Table.from_columns(
-            "Simplified Ikeda method against the measured decay", columns, formats, notes
+            "Simplified Ikeda method against the measured decay", columns, formats, notes, units
         )
 
     def to_pandas(self) -> pandas.DataFrame:
@@ -249,7 +273,8 @@ def compare_decay(
     Raises
     ------
     InvalidArgumentError
-        A bad record (not a decay), a missing or bad particular (``gm`` is required).
+        A bad record (not a decay), ``particulars`` that is not a mapping, a missing or bad
+        particular (``gm`` is required).
 
     Warns
     -----
@@ -260,7 +285,7 @@ def compare_decay(
     from ..models import Restoring, RollModel
     from ..simulate import simulate
 
-    ship: dict[str, Any] = dict(particulars)
+    ship: dict[str, Any] = dict(_mapping(particulars))
     required = ("lpp", "beam", "draft", "cb", "cmid", "kg", "gm")
     missing = [name for name in required if ship.get(name) is None]
     unknown = sorted(set(ship) - {*required, "bilge_keel_length", "bilge_keel_breadth"})
