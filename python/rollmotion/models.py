@@ -272,6 +272,12 @@ class Restoring(_Reduced):
             range), unknown units, both or neither of ``natural_frequency`` and
             ``natural_period``, ``gm`` <= 0 (or a curve whose slope at 0 is <= 0 and no ``gm``).
 
+        Warns
+        -----
+        RangeWarning
+            ``units="rad"`` and a last angle beyond 1.01·π rad: most likely a table in degrees
+            (pass ``units="deg"``).
+
         Examples
         --------
         >>> import numpy as np, rollmotion as rm
