@@ -162,7 +162,7 @@ def test_model_must_be_a_roll_model():
 
 def test_trajectory_csv_round_trip(tmp_path):
     traj = rm.simulate(linear_model(0.1, 1.0), 1.0, 0.0, t_end=1.0, dt=0.1)
-    path = tmp_path / "out" / "traj.csv"
+    path = tmp_path / "traj.csv"  # in a folder that exists: a missing one is not created
     traj.to_csv(path)
     data = np.loadtxt(path, delimiter=",", skiprows=1)
     np.testing.assert_array_equal(data[:, 1], traj.x)

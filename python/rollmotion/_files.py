@@ -1,23 +1,94 @@
 """Atomic file output: write to a temporary file beside the target, then rename over it, so
 that an interrupted run never leaves a half-written result.
+
+The file gets the mode an ordinary ``open(path, "w")`` would give it: an existing file keeps its
+own, a new one gets ``0o666 & ~umask`` (``tempfile.mkstemp`` alone would leave every result
+``0o600``, unreadable to colleagues or a web server). A missing folder is an error, not created:
+``--out /typo/dir/x.csv`` must not leave ``/typo/dir`` behind.
 """
 
 from __future__ import annotations
 
 import os
+import stat
 import tempfile
 from pathlib import Path
 
+from .errors import InvalidArgumentError
+
+
+def _umask() -> int:
+    """The process's umask, read without changing it where the system says it (Linux 4.7+),
+    else by setting and restoring it.
+    """
+    try:
+        with open("/proc/self/status", encoding="ascii") as status:
+            for line in status:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _mode_for(target: Path) -> int:
+    """The permission bits of ``target`` when it exists, else those a new file gets."""
+    try:
+        return stat.S_IMODE(target.stat().st_mode) & 0o777
+    except OSError:
+        return 0o666 & ~_umask()
+
+
+def _checked_target(path: str | os.PathLike[str]) -> Path:
+    target = Path(path)
+    shown = repr(os.fspath(path))
+    if target.is_dir():
+        raise InvalidArgumentError(f"path = {shown}: is a folder; give a file's name in it")
+    folder = target.parent
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise InvalidArgumentError(
+            f"path = {shown}: its folder {os.fspath(folder)!r} {what} (create it first)"
+        )
+    return target
+
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    """Writes ``data`` to ``path`` atomically (a temporary file in its folder, renamed over it).
+
+    Parameters
+    ----------
+    path : path-like
+        The file; its folder must exist.
+    data : bytes
+        The content.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    InvalidArgumentError
+        ``path`` is a folder, or its folder does not exist (it is not created).
+    OSError
+        The file cannot be written (the message names ``path``).
+    """
+    target = _checked_target(path)
+    mode = _mode_for(target)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as err:
+        raise type(err)(err.errno, err.strerror, os.fspath(target)) from None
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
+        os.chmod(tmp, mode)
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -26,4 +97,25 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
+    """Writes ``text`` as UTF-8 to ``path`` atomically (see :func:`atomic_write_bytes`).
+
+    Parameters
+    ----------
+    path : path-like
+        The file; its folder must exist.
+    text : str
+        The content.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    InvalidArgumentError
+        ``path`` is a folder, or its folder does not exist (it is not created).
+    OSError
+        The file cannot be written (the message names ``path``).
+    """
     return atomic_write_bytes(path, text.encode("utf-8"))

@@ -113,10 +113,13 @@ class Trajectory:
         Parameters
         ----------
         path : path-like
-            The file to write.
+            The file to write, in a folder that exists; it gets the mode of a file opened for
+            writing (an existing file keeps its mode, a new one ``0o666 & ~umask``).
 
         Raises
         ------
+        InvalidArgumentError
+            ``path`` is not a path, is a folder, or its folder does not exist.
         OSError
             ``path`` cannot be written.
         """

@@ -1,0 +1,85 @@
+"""Atomic output files (rollmotion._files, used by every to_csv, figure and sweep store): the
+mode is that of an ordinary open(path, "w") -- 0o666 & ~umask for a new file, the old mode for
+an existing one -- and a missing folder or a folder as the target is an error naming the path.
+(Audit core-cli item 10, ikeda-identify-gz item 7: every result came out 0o600.)"""
+
+from __future__ import annotations
+
+import os
+import re
+import stat
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rollmotion as rm
+from rollmotion._files import atomic_write_bytes, atomic_write_text
+
+SHIP = rm.RollModel(rm.Damping(0.1), rm.Restoring(1.0, -1.0))
+
+
+def mode(path: Path) -> int:
+    return stat.S_IMODE(path.stat().st_mode)
+
+
+@pytest.fixture
+def umask() -> Iterator[None]:
+    old = os.umask(0o022)
+    try:
+        yield
+    finally:
+        os.umask(old)
+
+
+@pytest.mark.parametrize(("mask", "expected"), [(0o022, 0o644), (0o027, 0o640), (0o002, 0o664)])
+def test_a_new_file_follows_the_umask(tmp_path: Path, umask: None, mask: int, expected: int):
+    os.umask(mask)
+    path = atomic_write_text(tmp_path / "a.csv", "t,x\n")
+    assert path.read_text() == "t,x\n"
+    assert mode(path) == expected == 0o666 & ~mask
+
+
+@pytest.mark.parametrize("old", [0o644, 0o640, 0o600, 0o666])
+def test_an_existing_file_keeps_its_mode(tmp_path: Path, umask: None, old: int):
+    path = tmp_path / "a.csv"
+    path.write_text("old\n")
+    path.chmod(old)
+    atomic_write_bytes(path, b"new\n")
+    assert path.read_bytes() == b"new\n" and mode(path) == old
+
+
+def test_results_and_store_blocks_are_readable_by_the_group(tmp_path: Path, umask: None):
+    traj = rm.simulate(SHIP, 0.1, 0.0, t_end=1.0, dt=0.1)
+    traj.to_csv(tmp_path / "traj.csv")
+    assert mode(tmp_path / "traj.csv") == 0o644
+    rm.sweep(SHIP, np.linspace(0, 0.5, 5), 0.0, t_end=1.0, dt=0.1, store=tmp_path / "store",
+             block_size=2)  # fmt: skip
+    written = sorted((tmp_path / "store").iterdir())
+    assert [p.name for p in written][-1] == "sweep.json" and len(written) == 4
+    assert {mode(p) for p in written} == {0o644}
+    # no temporary file is left beside them
+    assert not [p for p in written if p.name.endswith(".tmp")]
+
+
+def test_a_missing_folder_is_an_error_and_is_not_created(tmp_path: Path):
+    target = tmp_path / "typo" / "dir" / "x.csv"
+    with pytest.raises(rm.InvalidArgumentError, match=r"^path = '.*typo/dir/x\.csv': its folder "
+                       r"'.*typo/dir' does not exist \(create it first\)"):  # fmt: skip
+        atomic_write_text(target, "x\n")
+    assert not (tmp_path / "typo").exists()
+    traj = rm.simulate(SHIP, 0.1, 0.0, t_end=1.0, dt=0.1)
+    with pytest.raises(rm.InvalidArgumentError, match="typo"):
+        traj.to_csv(target)
+    assert not (tmp_path / "typo").exists()
+
+
+def test_a_folder_as_the_target_is_an_error_naming_it(tmp_path: Path):
+    shown = re.escape(repr(str(tmp_path)))
+    with pytest.raises(rm.InvalidArgumentError, match=rf"^path = {shown}: is a folder; give a"):
+        atomic_write_text(tmp_path, "x\n")
+    assert list(tmp_path.iterdir()) == []  # no temporary file left in the parent either
+    (tmp_path / "file").write_text("")
+    with pytest.raises(rm.InvalidArgumentError, match=r"its folder '.*/file' is not a folder"):
+        atomic_write_text(tmp_path / "file" / "x.csv", "x\n")
