@@ -120,3 +120,46 @@ def test_melnikov_threshold_beyond_sinh_range_is_infinite_not_an_overflow() -> N
     assert melnikov_threshold(0.1, w / math.pi) == pytest.approx(
         0.1 * (2 / 3) * math.sinh(709.0) / w, rel=1e-14
     )
+
+
+# -- audit fixes (core-cli items 7 and 8) ---------------------------------------------------------
+def test_integrity_is_nan_for_a_model_without_a_safe_well() -> None:
+    """A hardening ship has no angle of vanishing stability, hence no well: the basin is still
+    computed with the capsize angle given, and its integrity is NaN (no error after the sweep).
+    """
+    hard = SHIP.replace(c3=1.0, amplitude=0.05)
+    basin = rm.safe_basin(hard, (-1, 1), (-1, 1), n=(11, 11), t_end=10.0, dt=0.1,
+                          capsize_angle=0.8)  # fmt: skip
+    assert basin.in_safe_well(0.0, 0.0) is None
+    assert math.isnan(basin.integrity)
+    # the states beyond 0.8 rad count as capsized at t = 0, those near upright stay up
+    assert not basin.safe[:, 0].any() and basin.safe[5, 5]
+
+
+@pytest.mark.parametrize(
+    ("x_range", "match"),
+    [
+        ((0, 10**400), r"^x_range = .*x_range\[1\] = .*beyond the range of a float"),
+        ((-1e308, 1e308), r"^x_range = \(-1e\+308, 1e\+308\): the span high - low is beyond"),
+        ((0, math.inf), r"^x_range = \(0, inf\): x_range\[1\] = inf: must be finite"),
+        ((0, 1, 2), r"^x_range = \(0, 1, 2\): must be a pair"),
+        (None, r"^x_range = None: must be a pair"),
+    ],
+)
+def test_grid_bounds_beyond_a_float_are_refused_by_name(x_range: object, match: str) -> None:
+    with pytest.raises(rm.InvalidArgumentError, match=match):
+        rm.safe_basin(SHIP, x_range, (-1, 1), n=(5, 5), t_end=1.0, dt=0.1)  # type: ignore[arg-type]
+
+
+def test_sweep_options_the_functions_set_themselves_are_refused_by_name() -> None:
+    ship = SHIP.replace(amplitude=0.05)
+    with pytest.raises(rm.InvalidArgumentError, match=r"^params = .*integrity_curve sets params"):
+        rm.integrity_curve(ship, [0.1], n=(5, 5), t_end=1.0, dt=0.1, params={"d1": [0.1]})
+    with pytest.raises(rm.InvalidArgumentError, match=r"^x0 = 0.1: safe_basin sets x0 itself"):
+        rm.safe_basin(ship, (-1, 1), (-1, 1), n=(5, 5), t_end=1.0, dt=0.1, x0=0.1)
+    with pytest.raises(rm.InvalidArgumentError, match=r"^treads = 2: not an option of safe_basin"):
+        rm.safe_basin(ship, (-1, 1), (-1, 1), n=(5, 5), t_end=1.0, dt=0.1, treads=2)
+    # the sweep's own options still pass through
+    basin = rm.safe_basin(ship, (-1, 1), (-1, 1), n=(5, 5), t_end=1.0, dt=0.1, threads=1,
+                          params={"d1": np.full(25, 0.1)})  # fmt: skip
+    assert basin.safe.shape == (5, 5)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -218,10 +219,17 @@ class SafeBasin:
 
     @property
     def integrity(self) -> float:
-        """The safe share of the grid points inside the unforced safe well."""
+        """The safe share of the grid points inside the unforced safe well (0 to 1).
+
+        NaN when there is nothing to measure: the model has no angle of vanishing stability
+        (a hardening restoring moment, or a GZ table that stays positive to its end), hence no
+        safe well (see :meth:`in_safe_well`), or no grid point lies inside the well.
+        """
         xx, vv = np.meshgrid(self.x, self.v)
-        well = in_safe_well(self.model, xx, vv)
-        return float(self.safe[well].mean()) if well.any() else math.nan
+        well = self.in_safe_well(xx, vv)
+        if well is None or not well.any():
+            return math.nan
+        return float(self.safe[well].mean())
 
     def __repr__(self) -> str:
         nv, nx = self.safe.shape
@@ -254,12 +262,43 @@ class SafeBasin:
 
 def _grid_axis(name: str, value: Any, count: int) -> FloatArray:
     try:
-        low, high = (float(b) for b in value)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"{name} = {value!r}: must be a pair (low, high)") from None
-    if not (math.isfinite(low) and math.isfinite(high) and low < high):
-        raise InvalidArgumentError(f"{name} = {value!r}: must be finite with low < high")
+        pair = tuple(value)
+    except TypeError:
+        pair = ()
+    if len(pair) != 2:
+        raise InvalidArgumentError(f"{name} = {shown(value)}: must be a pair (low, high)")
+    try:
+        low, high = (finite_float(f"{name}[{i}]", b) for i, b in enumerate(pair))
+    except InvalidArgumentError as err:
+        raise InvalidArgumentError(f"{name} = {shown(value)}: {err}") from None
+    if not low < high:
+        raise InvalidArgumentError(f"{name} = {shown(value)}: must be finite with low < high")
+    if not math.isfinite(high - low):  # np.linspace would give nan and inf
+        raise InvalidArgumentError(
+            f"{name} = {shown(value)}: the span high - low is beyond the range of a float "
+            "(|span| < 1.8e308)"
+        )
     return np.linspace(low, high, count)
+
+
+def _sweep_options(function: str, options: dict[str, Any], taken: Mapping[str, str]) -> None:
+    """Refuses, by name, options that :func:`rollmotion.sweep` does not take, or that
+    ``function`` sets itself (``taken``: name -> why), rather than a bare TypeError from the call.
+    """
+    import inspect
+
+    own = {"model", "x0", "v0", "t_end", "dt", "capsize_angle"}  # arguments of ``function``
+    accepted = set(inspect.signature(sweep).parameters) - own - set(taken)
+    for key, value in options.items():
+        if key in taken:
+            raise InvalidArgumentError(
+                f"{key} = {shown(value)}: {function} sets {key} itself ({taken[key]})"
+            )
+        if key not in accepted:
+            raise InvalidArgumentError(
+                f"{key} = {shown(value)}: not an option of {function} (its sweep options: "
+                f"{', '.join(sorted(accepted))})"
+            )
 
 
 def _counts(n: Any) -> tuple[int, int]:
@@ -371,12 +410,15 @@ def safe_basin(
     Raises
     ------
     InvalidArgumentError
-        A bad grid (``n`` not a pair of counts >= 2, bounds not finite and increasing), a bad
-        ``t_end``, ``dt`` or ``capsize_angle``.
+        A bad grid (``n`` not a pair of counts >= 2, bounds not finite and increasing or
+        further apart than the range of a float), a bad ``t_end``, ``dt`` or
+        ``capsize_angle``; an option :func:`rollmotion.sweep` does not take, or ``x0`` / ``v0``
+        (the grid gives them).
     OutputTooLargeError
         The sweep's outputs would exceed ``max_bytes`` (default 2 GiB), said before allocating.
     """
     model = _model(model)
+    _sweep_options("safe_basin", sweep_options, {"x0": "the grid", "v0": "the grid"})
     nx, nv = check_grid_size(n, t_end=t_end, dt=dt, keep_every=sweep_options.get("keep_every"),
                              max_bytes=sweep_options.get("max_bytes"))  # fmt: skip
     x = _grid_axis("x_range", x_range, nx)
@@ -480,7 +522,8 @@ def integrity_curve(
     ------
     InvalidArgumentError
         A model without forcing, amplitudes that are not finite numbers, a bad grid, ``t_end``
-        or ``dt``.
+        or ``dt``; an option :func:`rollmotion.sweep` does not take, or ``x0``, ``v0`` or
+        ``params`` (set here: the well's states, one amplitude per copy of them).
     OutputTooLargeError
         The sweep's outputs would exceed ``max_bytes`` (default 2 GiB), said before allocating.
     """
@@ -491,6 +534,10 @@ def integrity_curve(
             "component (a Harmonic: its frequency and phase); e.g. model.replace(amplitude=0.0, "
             "frequency=...)"
         )
+    _sweep_options("integrity_curve", sweep_options, {
+        "x0": "the grid's points inside the safe well", "v0": "the grid's points inside the "
+        "safe well", "params": "{'amplitude': ...}, one amplitude per copy of the grid; vary "
+        "other coefficients with one integrity_curve per model"})  # fmt: skip
     amps = float_array("amplitudes", amplitudes)
     if amps.size == 0:
         raise InvalidArgumentError("amplitudes: empty; give at least one wave amplitude")
