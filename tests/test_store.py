@@ -91,7 +91,11 @@ def test_without_the_manifest_another_model_never_reuses_the_blocks(tmp_path: Pa
         ({"keep_every": 10}, r"grid\.keep_every = None in the store, 10 now"),
         ({"x0": X0 + 1e-12}, "the initial states and per-trajectory parameters differ"),
         ({"params": {"d1": np.full(600, 0.1)}}, "the initial states and per-trajectory"),
-        ({"block_size": 120}, "the split into blocks differs"),
+        # another split of other states: both are said (the same states: see below)
+        (
+            {"block_size": 120, "x0": X0 + 1e-12},
+            r"the initial states .* differ, the split into blocks differs \(6 in the store, 5 now",
+        ),
     ],
 )
 def test_a_manifest_of_another_sweep_names_what_differs(
@@ -294,3 +298,65 @@ def test_a_store_filled_on_a_dask_cluster_with_a_progress_bar_resumes_here(
     sweep_module = importlib.import_module("rollmotion._sweep")
     monkeypatch.setattr(sweep_module, "_run_block", lambda *a: pytest.fail("computed again"))
     assert identical(stored(tmp_path, progress=True), wave)  # every block read back
+
+
+# -- the split (audit core-cli item 4) ------------------------------------------------------------
+def test_the_same_sweep_in_another_split_is_told_as_only_the_split(tmp_path: Path) -> None:
+    """The inputs' digest is of the blocks' digests: another block_size changed it, and the
+    store said the initial states differ although they were the same."""
+    stored(tmp_path)
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path, block_size=120)
+    assert err.match(r"holds this sweep split into blocks of 100 trajectories, block_size = 120 "
+                     r"now; pass block_size=100")  # fmt: skip
+    assert "differ" not in str(err.value)
+
+
+def test_a_store_resumes_in_its_own_split_by_default(tmp_path: Path, wave, monkeypatch) -> None:
+    """A dask run's default block size depends on the workers: without block_size the store's
+    split is taken, so that it resumes on another cluster, or here."""
+    stored(tmp_path, block_size=64)
+    assert json.loads((tmp_path / "sweep.json").read_text())["block_size"] == 64
+    import importlib
+
+    sweep_module = importlib.import_module("rollmotion._sweep")
+    monkeypatch.setattr(sweep_module, "_run_block", lambda *a: pytest.fail("computed again"))
+    resumed = rm.sweep(WAVE, X0, V0, store=tmp_path, **RUN)  # type: ignore[arg-type]
+    assert identical(resumed, wave)
+
+
+def test_an_older_manifest_in_another_split_does_not_claim_other_inputs(tmp_path: Path) -> None:
+    stored(tmp_path)
+    manifest = tmp_path / "sweep.json"
+    meta = json.loads(manifest.read_text())
+    del meta["block_size"], meta["n"]  # as written before the split was recorded
+    manifest.write_text(json.dumps(meta))
+    with pytest.raises(rm.InvalidArgumentError, match="holds another sweep") as err:
+        stored(tmp_path, block_size=120)
+    assert err.match(
+        r"cannot be compared under another split \(pass the block_size the store was written "
+        r"with\), the split into blocks differs \(6 in the store, 5 now\)"
+    )
+    assert identical(stored(tmp_path), rm.sweep(WAVE, X0, V0, **RUN))  # its own split: resumes
+
+
+# -- a refused sweep does not claim the folder (audit core-cli item 3) ---------------------------
+@pytest.mark.parametrize(
+    ("bad", "message"),
+    [
+        ({"x0": np.where(np.arange(600) == 3, np.nan, X0)}, r"x0\[3\] = nan: must be finite"),
+        ({"params": {"d2": np.full(600, np.inf)}}, r"params\['d2'\]\[0\] = inf"),
+        ({"params": {"d11": np.zeros(600)}}, r"params = \"d11\": not a value that can vary"),
+        ({"params": {"d1": np.zeros(599)}}, r"params\['d1'\] has 599 values"),
+        ({"params": {"frequency": np.full(600, -1.0)}}, r"a frequency must be >= 0"),
+        ({"capsize_angle": -1.0}, "capsize_angle = -1"),
+    ],
+)
+def test_a_sweep_the_core_refuses_leaves_the_store_unclaimed(
+    tmp_path: Path, wave, bad: dict[str, object], message: str
+) -> None:
+    folder = tmp_path / "store"
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        stored(folder, **bad)
+    assert not (folder / "sweep.json").exists() and not blocks(folder)
+    assert identical(stored(folder), wave)  # the corrected call is this folder's sweep

@@ -326,3 +326,17 @@ def test_constants_come_from_the_core() -> None:
     assert "parametric_frequency" in rm.SWEEP_PARAMS
     assert tuple(s.value for s in rm.Status) == _rollcore.STATUS_NAMES
     assert rm._sweep.OUT_OF_RANGE == 3
+
+
+def test_the_count_of_scalar_states_does_not_depend_on_the_order_of_params() -> None:
+    """Audit core-cli item 9: only the first entry of params was looked at."""
+    d2 = [0.1, 0.2, 0.3]
+    first = rm.sweep(SOFT, 0.1, 0.0, t_end=1.0, dt=0.1, params={"d2": d2, "d1": 0.1})
+    second = rm.sweep(SOFT, 0.1, 0.0, t_end=1.0, dt=0.1, params={"d1": 0.1, "d2": d2})
+    assert len(first) == len(second) == 3
+    assert_identical(first, second)
+    for j, value in enumerate(d2):
+        one = rm.simulate(SOFT.replace(d1=0.1, d2=value), 0.1, 0.0, t_end=1.0, dt=0.1)
+        assert second.x_end[j] == one.x[-1]
+    # all scalars: one trajectory
+    assert len(rm.sweep(SOFT, 0.1, 0.0, t_end=1.0, dt=0.1, params={"d1": 0.1, "d2": 0.2})) == 1

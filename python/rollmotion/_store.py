@@ -10,6 +10,9 @@ On resume:
 
 - a manifest of another sweep is an error that names the parts that differ (the model's first
   differing coefficient and both values, the grid's, or "the initial states and parameters");
+  the same sweep in another split into blocks is told as such, with the block_size to pass
+  (the manifest records it, and :func:`rollmotion.sweep` takes it by default, so that a store
+  filled on a dask cluster resumes on another one, or without one);
 - a block file whose identity is not its slot's (the manifest was deleted and another sweep run,
   or a file was copied over another) is an error that names the file and the parts that differ:
   the folder holds results that are not this sweep's, and rollmotion never overwrites them;
@@ -27,7 +30,12 @@ any moment leaves whole blocks or none; a temporary file it leaves behind is ign
 
 The inputs are hashed once, block by block, on all cores (SHA-256, the fastest of hashlib's
 here): see BENCHMARKS.md for what it costs. The digest of the whole sweep is that of the
-blocks' digests.
+blocks' digests; when only the split differs from a manifest's, the inputs are hashed again in
+the stored split to tell whether they are the same.
+
+The checks of the values themselves (finite, names the model has, lengths) are the core's, and
+:func:`rollmotion.sweep` runs them before a store is opened, so that a refused sweep never
+claims a folder.
 """
 
 from __future__ import annotations
@@ -51,7 +59,7 @@ from numpy.typing import NDArray
 from ._validation import path_like, shown
 from .errors import InvalidArgumentError, RollMotionWarning
 
-__all__ = ["RESULTS_VERSION", "BlockStore", "canonical", "digest"]
+__all__ = ["RESULTS_VERSION", "BlockStore", "canonical", "digest", "stored_block_size"]
 
 #: The version of a block's results: bump it when the arrays a block holds, or their values for
 #: the same inputs, change (a new status code, a new rule for the last step, a new array). It
@@ -206,6 +214,7 @@ class BlockStore:
     ) -> None:
         self.folder = path_like("store", folder)
         self.blocks = [(int(start), int(end)) for start, end in blocks]
+        self._n = self.blocks[-1][1] if self.blocks else 0
         self._described = {
             "results_version": RESULTS_VERSION,
             "model": _roundtrip(canonical(model)),
@@ -215,10 +224,11 @@ class BlockStore:
         self._shared = {part: digest(value) for part, value in self._described.items()}
         names = sorted(inputs)
         arrays = [np.ascontiguousarray(inputs[name], dtype="<f8") for name in names]
+        self._names, self._arrays = names, arrays
         self._block_inputs = _block_digests(names, arrays, self.blocks)
         self._whole = {
             **self._shared,
-            "inputs": digest([len(arrays[0]) if arrays else 0, names, self._block_inputs]),
+            "inputs": _whole_inputs_digest(names, arrays, self._block_inputs),
             "blocks": digest(self.blocks),
         }
         self._warned: set[Path] = set()
@@ -238,16 +248,20 @@ class BlockStore:
         found = self._read_manifest()
         if found is not None:
             differ = [p for p in _PARTS if found["digests"].get(p) != self._whole[p]]
+            split = self._split_difference(found, differ)
+            if split:
+                raise InvalidArgumentError(f"{self._where()}: {split}")
             if differ:
                 raise InvalidArgumentError(
                     f"{self._where()}: holds another sweep: "
-                    f"{self._explain(differ, found.get('described', {}))}; use an empty "
+                    f"{self._explain(differ, found)}; use an empty "
                     "folder (or delete this one to compute it again)"
                 )
             return
         self._check_existing_blocks()
         meta = {"kind": _KIND, "digests": self._whole, "described": self._described,
-                "n_blocks": len(self.blocks)}  # fmt: skip
+                "n_blocks": len(self.blocks), "n": self._n,
+                "block_size": _regular_block_size(self.blocks)}  # fmt: skip
         try:
             atomic_write_text(self.folder / _MANIFEST, json.dumps(meta, indent=1) + "\n")
         except OSError as err:
@@ -277,12 +291,43 @@ class BlockStore:
             return None
         return found
 
-    def _explain(self, differ: Sequence[str], described: Mapping[str, Any]) -> str:
+    def _split_difference(self, found: Mapping[str, Any], differ: Sequence[str]) -> str | None:
+        """When only the split differs: what to pass (the inputs are digested block by block,
+        so that they are compared under the split the store was written with); else None.
+        """
+        stored = found.get("block_size")
+        if set(differ) != {"blocks", "inputs"} or not isinstance(stored, int) or stored < 1:
+            return None
+        if found.get("n") != self._n:
+            return None
+        blocks = [(s, min(s + stored, self._n)) for s in range(0, self._n, stored)]
+        again = _whole_inputs_digest(
+            self._names, self._arrays, _block_digests(self._names, self._arrays, blocks)
+        )
+        if again != found["digests"].get("inputs"):
+            return None
+        now = _regular_block_size(self.blocks)
+        return (
+            f"holds this sweep split into blocks of {stored} trajectories, block_size = "
+            f"{now if now is not None else 'irregular'} now; pass block_size={stored} (or leave "
+            "block_size out: a store's own split is the default)"
+        )
+
+    def _explain(self, differ: Sequence[str], found: Mapping[str, Any]) -> str:
         """Words for the parts that differ, with the first differing value where it is known."""
+        described = found.get("described", {})
         said = []
         for part in differ:
             text = _PART_NAMES[part]
-            if part in ("model", "grid", "extra") and part in described:
+            if part == "blocks":
+                text += f" ({found.get('n_blocks', '?')} in the store, {len(self.blocks)} now)"
+            elif part == "inputs" and "blocks" in differ and "block_size" not in found:
+                # an older manifest: its inputs' digest is of its own blocks' digests
+                text = (
+                    "the initial states and per-trajectory parameters cannot be compared under "
+                    "another split (pass the block_size the store was written with)"
+                )
+            elif part in ("model", "grid", "extra") and part in described:
                 detail = _first_difference(described[part], self._described[part], part)
                 if detail:
                     text += f" ({detail})"
@@ -396,6 +441,36 @@ class BlockStore:
         members.update(arrays)
         np.savez(buffer, **members)
         atomic_write_bytes(self.path(index), buffer.getvalue())
+
+
+def _regular_block_size(blocks: Sequence[tuple[int, int]]) -> int | None:
+    """The size of the blocks when every block but the last has it (None otherwise)."""
+    if not blocks:
+        return None
+    size = blocks[0][1] - blocks[0][0]
+    regular = all(end - start == size and start == i * size
+                  for i, (start, end) in enumerate(blocks[:-1]))  # fmt: skip
+    last_start, last_end = blocks[-1]
+    ok = regular and last_start == (len(blocks) - 1) * size and 0 < last_end - last_start <= size
+    return size if ok else None
+
+
+def stored_block_size(folder: Any) -> int | None:
+    """The block size a store's manifest records (None without a readable one, or for a store
+    written before it was recorded): the split a resumed sweep takes by default.
+    """
+    try:
+        found = json.loads((Path(folder) / _MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError, TypeError):
+        return None
+    size = found.get("block_size") if isinstance(found, dict) else None
+    return size if isinstance(size, int) and not isinstance(size, bool) and size > 0 else None
+
+
+def _whole_inputs_digest(
+    names: Sequence[str], arrays: Sequence[NDArray[np.float64]], block_digests: Sequence[str]
+) -> str:
+    return digest([len(arrays[0]) if arrays else 0, list(names), list(block_digests)])
 
 
 def _block_digests(

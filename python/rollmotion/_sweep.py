@@ -173,7 +173,8 @@ def sweep(
         The equation; coefficients named in ``params`` are replaced per trajectory.
     x0, v0 : array_like (n,)
         Initial angles (rad) and velocities (rad/s); a scalar is repeated (as many times as the
-        other has values, or as ``params`` have when both are scalars).
+        other has values, or, when both are scalars, as the first entry of ``params`` with one
+        value per trajectory has; once when all are scalars).
     t_end, dt : float
         As for :func:`rollmotion.simulate` (same grid, same partial last step).
     capsize_angle : float, optional
@@ -194,7 +195,9 @@ def sweep(
         half-way resumes with only the missing blocks. Every block carries the identity of
         what determines it (model, grid, its inputs, its range, the results' version): a folder
         or a block file of another sweep is an error that says what differs; a block file that
-        cannot be read is computed again with a warning (see ``rollmotion._store``).
+        cannot be read is computed again with a warning (see ``rollmotion._store``). A store
+        resumes in the split it was written with (the default ``block_size``), whatever the
+        cluster. Inputs the core refuses are refused before the folder is touched.
     progress : bool, optional
         A tqdm progress bar over blocks; by default one is shown when tqdm is installed and the
         sweep should take more than a few seconds.
@@ -203,7 +206,8 @@ def sweep(
     chunk_size, threads, block_size : int, optional
         Trajectories per parallel task, threads (default: all cores, or RAYON_NUM_THREADS; no
         more are started than chunks, nor than four per processor) and trajectories per block
-        when the sweep is split. None of them changes a single bit.
+        when the sweep is split (default: a store's own split, else about 0.2 s of work per
+        block, and at least four blocks per dask worker). None of them changes a single bit.
     sea : rollmotion.waves.Seaway, optional
         Irregular seas: trajectory j meets realisation j of the seaway (fixed by its seed and j
         alone, computed in the core, block by block), and the result also gives ``roll_rms`` and
@@ -253,17 +257,50 @@ def sweep(
     if client is None and store is None and not show:
         out = _kernel(model, sea, 0, x0_arr, v0_arr, param_arrays, kwargs)
         return _result(out, model, run)
-    if block_size is None:
-        block = max(1024, int(_BLOCK_STEPS // steps))
-        if client is not None:
-            workers = max(1, len(client.scheduler_info().get("workers", {})))
-            block = min(block, max(64, -(-n // (4 * workers))))
-    else:
-        block = positive_int("block_size", block_size)
+    if store is not None:
+        # every value the core checks, checked before the store claims the folder
+        _check_values(model, x0_arr, v0_arr, param_arrays, kwargs)
+    block = _block_size(block_size, store, client, n, steps)
     blocks = [(s, min(s + block, n)) for s in range(0, n, block)]
     chunks = _Blocks(model, x0_arr, v0_arr, param_arrays, kwargs, blocks, store, sea)
     done = chunks.run(client, show)
     return _assemble(done, model, n, run)
+
+
+def _block_size(
+    block_size: int | None, store: os.PathLike[str] | str | None, client: Any, n: int, steps: int
+) -> int:
+    """The trajectories per block: ``block_size``, else the split a store was written with
+    (so that it resumes whatever the cluster), else about 0.2 s of work (at least four blocks
+    per dask worker).
+    """
+    if block_size is not None:
+        return positive_int("block_size", block_size)
+    if store is not None:
+        from ._store import stored_block_size
+
+        stored = stored_block_size(store)
+        if stored is not None:
+            return stored
+    block = max(1024, int(_BLOCK_STEPS // steps))
+    if client is not None:
+        workers = max(1, len(client.scheduler_info().get("workers", {})))
+        block = min(block, max(64, -(-n // (4 * workers))))
+    return block
+
+
+def _check_values(
+    model: RollModel,
+    x0: FloatArray,
+    v0: FloatArray,
+    params: list[tuple[str, FloatArray]],
+    kwargs: dict[str, Any],
+) -> None:
+    """The core's checks of every input (lengths, finite values, names the model has, ranges)
+    without a step: a sweep of t_end = 0, whose outputs are the size of the summaries.
+    """
+    check = {**kwargs, "t_end": 0.0, "keep_every": None}
+    _rollcore.sweep(model._core, x0, v0, params=params, **check)
 
 
 def _check_sea(sea: Any, model: RollModel, t_end: float) -> None:
@@ -310,7 +347,7 @@ def _shape(name: str, value: Any) -> tuple[int, ...]:
 
 def _count(x0: ArrayLike, v0: ArrayLike, params: Mapping[str, ArrayLike] | None) -> int:
     """The number of trajectories, from the shapes alone: of x0 or v0, or when both are
-    scalars (repeated), of the first of ``params``.
+    scalars (repeated), of the first 1-dimensional entry of ``params`` (1 when all are scalars).
     """
     shapes = [_shape("x0", x0), _shape("v0", v0)]
     for name, shape in zip(("x0", "v0"), shapes):
@@ -323,10 +360,11 @@ def _count(x0: ArrayLike, v0: ArrayLike, params: Mapping[str, ArrayLike] | None)
         )
     if nx >= 0 or nv >= 0:
         return max(nx, nv)
-    if isinstance(params, Mapping) and params:
-        name, values = next(iter(params.items()))
-        shape = _shape(f"params[{name!r}]", values)
-        return shape[0] if len(shape) == 1 else 1
+    if isinstance(params, Mapping):
+        for name, values in params.items():
+            shape = _shape(f"params[{name!r}]", values)
+            if len(shape) == 1:  # the first with one value per trajectory; scalars repeat
+                return shape[0]
     return 1
 
 
