@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -342,3 +343,88 @@ def test_clopper_pearson_and_poisson_intervals_cover_the_truth():
         rate_inside += q.low <= rate.value <= q.high
     assert inside / 200 >= 0.93, inside
     assert rate_inside / 200 >= 0.93, rate_inside
+
+
+# -- audit fixes (waves items 2 and 3) -----------------------------------------------------------
+def test_c1_per_trajectory_in_a_beam_sea_is_refused():
+    """F = k0·r·α is built for the k0 of beam_sea's model: trajectories with their own c1 met
+    the moment of that k0 (roll rms a factor of 2 off, both ways, in the audit's example)."""
+    sea = rm.waves.Seaway(rm.waves.beam_sea(rm.waves.jonswap(6.0, 10.0), SOFT,
+                                            effective_slope=0.8), seed=1)  # fmt: skip
+    with pytest.raises(rm.InvalidArgumentError, match=r"^params\['c1'\]\[0\] = 0\.2: the "
+                       r"seaway's excitation F = k0·r·α was built by beam_sea for k0 = 0\.4 "
+                       r"1/s², .*\(sweep each c1 with its own Seaway of beam_sea"):  # fmt: skip
+        rm.sweep(SOFT, np.zeros(3), 0.0, t_end=60.0, dt=0.05, sea=sea,
+                 params={"c1": np.array([0.2, 0.4, 0.8])})  # fmt: skip
+    with pytest.raises(rm.InvalidArgumentError, match=r"^params\['c1'\]\[2\] = 0\.41"):
+        rm.sweep(SOFT, np.zeros(3), 0.0, t_end=60.0, dt=0.05, sea=sea,
+                 params={"c1": [0.4, 0.4, 0.41]})  # fmt: skip
+    # c1 equal to k0, and c3 varying (k0 = R0'(0) does not depend on it), are that sweep
+    plain = rm.sweep(SOFT, np.zeros(3), 0.0, t_end=60.0, dt=0.05, sea=sea)
+    same = rm.sweep(SOFT, np.zeros(3), 0.0, t_end=60.0, dt=0.05, sea=sea,
+                    params={"c1": np.full(3, 0.4), "c3": np.full(3, -0.5)})  # fmt: skip
+    assert_identical(plain, same)
+    # a moment given per unit wave amplitude (no k0 recorded) does not follow c1: accepted
+    exc = rm.waves.excitation(rm.waves.jonswap(6.0, 10.0), lambda w: 0.32 * w**2 / 9.80665)
+    r = rm.sweep(SOFT, np.zeros(2), 0.0, t_end=60.0, dt=0.05, params={"c1": [0.3, 0.5]},
+                 sea=rm.waves.Seaway(exc, seed=1))  # fmt: skip
+    assert len(r) == 2
+
+
+def test_a_sweep_warns_when_its_realisations_repeat():
+    """The Seaway's duration is 'the record length its realisations are checked not to repeat
+    within; by default the sweep's t_end': the sweep now checks realisation 0, as
+    rm.waves.realisation does."""
+    exc = SEA.excitation
+    with pytest.warns(rm.RangeWarning, match=r"^sea\.components = 1: realisation 0 comes back "
+                      r"to 1\.00 of itself within 2000 s, .*use more components"):  # fmt: skip
+        rm.sweep(SOFT, np.zeros(4), 0.0, t_end=2000.0, dt=0.1,
+                 sea=rm.waves.Seaway(exc, seed=1, components=1, duration=2000.0))  # fmt: skip
+    # the seaway's duration is checked, not the (shorter) t_end
+    with pytest.warns(rm.RangeWarning, match=r"components = 2: .* within 3000 s"):
+        rm.sweep(SOFT, np.zeros(2), 0.0, t_end=1.0, dt=0.1,
+                 sea=rm.waves.Seaway(exc, seed=1, components=2, duration=3000.0))  # fmt: skip
+    # what realisation() says of the same record
+    with pytest.warns(rm.RangeWarning, match="with 2 components the record comes back"):
+        rm.waves.Seaway(exc, seed=1, components=2, duration=3000.0).realisation(0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        # 100 components over 3 h: ρ = 0.28; a record shorter than its correlation time
+        rm.sweep(SOFT, np.zeros(2), 0.0, t_end=10800.0, dt=0.5, sea=rm.waves.Seaway(exc, seed=1))
+        rm.sweep(SOFT, np.zeros(2), 0.0, t_end=1.0, dt=0.1,
+                 sea=rm.waves.Seaway(exc, seed=1, components=2))  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("components", "duration"),
+    [(1, 2000.0), (2, 2000.0), (5, 3000.0), (100, 600.0), (100, 10800.0), (400, 5000.0),
+     (100, 30.0), (37, 1234.5)],
+)  # fmt: skip
+@pytest.mark.parametrize("amplitudes", ["equal", "rayleigh"])
+def test_the_sweeps_repeat_check_is_that_of_the_realisation(components, duration, amplitudes):
+    """Blocks of lags by the angle-addition formula (two matrix products) against the direct
+    sum of Realisation.repeat_correlation over the same lags."""
+    from rollmotion._sweep import _repeat_correlation
+
+    for seed in (1, 2):
+        sea = rm.waves.Seaway(SEA.excitation, seed=seed, components=components,
+                              amplitudes=amplitudes)  # fmt: skip
+        real = sea.realisation(3, duration, check=False)
+        fast = _repeat_correlation(real.amplitude, real.frequency, duration)
+        assert fast == pytest.approx(real.repeat_correlation(), abs=1e-12)
+
+
+def test_the_repeat_check_of_one_component_is_its_cosine():
+    from rollmotion._sweep import _repeat_correlation
+
+    # ρ(τ) = cos(ωτ): below 1/2 from ωτ = π/3, back to 1 at 2π (on the lag grid, π/(8ω) apart)
+    w = 0.7
+    assert _repeat_correlation(np.array([1.0]), np.array([w]), 2 * math.pi / w + 1.0) == (
+        pytest.approx(1.0, abs=1e-12)
+    )
+    # up to τ = 1.2π/ω only: ωτ = kπ/8, first below 1/2 at k = 3, the largest from k = 6 to
+    # 10 (the lags reach one past the duration, as np.arange(0, duration + δ, δ)) is cos(3π/4)
+    rho = _repeat_correlation(np.array([1.0]), np.array([w]), 1.2 * math.pi / w)
+    assert rho == pytest.approx(math.cos(0.75 * math.pi), abs=1e-12)
+    # shorter than its correlation time: it never decorrelates, so it cannot repeat
+    assert math.isnan(_repeat_correlation(np.array([1.0]), np.array([w]), 1.0))

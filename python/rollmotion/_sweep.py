@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
-from ._validation import dask_client, float_array, path_like, positive_int, real_number
+from ._validation import dask_client, float_array, path_like, positive_int, real_number, shown
 from .errors import InvalidArgumentError
 from .models import RollModel
 from .simulate import DEFAULT_MAX_BYTES
@@ -212,7 +212,13 @@ def sweep(
         Irregular seas: trajectory j meets realisation j of the seaway (fixed by its seed and j
         alone, computed in the core, block by block), and the result also gives ``roll_rms`` and
         ``velocity_rms``. The model must have no forcing of its own, ``params`` no amplitude,
-        and ``t_end`` must not exceed the seaway's ``duration`` when it has one.
+        and ``t_end`` must not exceed the seaway's ``duration`` when it has one. The
+        excitation is the same for every trajectory: with one from
+        :func:`rollmotion.waves.beam_sea` (F = k0·r·α, built for the k0 of its model),
+        ``params`` may not give c1 other than that k0. Realisation 0 is checked not to come
+        back to itself within the seaway's ``duration`` (by default ``t_end``), as
+        :func:`rollmotion.waves.realisation` checks it (about 5 ms for 100 components over
+        3 h; 0.5 % of a sweep of 1000 trajectories).
 
     Returns
     -------
@@ -222,10 +228,19 @@ def sweep(
     ------
     InvalidArgumentError
         Arrays of different lengths, a non-finite value (the first bad index is named), a bad
-        grid, an unknown name in ``params`` or one the model does not have.
+        grid, an unknown name in ``params`` or one the model does not have; with ``sea`` a
+        model with forcing, ``t_end`` beyond the seaway's duration, or ``params["c1"]`` other
+        than the k0 a beam-sea excitation was built for.
     OutputTooLargeError
         Outputs beyond ``max_bytes``, with the size asked: refused from the shapes of the
         inputs, before any of them is converted or broadcast.
+
+    Warns
+    -----
+    RangeWarning
+        With ``sea``: realisation 0 comes back above 0.5 of itself (its largest
+        autocorrelation after it first decorrelates) within the seaway's duration, the sign
+        of too few components.
     """
     if not isinstance(model, RollModel):
         raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
@@ -251,6 +266,9 @@ def sweep(
     size = {k: kwargs[k] for k in ("t_end", "dt", "keep_every", "max_bytes")}
     _rollcore.sweep_size(n, **size)
     x0_arr, v0_arr, param_arrays = _inputs(x0, v0, params, n)
+    if sea is not None:
+        _check_sea_restoring(sea, param_arrays)
+        _check_sea_record(sea, kwargs["t_end"])
     steps = max(1, _rollcore.grid_steps(kwargs["t_end"], kwargs["dt"]))
     show = _want_progress(progress, n * steps)
     run = {"t_end": kwargs["t_end"], "capsize_angle": kwargs["capsize_angle"], "sea": sea}
@@ -318,6 +336,93 @@ def _check_sea(sea: Any, model: RollModel, t_end: float) -> None:
             f"t_end = {t_end}: longer than the seaway's duration ({sea.duration:g} s), the "
             "record its realisations were checked not to repeat within"
         )
+
+
+def _check_sea_restoring(sea: Seaway, params: list[tuple[str, FloatArray]]) -> None:
+    """Refuses a c1 per trajectory other than the k0 a beam-sea excitation was built for: the
+    core draws every trajectory's moment from the one S_F = (k0·r·ω²/g)²·S, so it would be the
+    moment of another ship (too weak for a stiffer one, too strong for a softer one).
+    """
+    k0 = sea.excitation.parameters.get("k0")
+    if k0 is None:  # an excitation M(ω) given directly: it does not follow c1
+        return
+    for name, values in params:
+        if name != "c1":
+            continue
+        other = np.flatnonzero(np.isfinite(values) & (np.abs(values - k0) > 1e-12 * abs(k0)))
+        if other.size:
+            j = int(other[0])
+            raise InvalidArgumentError(
+                f"params['c1'][{j}] = {shown(float(values[j]))}: the seaway's excitation "
+                f"F = k0·r·α was built by beam_sea for k0 = {shown(float(k0))} 1/s², and every "
+                "trajectory meets a realisation of it, so one with another c1 would meet the "
+                "wave moment of another ship (sweep each c1 with its own Seaway of "
+                "beam_sea(spectrum, model.replace(c1=...)); c3 and c5 may vary)"
+            )
+
+
+def _check_sea_record(sea: Seaway, t_end: float) -> None:
+    """A RangeWarning, as :func:`rollmotion.waves.realisation` gives, when realisation 0 comes
+    back close to itself within the seaway's duration (by default t_end): too few components.
+    """
+    import warnings
+
+    from .errors import RangeWarning
+    from .waves.realisation import REPEAT_LIMIT, draw_components
+
+    duration = t_end if sea.duration is None else sea.duration
+    amplitude, frequency, _ = draw_components(sea.excitation, seed=sea.seed, index=0,
+                                              components=sea.components,
+                                              amplitudes=sea.amplitudes)  # fmt: skip
+    rho = _repeat_correlation(amplitude, frequency, duration)
+    if rho > REPEAT_LIMIT:
+        warnings.warn(
+            f"sea.components = {sea.components}: realisation 0 comes back to {rho:.2f} of "
+            f"itself within {duration:g} s, so the sweep's statistics are those of a nearly "
+            "periodic sea (use more components)",
+            RangeWarning,
+            stacklevel=3,
+        )
+
+
+def _repeat_correlation(amplitude: FloatArray, frequency: FloatArray, duration: float) -> float:
+    """The largest autocorrelation ρ(τ) = Σa²·cos(ωτ) / Σa² of a record over the lags from
+    twice the lag where ρ first falls below 1/2 up to ``duration`` (s), as
+    :meth:`rollmotion.waves.Realisation.repeat_correlation` (same lags, π/(8·max ω) apart;
+    within 1e-13 of it), but some 70 times faster: the lags τ = τ_j + m·δ of a block split
+    cos(ω·τ) by the angle-addition formula into two matrix products of cosines and sines of
+    the block starts and of the offsets, so that only about 2·√(lags)·N cosines are taken.
+    NaN when ρ never falls below 1/2 within ``duration`` (a record shorter than its
+    correlation time, which cannot repeat within it).
+    """
+    w = np.asarray(frequency, dtype=np.float64)
+    a2 = np.asarray(amplitude, dtype=np.float64) ** 2
+    weights = a2 / np.sum(a2)
+    dtau = math.pi / (8.0 * float(np.max(w)))
+    count = math.ceil((duration + dtau) / dtau)  # the lags of np.arange(0, duration + dtau, dtau)
+    n = len(w)
+    block = max(1, min(256, 1_000_000 // n))  # matrices of at most about 1e6 values
+    # products below OpenBLAS's threading threshold (M·N·K < 2**18): on a loaded machine its
+    # threads made the check 4 times slower (32 ms against 7.6 ms at N = 100, 3 h, load 4)
+    starts_per_pass = max(1, (1 << 18) // (n * block))
+    offsets = np.multiply.outer(w, np.arange(block) * dtau)  # (N, block)
+    cos_offsets, sin_offsets = np.cos(offsets), np.sin(offsets)
+    first, best = -1, -math.inf
+    n_blocks = -(-count // block)
+    for j0 in range(0, n_blocks, starts_per_pass):
+        starts = np.arange(j0, min(j0 + starts_per_pass, n_blocks)) * (block * dtau)
+        phase = np.multiply.outer(starts, w)  # (J, N)
+        rho = (np.cos(phase) * weights) @ cos_offsets - (np.sin(phase) * weights) @ sin_offsets
+        base = j0 * block
+        flat = rho.ravel()[: count - base]
+        if first < 0:
+            below = np.flatnonzero(flat < 0.5)
+            first = base + int(below[0]) if below.size else -1
+        if first >= 0 and 2 * first - base < flat.size:
+            best = max(best, float(flat[max(0, 2 * first - base) :].max()))
+    if first < 0:
+        return math.nan
+    return best if best > -math.inf else 0.0
 
 
 def _kernel(
