@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -182,3 +183,27 @@ def test_ctrl_c_stops_a_long_run():
     run = run_and_interrupt(code, wait=0.5, timeout=30)
     assert run.stdout.splitlines()[0] == "start"
     assert run.returncode != 0 and "KeyboardInterrupt" in run.stderr
+
+
+def test_a_start_beyond_the_gz_table_warns_and_ends_out_of_range_as_in_a_sweep():
+    """Audit ikeda-identify-gz item 11: a one-point trajectory with NaN came back silently.
+    A warning rather than an error: the sweep gives the same state OUT_OF_RANGE at t = 0."""
+    gz = rm.Restoring.from_gz(np.radians([0, 10, 20, 30]), [0, 0.1, 0.18, 0.2],
+                              natural_period=10.0)  # fmt: skip
+    model = rm.RollModel(rm.Damping(0.1), gz)
+    with pytest.warns(rm.RangeWarning, match=r"^x0 = 0\.6 rad \(34\.38 deg\): beyond the GZ "
+                      r"table's last angle 0\.523599 rad \(30 deg\)"):  # fmt: skip
+        traj = rm.simulate(model, 0.6, 0.0, t_end=10.0, dt=0.01)
+    assert traj.status is rm.Status.OUT_OF_RANGE and traj.t_status == 0.0 and len(traj) == 1
+    with pytest.warns(rm.RangeWarning, match=r"^x0 = -0\.6 rad"):
+        rm.simulate(model, -0.6, 0.0, t_end=10.0, dt=0.01)
+    swept = rm.sweep(model, [0.6, -0.6], 0.0, t_end=10.0, dt=0.01)
+    assert list(swept.status) == [3, 3] and swept.x_end[0] == traj.x[-1]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        # inside the table, leaving it later: the status alone says it
+        late = rm.simulate(model, 0.0, 2.0, t_end=10.0, dt=0.01)
+        assert late.status is rm.Status.OUT_OF_RANGE and late.t_status > 0
+        # a capsize angle below x0 wins, as in the sweep
+        first = rm.simulate(model, 0.6, 0.0, t_end=10.0, dt=0.01, capsize_angle=0.4)
+        assert first.status is rm.Status.CAPSIZED

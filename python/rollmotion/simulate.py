@@ -188,6 +188,14 @@ def simulate(
         A bad argument, named with its value.
     OutputTooLargeError
         The output would exceed ``max_bytes``; the message gives the size asked.
+
+    Warns
+    -----
+    RangeWarning
+        |x0| beyond the last angle of a GZ table, where the restoring moment is unknown: the
+        run ends at once, OUT_OF_RANGE at t = 0 with NaN in ``a`` and ``restoring``, as the
+        same state does in :func:`rollmotion.sweep` (whose status says it, per trajectory).
+        Leaving the table later in the run is told by the status alone.
     """
     if not isinstance(model, RollModel):
         raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
@@ -203,6 +211,8 @@ def simulate(
         "max_bytes": positive_int("max_bytes", max_bytes),
     }
     out = _rollcore.simulate(model._core, x0, v0, **kwargs)
+    if out.status == Status.OUT_OF_RANGE.value and abs(x0) > model.max_angle:
+        _warn_outside_the_table(x0, model.max_angle)
     t, x, v, a, restoring, damping = out.rows[:, : out.len]
     return Trajectory(
         t=t,
@@ -214,4 +224,19 @@ def simulate(
         status=Status(out.status),
         t_status=out.t_status,
         model=model,
+    )
+
+
+def _warn_outside_the_table(x0: float, last: float) -> None:
+    import math
+    import warnings
+
+    from .errors import RangeWarning
+
+    warnings.warn(
+        f"x0 = {x0:.6g} rad ({math.degrees(x0):.4g} deg): beyond the GZ table's last angle "
+        f"{last:.6g} rad ({math.degrees(last):.4g} deg), where the restoring moment is unknown; "
+        "the run ends at once, out_of_range at t = 0 (start inside the table, or extend it)",
+        RangeWarning,
+        stacklevel=3,
     )
