@@ -428,3 +428,28 @@ def test_the_repeat_check_of_one_component_is_its_cosine():
     assert rho == pytest.approx(math.cos(0.75 * math.pi), abs=1e-12)
     # shorter than its correlation time: it never decorrelates, so it cannot repeat
     assert math.isnan(_repeat_correlation(np.array([1.0]), np.array([w]), 1.0))
+
+
+def test_the_seaways_tiles_count_towards_max_bytes(monkeypatch):
+    """Audit waves item 1 (the sweep's part): Seaway(components=10**12) aborted the interpreter
+    in the core's allocation; the sweep's max_bytes now counts the realisations of the tiles
+    it runs at once (Seaway.tile_bytes, 8·64·12 + 24 bytes per component, "interpolated")."""
+    if not hasattr(rm.waves.Seaway, "tile_bytes"):  # the property comes with the waves fixes
+        monkeypatch.setattr(rm.waves.Seaway, "tile_bytes", property(
+            lambda self: self.n_components * (8 * 64 * 12 + 24)), raising=False)  # fmt: skip
+    sea = rm.waves.Seaway(SEA.excitation, seed=1, components=1000)
+    assert sea.tile_bytes == 6_168_000
+    kw = {"t_end": 1.0, "dt": 0.1, "sea": sea, "threads": 1}
+    with pytest.raises(rm.OutputTooLargeError, match=r"^sea\.components = 1000: the sweep would "
+                       r"take 6168066 bytes \(0\.006 GiB: 6168000 for the realisations of 1 "
+                       r"tiles of 64 trajectories run at once, 66 for the outputs\), more than "
+                       r"max_bytes = 6000000"):  # fmt: skip
+        rm.sweep(SOFT, np.zeros(2), 0.0, max_bytes=6_000_000, **kw)
+    assert len(rm.sweep(SOFT, np.zeros(2), 0.0, max_bytes=6_200_000, **kw)) == 2
+    # one tile per thread, no more threads than chunks of 256 trajectories
+    with pytest.raises(rm.OutputTooLargeError, match=r"realisations of 2 tiles"):
+        rm.sweep(SOFT, np.zeros(300), 0.0, max_bytes=10_000_000, **{**kw, "threads": 2})
+    # the default limit (2 GiB) refuses 10**6 components (6.2 GB a tile) before anything is drawn
+    with pytest.raises(rm.OutputTooLargeError, match=r"^sea\.components = 1000000: .* \(5\.744 "):
+        rm.sweep(SOFT, np.zeros(2), 0.0, t_end=1.0, dt=0.1, threads=1,
+                 sea=dataclasses.replace(sea, components=10**6))  # fmt: skip

@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
 from ._validation import dask_client, float_array, path_like, positive_int, real_number, shown
-from .errors import InvalidArgumentError
+from .errors import InvalidArgumentError, OutputTooLargeError
 from .models import RollModel
 from .simulate import DEFAULT_MAX_BYTES
 
@@ -50,6 +50,8 @@ _SUMMARIES = ("max_abs_x", "t_capsize", "x_end", "v_end", "status")
 _SEA_SUMMARIES = ("roll_rms", "velocity_rms")
 # one block of a split sweep: about 0.2 s of work at 1e9 trajectory-steps/s
 _BLOCK_STEPS = 2e8
+# the most (lag, component) pairs the repeat check of a seaway evaluates (a few seconds)
+_REPEAT_WORK = 1 << 31
 
 
 def sweep_isas() -> list[str]:
@@ -218,7 +220,8 @@ def sweep(
         ``params`` may not give c1 other than that k0. Realisation 0 is checked not to come
         back to itself within the seaway's ``duration`` (by default ``t_end``), as
         :func:`rollmotion.waves.realisation` checks it (about 5 ms for 100 components over
-        3 h; 0.5 % of a sweep of 1000 trajectories).
+        3 h, under 0.5 % of a sweep of 1000 trajectories; a record longer than 2³¹ lags ×
+        components, 500 h for 100, over its first lags).
 
     Returns
     -------
@@ -233,7 +236,9 @@ def sweep(
         than the k0 a beam-sea excitation was built for.
     OutputTooLargeError
         Outputs beyond ``max_bytes``, with the size asked: refused from the shapes of the
-        inputs, before any of them is converted or broadcast.
+        inputs, before any of them is converted or broadcast. With ``sea`` the realisations
+        of the tiles run at once count too (:attr:`rollmotion.waves.Seaway.tile_bytes` per
+        thread).
 
     Warns
     -----
@@ -264,7 +269,9 @@ def sweep(
     n = _count(x0, v0, params)
     # the size is refused here, from the shapes, before any input is copied or a block runs
     size = {k: kwargs[k] for k in ("t_end", "dt", "keep_every", "max_bytes")}
-    _rollcore.sweep_size(n, **size)
+    output_bytes, _ = _rollcore.sweep_size(n, **size)
+    if sea is not None:
+        _check_sea_bytes(sea, n, output_bytes, kwargs)
     x0_arr, v0_arr, param_arrays = _inputs(x0, v0, params, n)
     if sea is not None:
         _check_sea_restoring(sea, param_arrays)
@@ -338,6 +345,41 @@ def _check_sea(sea: Any, model: RollModel, t_end: float) -> None:
         )
 
 
+def _concurrent_tiles(n: int, chunk_size: int, threads: int | None) -> int:
+    """How many tiles a sweep runs at once: one per thread, no more threads than chunks (the
+    core's ``batch::thread_count``; its pool is RAYON_NUM_THREADS or the cores by default).
+    """
+    processors = os.cpu_count() or 1
+    if threads is None:
+        env = os.environ.get("RAYON_NUM_THREADS", "")
+        pool = int(env) if env.isdigit() and int(env) > 0 else processors
+    else:
+        pool = min(threads, 4 * processors)
+    return max(1, min(pool, -(-n // chunk_size)))
+
+
+def _check_sea_bytes(sea: Seaway, n: int, output_bytes: int, kwargs: dict[str, Any]) -> None:
+    """Refuses, before anything is drawn, a seaway whose tiles and the outputs together exceed
+    ``max_bytes`` (components = 10**12 aborted the interpreter in the core's allocation).
+    """
+    # Seaway.tile_bytes: the realisations of one tile of 64 trajectories (it comes with the
+    # waves fixes; a Seaway without it is counted by its outputs alone)
+    tile = getattr(sea, "tile_bytes", None)
+    if tile is None:
+        return
+    tiles = _concurrent_tiles(n, kwargs["chunk_size"], kwargs["threads"])
+    seaway_bytes = tiles * int(tile)
+    total, limit = int(output_bytes) + seaway_bytes, kwargs["max_bytes"]
+    if total > limit:
+        raise OutputTooLargeError(
+            f"sea.components = {sea.components}: the sweep would take {total} bytes "
+            f"({total / 2**30:.3f} GiB: {seaway_bytes} for the realisations of {tiles} tiles of "
+            f"64 trajectories run at once, {output_bytes} for the outputs), more than "
+            f"max_bytes = {limit} ({limit / 2**30:.3f} GiB): use fewer components or threads, "
+            "or raise max_bytes"
+        )
+
+
 def _check_sea_restoring(sea: Seaway, params: list[tuple[str, FloatArray]]) -> None:
     """Refuses a c1 per trajectory other than the k0 a beam-sea excitation was built for: the
     core draws every trajectory's moment from the one S_F = (k0·r·ω²/g)²·S, so it would be the
@@ -393,7 +435,10 @@ def _repeat_correlation(amplitude: FloatArray, frequency: FloatArray, duration: 
     cos(ω·τ) by the angle-addition formula into two matrix products of cosines and sines of
     the block starts and of the offsets, so that only about 2·√(lags)·N cosines are taken.
     NaN when ρ never falls below 1/2 within ``duration`` (a record shorter than its
-    correlation time, which cannot repeat within it).
+    correlation time, which cannot repeat within it). At most 2³¹ (lag, component) pairs are
+    evaluated, a few seconds: a longer record is searched over its first lags (for N = 100,
+    the first 500 hours), where a record of random frequencies comes closest to repeating
+    only as slowly as √(2·ln(B·T)/N) grows.
     """
     w = np.asarray(frequency, dtype=np.float64)
     a2 = np.asarray(amplitude, dtype=np.float64) ** 2
@@ -401,6 +446,7 @@ def _repeat_correlation(amplitude: FloatArray, frequency: FloatArray, duration: 
     dtau = math.pi / (8.0 * float(np.max(w)))
     count = math.ceil((duration + dtau) / dtau)  # the lags of np.arange(0, duration + dtau, dtau)
     n = len(w)
+    count = min(count, max(2, _REPEAT_WORK // max(n, 64)))
     block = max(1, min(256, 1_000_000 // n))  # matrices of at most about 1e6 values
     # products below OpenBLAS's threading threshold (M·N·K < 2**18): on a loaded machine its
     # threads made the check 4 times slower (32 ms against 7.6 ms at N = 100, 3 h, load 4)
