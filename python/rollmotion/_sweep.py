@@ -20,8 +20,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
-from ._validation import dask_client, float_array, path_like, positive_int, real_number
-from .errors import InvalidArgumentError
+from ._validation import dask_client, float_array, path_like, positive_int, real_number, shown
+from .errors import InvalidArgumentError, OutputTooLargeError
 from .models import RollModel
 from .simulate import DEFAULT_MAX_BYTES
 
@@ -50,6 +50,8 @@ _SUMMARIES = ("max_abs_x", "t_capsize", "x_end", "v_end", "status")
 _SEA_SUMMARIES = ("roll_rms", "velocity_rms")
 # one block of a split sweep: about 0.2 s of work at 1e9 trajectory-steps/s
 _BLOCK_STEPS = 2e8
+# the most (lag, component) pairs the repeat check of a seaway evaluates (a few seconds)
+_REPEAT_WORK = 1 << 31
 
 
 def sweep_isas() -> list[str]:
@@ -173,7 +175,8 @@ def sweep(
         The equation; coefficients named in ``params`` are replaced per trajectory.
     x0, v0 : array_like (n,)
         Initial angles (rad) and velocities (rad/s); a scalar is repeated (as many times as the
-        other has values, or as ``params`` have when both are scalars).
+        other has values, or, when both are scalars, as the first entry of ``params`` with one
+        value per trajectory has; once when all are scalars).
     t_end, dt : float
         As for :func:`rollmotion.simulate` (same grid, same partial last step).
     capsize_angle : float, optional
@@ -194,7 +197,9 @@ def sweep(
         half-way resumes with only the missing blocks. Every block carries the identity of
         what determines it (model, grid, its inputs, its range, the results' version): a folder
         or a block file of another sweep is an error that says what differs; a block file that
-        cannot be read is computed again with a warning (see ``rollmotion._store``).
+        cannot be read is computed again with a warning (see ``rollmotion._store``). A store
+        resumes in the split it was written with (the default ``block_size``), whatever the
+        cluster. Inputs the core refuses are refused before the folder is touched.
     progress : bool, optional
         A tqdm progress bar over blocks; by default one is shown when tqdm is installed and the
         sweep should take more than a few seconds.
@@ -203,12 +208,20 @@ def sweep(
     chunk_size, threads, block_size : int, optional
         Trajectories per parallel task, threads (default: all cores, or RAYON_NUM_THREADS; no
         more are started than chunks, nor than four per processor) and trajectories per block
-        when the sweep is split. None of them changes a single bit.
+        when the sweep is split (default: a store's own split, else about 0.2 s of work per
+        block, and at least four blocks per dask worker). None of them changes a single bit.
     sea : rollmotion.waves.Seaway, optional
         Irregular seas: trajectory j meets realisation j of the seaway (fixed by its seed and j
         alone, computed in the core, block by block), and the result also gives ``roll_rms`` and
         ``velocity_rms``. The model must have no forcing of its own, ``params`` no amplitude,
-        and ``t_end`` must not exceed the seaway's ``duration`` when it has one.
+        and ``t_end`` must not exceed the seaway's ``duration`` when it has one. The
+        excitation is the same for every trajectory: with one from
+        :func:`rollmotion.waves.beam_sea` (F = k0·r·α, built for the k0 of its model),
+        ``params`` may not give c1 other than that k0. Realisation 0 is checked not to come
+        back to itself within the seaway's ``duration`` (by default ``t_end``), as
+        :func:`rollmotion.waves.realisation` checks it (about 5 ms for 100 components over
+        3 h, under 0.5 % of a sweep of 1000 trajectories; a record longer than 2³¹ lags ×
+        components, 500 h for 100, over its first lags).
 
     Returns
     -------
@@ -218,10 +231,21 @@ def sweep(
     ------
     InvalidArgumentError
         Arrays of different lengths, a non-finite value (the first bad index is named), a bad
-        grid, an unknown name in ``params`` or one the model does not have.
+        grid, an unknown name in ``params`` or one the model does not have; with ``sea`` a
+        model with forcing, ``t_end`` beyond the seaway's duration, or ``params["c1"]`` other
+        than the k0 a beam-sea excitation was built for.
     OutputTooLargeError
         Outputs beyond ``max_bytes``, with the size asked: refused from the shapes of the
-        inputs, before any of them is converted or broadcast.
+        inputs, before any of them is converted or broadcast. With ``sea`` the realisations
+        of the tiles run at once count too (:attr:`rollmotion.waves.Seaway.tile_bytes` per
+        thread).
+
+    Warns
+    -----
+    RangeWarning
+        With ``sea``: realisation 0 comes back above 0.5 of itself (its largest
+        autocorrelation after it first decorrelates) within the seaway's duration, the sign
+        of too few components.
     """
     if not isinstance(model, RollModel):
         raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
@@ -245,25 +269,63 @@ def sweep(
     n = _count(x0, v0, params)
     # the size is refused here, from the shapes, before any input is copied or a block runs
     size = {k: kwargs[k] for k in ("t_end", "dt", "keep_every", "max_bytes")}
-    _rollcore.sweep_size(n, **size)
+    output_bytes, _ = _rollcore.sweep_size(n, **size)
+    if sea is not None:
+        _check_sea_bytes(sea, n, output_bytes, kwargs)
     x0_arr, v0_arr, param_arrays = _inputs(x0, v0, params, n)
+    if sea is not None:
+        _check_sea_restoring(sea, param_arrays)
+        _check_sea_record(sea, kwargs["t_end"])
     steps = max(1, _rollcore.grid_steps(kwargs["t_end"], kwargs["dt"]))
     show = _want_progress(progress, n * steps)
     run = {"t_end": kwargs["t_end"], "capsize_angle": kwargs["capsize_angle"], "sea": sea}
     if client is None and store is None and not show:
         out = _kernel(model, sea, 0, x0_arr, v0_arr, param_arrays, kwargs)
         return _result(out, model, run)
-    if block_size is None:
-        block = max(1024, int(_BLOCK_STEPS // steps))
-        if client is not None:
-            workers = max(1, len(client.scheduler_info().get("workers", {})))
-            block = min(block, max(64, -(-n // (4 * workers))))
-    else:
-        block = positive_int("block_size", block_size)
+    if store is not None:
+        # every value the core checks, checked before the store claims the folder
+        _check_values(model, x0_arr, v0_arr, param_arrays, kwargs)
+    block = _block_size(block_size, store, client, n, steps)
     blocks = [(s, min(s + block, n)) for s in range(0, n, block)]
     chunks = _Blocks(model, x0_arr, v0_arr, param_arrays, kwargs, blocks, store, sea)
     done = chunks.run(client, show)
     return _assemble(done, model, n, run)
+
+
+def _block_size(
+    block_size: int | None, store: os.PathLike[str] | str | None, client: Any, n: int, steps: int
+) -> int:
+    """The trajectories per block: ``block_size``, else the split a store was written with
+    (so that it resumes whatever the cluster), else about 0.2 s of work (at least four blocks
+    per dask worker).
+    """
+    if block_size is not None:
+        return positive_int("block_size", block_size)
+    if store is not None:
+        from ._store import stored_block_size
+
+        stored = stored_block_size(store)
+        if stored is not None:
+            return stored
+    block = max(1024, int(_BLOCK_STEPS // steps))
+    if client is not None:
+        workers = max(1, len(client.scheduler_info().get("workers", {})))
+        block = min(block, max(64, -(-n // (4 * workers))))
+    return block
+
+
+def _check_values(
+    model: RollModel,
+    x0: FloatArray,
+    v0: FloatArray,
+    params: list[tuple[str, FloatArray]],
+    kwargs: dict[str, Any],
+) -> None:
+    """The core's checks of every input (lengths, finite values, names the model has, ranges)
+    without a step: a sweep of t_end = 0, whose outputs are the size of the summaries.
+    """
+    check = {**kwargs, "t_end": 0.0, "keep_every": None}
+    _rollcore.sweep(model._core, x0, v0, params=params, **check)
 
 
 def _check_sea(sea: Any, model: RollModel, t_end: float) -> None:
@@ -281,6 +343,132 @@ def _check_sea(sea: Any, model: RollModel, t_end: float) -> None:
             f"t_end = {t_end}: longer than the seaway's duration ({sea.duration:g} s), the "
             "record its realisations were checked not to repeat within"
         )
+
+
+def _concurrent_tiles(n: int, chunk_size: int, threads: int | None) -> int:
+    """How many tiles a sweep runs at once: one per thread, no more threads than chunks (the
+    core's ``batch::thread_count``; its pool is RAYON_NUM_THREADS or the cores by default).
+    """
+    processors = os.cpu_count() or 1
+    if threads is None:
+        env = os.environ.get("RAYON_NUM_THREADS", "")
+        pool = int(env) if env.isdigit() and int(env) > 0 else processors
+    else:
+        pool = min(threads, 4 * processors)
+    return max(1, min(pool, -(-n // chunk_size)))
+
+
+def _check_sea_bytes(sea: Seaway, n: int, output_bytes: int, kwargs: dict[str, Any]) -> None:
+    """Refuses, before anything is drawn, a seaway whose tiles and the outputs together exceed
+    ``max_bytes`` (components = 10**12 aborted the interpreter in the core's allocation).
+    """
+    # Seaway.tile_bytes: the realisations of one tile of 64 trajectories (it comes with the
+    # waves fixes; a Seaway without it is counted by its outputs alone)
+    tile = getattr(sea, "tile_bytes", None)
+    if tile is None:
+        return
+    tiles = _concurrent_tiles(n, kwargs["chunk_size"], kwargs["threads"])
+    seaway_bytes = tiles * int(tile)
+    total, limit = int(output_bytes) + seaway_bytes, kwargs["max_bytes"]
+    if total > limit:
+        raise OutputTooLargeError(
+            f"sea.components = {sea.components}: the sweep would take {total} bytes "
+            f"({total / 2**30:.3f} GiB: {seaway_bytes} for the realisations of {tiles} tiles of "
+            f"64 trajectories run at once, {output_bytes} for the outputs), more than "
+            f"max_bytes = {limit} ({limit / 2**30:.3f} GiB): use fewer components or threads, "
+            "or raise max_bytes"
+        )
+
+
+def _check_sea_restoring(sea: Seaway, params: list[tuple[str, FloatArray]]) -> None:
+    """Refuses a c1 per trajectory other than the k0 a beam-sea excitation was built for: the
+    core draws every trajectory's moment from the one S_F = (k0·r·ω²/g)²·S, so it would be the
+    moment of another ship (too weak for a stiffer one, too strong for a softer one).
+    """
+    k0 = sea.excitation.parameters.get("k0")
+    if k0 is None:  # an excitation M(ω) given directly: it does not follow c1
+        return
+    for name, values in params:
+        if name != "c1":
+            continue
+        other = np.flatnonzero(np.isfinite(values) & (np.abs(values - k0) > 1e-12 * abs(k0)))
+        if other.size:
+            j = int(other[0])
+            raise InvalidArgumentError(
+                f"params['c1'][{j}] = {shown(float(values[j]))}: the seaway's excitation "
+                f"F = k0·r·α was built by beam_sea for k0 = {shown(float(k0))} 1/s², and every "
+                "trajectory meets a realisation of it, so one with another c1 would meet the "
+                "wave moment of another ship (sweep each c1 with its own Seaway of "
+                "beam_sea(spectrum, model.replace(c1=...)); c3 and c5 may vary)"
+            )
+
+
+def _check_sea_record(sea: Seaway, t_end: float) -> None:
+    """A RangeWarning, as :func:`rollmotion.waves.realisation` gives, when realisation 0 comes
+    back close to itself within the seaway's duration (by default t_end): too few components.
+    """
+    import warnings
+
+    from .errors import RangeWarning
+    from .waves.realisation import REPEAT_LIMIT, draw_components
+
+    duration = t_end if sea.duration is None else sea.duration
+    amplitude, frequency, _ = draw_components(sea.excitation, seed=sea.seed, index=0,
+                                              components=sea.components,
+                                              amplitudes=sea.amplitudes)  # fmt: skip
+    rho = _repeat_correlation(amplitude, frequency, duration)
+    if rho > REPEAT_LIMIT:
+        warnings.warn(
+            f"sea.components = {sea.components}: realisation 0 comes back to {rho:.2f} of "
+            f"itself within {duration:g} s, so the sweep's statistics are those of a nearly "
+            "periodic sea (use more components)",
+            RangeWarning,
+            stacklevel=3,
+        )
+
+
+def _repeat_correlation(amplitude: FloatArray, frequency: FloatArray, duration: float) -> float:
+    """The largest autocorrelation ρ(τ) = Σa²·cos(ωτ) / Σa² of a record over the lags from
+    twice the lag where ρ first falls below 1/2 up to ``duration`` (s), as
+    :meth:`rollmotion.waves.Realisation.repeat_correlation` (same lags, π/(8·max ω) apart;
+    within 1e-13 of it), but some 70 times faster: the lags τ = τ_j + m·δ of a block split
+    cos(ω·τ) by the angle-addition formula into two matrix products of cosines and sines of
+    the block starts and of the offsets, so that only about 2·√(lags)·N cosines are taken.
+    NaN when ρ never falls below 1/2 within ``duration`` (a record shorter than its
+    correlation time, which cannot repeat within it). At most 2³¹ (lag, component) pairs are
+    evaluated, a few seconds: a longer record is searched over its first lags (for N = 100,
+    the first 500 hours), where a record of random frequencies comes closest to repeating
+    only as slowly as √(2·ln(B·T)/N) grows.
+    """
+    w = np.asarray(frequency, dtype=np.float64)
+    a2 = np.asarray(amplitude, dtype=np.float64) ** 2
+    weights = a2 / np.sum(a2)
+    dtau = math.pi / (8.0 * float(np.max(w)))
+    count = math.ceil((duration + dtau) / dtau)  # the lags of np.arange(0, duration + dtau, dtau)
+    n = len(w)
+    count = min(count, max(2, _REPEAT_WORK // max(n, 64)))
+    block = max(1, min(256, 1_000_000 // n))  # matrices of at most about 1e6 values
+    # products below OpenBLAS's threading threshold (M·N·K < 2**18): on a loaded machine its
+    # threads made the check 4 times slower (32 ms against 7.6 ms at N = 100, 3 h, load 4)
+    starts_per_pass = max(1, (1 << 18) // (n * block))
+    offsets = np.multiply.outer(w, np.arange(block) * dtau)  # (N, block)
+    cos_offsets, sin_offsets = np.cos(offsets), np.sin(offsets)
+    first, best = -1, -math.inf
+    n_blocks = -(-count // block)
+    for j0 in range(0, n_blocks, starts_per_pass):
+        starts = np.arange(j0, min(j0 + starts_per_pass, n_blocks)) * (block * dtau)
+        phase = np.multiply.outer(starts, w)  # (J, N)
+        rho = (np.cos(phase) * weights) @ cos_offsets - (np.sin(phase) * weights) @ sin_offsets
+        base = j0 * block
+        flat = rho.ravel()[: count - base]
+        if first < 0:
+            below = np.flatnonzero(flat < 0.5)
+            first = base + int(below[0]) if below.size else -1
+        if first >= 0 and 2 * first - base < flat.size:
+            best = max(best, float(flat[max(0, 2 * first - base) :].max()))
+    if first < 0:
+        return math.nan
+    return best if best > -math.inf else 0.0
 
 
 def _kernel(
@@ -310,7 +498,7 @@ def _shape(name: str, value: Any) -> tuple[int, ...]:
 
 def _count(x0: ArrayLike, v0: ArrayLike, params: Mapping[str, ArrayLike] | None) -> int:
     """The number of trajectories, from the shapes alone: of x0 or v0, or when both are
-    scalars (repeated), of the first of ``params``.
+    scalars (repeated), of the first 1-dimensional entry of ``params`` (1 when all are scalars).
     """
     shapes = [_shape("x0", x0), _shape("v0", v0)]
     for name, shape in zip(("x0", "v0"), shapes):
@@ -323,10 +511,11 @@ def _count(x0: ArrayLike, v0: ArrayLike, params: Mapping[str, ArrayLike] | None)
         )
     if nx >= 0 or nv >= 0:
         return max(nx, nv)
-    if isinstance(params, Mapping) and params:
-        name, values = next(iter(params.items()))
-        shape = _shape(f"params[{name!r}]", values)
-        return shape[0] if len(shape) == 1 else 1
+    if isinstance(params, Mapping):
+        for name, values in params.items():
+            shape = _shape(f"params[{name!r}]", values)
+            if len(shape) == 1:  # the first with one value per trajectory; scalars repeat
+                return shape[0]
     return 1
 
 
