@@ -257,7 +257,7 @@ def test_repeat_correlation_is_its_definition(components, duration, monkeypatch)
     assert r.repeat_correlation() == pytest.approx(expected, abs=1e-11)
     # the same through blocks and groups of every size (the crossing in a later group)
     monkeypatch.setattr(realisation_module, "_LAG_BLOCK", 7)
-    monkeypatch.setattr(realisation_module, "_GROUP_VALUES", 20)
+    monkeypatch.setattr(realisation_module, "_PRODUCT_VALUES", 20)
     assert r.repeat_correlation() == pytest.approx(expected, abs=1e-11)
 
 

@@ -404,39 +404,38 @@ def test_a_sweep_warns_when_its_realisations_repeat():
 def test_the_sweeps_repeat_check_is_that_of_the_realisation(components, duration, amplitudes):
     """Blocks of lags by the angle-addition formula (two matrix products) against the direct
     sum of Realisation.repeat_correlation over the same lags."""
-    from rollmotion._sweep import _repeat_correlation
+    from rollmotion.waves.realisation import repeat_peak
 
     for seed in (1, 2):
         sea = rm.waves.Seaway(SEA.excitation, seed=seed, components=components,
                               amplitudes=amplitudes)  # fmt: skip
         real = sea.realisation(3, duration, check=False)
-        fast = _repeat_correlation(real.amplitude, real.frequency, duration)
+        fast, _ = repeat_peak(real.amplitude, real.frequency, duration)
         assert fast == pytest.approx(real.repeat_correlation(), abs=1e-12)
 
 
 def test_the_repeat_check_of_one_component_is_its_cosine():
-    from rollmotion._sweep import _repeat_correlation
+    from rollmotion.waves.realisation import repeat_peak
 
     # ρ(τ) = cos(ωτ): below 1/2 from ωτ = π/3, back to 1 at 2π (on the lag grid, π/(8ω) apart)
     w = 0.7
-    assert _repeat_correlation(np.array([1.0]), np.array([w]), 2 * math.pi / w + 1.0) == (
+    assert repeat_peak(np.array([1.0]), np.array([w]), 2 * math.pi / w + 1.0)[0] == (
         pytest.approx(1.0, abs=1e-12)
     )
-    # up to τ = 1.2π/ω only: ωτ = kπ/8, first below 1/2 at k = 3, the largest from k = 6 to
-    # 10 (the lags reach one past the duration, as np.arange(0, duration + δ, δ)) is cos(3π/4)
-    rho = _repeat_correlation(np.array([1.0]), np.array([w]), 1.2 * math.pi / w)
-    assert rho == pytest.approx(math.cos(0.75 * math.pi), abs=1e-12)
+    # up to τ = 1.9π/ω only: ωτ = kπ/8, first below 1/2 at k = 3, the largest from k = 6 to
+    # 15 (the lags reach the duration) is cos(15π/8); to 1.2π/ω (k = 6 to 9) every ρ is
+    # negative, and the largest correlation is counted as 0
+    rho, _ = repeat_peak(np.array([1.0]), np.array([w]), 1.9 * math.pi / w)
+    assert rho == pytest.approx(math.cos(15 * math.pi / 8), abs=1e-12)
+    assert repeat_peak(np.array([1.0]), np.array([w]), 1.2 * math.pi / w)[0] == 0.0
     # shorter than its correlation time: it never decorrelates, so it cannot repeat
-    assert math.isnan(_repeat_correlation(np.array([1.0]), np.array([w]), 1.0))
+    assert repeat_peak(np.array([1.0]), np.array([w]), 1.0) == (0.0, 1.0)
 
 
-def test_the_seaways_tiles_count_towards_max_bytes(monkeypatch):
+def test_the_seaways_tiles_count_towards_max_bytes():
     """Audit waves item 1 (the sweep's part): Seaway(components=10**12) aborted the interpreter
     in the core's allocation; the sweep's max_bytes now counts the realisations of the tiles
     it runs at once (Seaway.tile_bytes, 8·64·12 + 24 bytes per component, "interpolated")."""
-    if not hasattr(rm.waves.Seaway, "tile_bytes"):  # the property comes with the waves fixes
-        monkeypatch.setattr(rm.waves.Seaway, "tile_bytes", property(
-            lambda self: self.n_components * (8 * 64 * 12 + 24)), raising=False)  # fmt: skip
     sea = rm.waves.Seaway(SEA.excitation, seed=1, components=1000)
     assert sea.tile_bytes == 6_168_000
     kw = {"t_end": 1.0, "dt": 0.1, "sea": sea, "threads": 1}

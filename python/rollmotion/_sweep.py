@@ -50,8 +50,6 @@ _SUMMARIES = ("max_abs_x", "t_capsize", "x_end", "v_end", "status")
 _SEA_SUMMARIES = ("roll_rms", "velocity_rms")
 # one block of a split sweep: about 0.2 s of work at 1e9 trajectory-steps/s
 _BLOCK_STEPS = 2e8
-# the most (lag, component) pairs the repeat check of a seaway evaluates (a few seconds)
-_REPEAT_WORK = 1 << 31
 
 
 def sweep_isas() -> list[str]:
@@ -362,13 +360,8 @@ def _check_sea_bytes(sea: Seaway, n: int, output_bytes: int, kwargs: dict[str, A
     """Refuses, before anything is drawn, a seaway whose tiles and the outputs together exceed
     ``max_bytes`` (components = 10**12 aborted the interpreter in the core's allocation).
     """
-    # Seaway.tile_bytes: the realisations of one tile of 64 trajectories (it comes with the
-    # waves fixes; a Seaway without it is counted by its outputs alone)
-    tile = getattr(sea, "tile_bytes", None)
-    if tile is None:
-        return
     tiles = _concurrent_tiles(n, kwargs["chunk_size"], kwargs["threads"])
-    seaway_bytes = tiles * int(tile)
+    seaway_bytes = tiles * sea.tile_bytes  # the realisations of one tile of 64 trajectories
     total, limit = int(output_bytes) + seaway_bytes, kwargs["max_bytes"]
     if total > limit:
         raise OutputTooLargeError(
@@ -410,13 +403,13 @@ def _check_sea_record(sea: Seaway, t_end: float) -> None:
     import warnings
 
     from .errors import RangeWarning
-    from .waves.realisation import REPEAT_LIMIT, draw_components
+    from .waves.realisation import REPEAT_LIMIT, draw_components, repeat_peak
 
     duration = t_end if sea.duration is None else sea.duration
     amplitude, frequency, _ = draw_components(sea.excitation, seed=sea.seed, index=0,
                                               components=sea.components,
                                               amplitudes=sea.amplitudes)  # fmt: skip
-    rho = _repeat_correlation(amplitude, frequency, duration)
+    rho, _ = repeat_peak(amplitude, frequency, duration)  # a lower bound beyond ~500 h: enough
     if rho > REPEAT_LIMIT:
         warnings.warn(
             f"sea.components = {sea.components}: realisation 0 comes back to {rho:.2f} of "
@@ -425,50 +418,6 @@ def _check_sea_record(sea: Seaway, t_end: float) -> None:
             RangeWarning,
             stacklevel=3,
         )
-
-
-def _repeat_correlation(amplitude: FloatArray, frequency: FloatArray, duration: float) -> float:
-    """The largest autocorrelation ρ(τ) = Σa²·cos(ωτ) / Σa² of a record over the lags from
-    twice the lag where ρ first falls below 1/2 up to ``duration`` (s), as
-    :meth:`rollmotion.waves.Realisation.repeat_correlation` (same lags, π/(8·max ω) apart;
-    within 1e-13 of it), but some 70 times faster: the lags τ = τ_j + m·δ of a block split
-    cos(ω·τ) by the angle-addition formula into two matrix products of cosines and sines of
-    the block starts and of the offsets, so that only about 2·√(lags)·N cosines are taken.
-    NaN when ρ never falls below 1/2 within ``duration`` (a record shorter than its
-    correlation time, which cannot repeat within it). At most 2³¹ (lag, component) pairs are
-    evaluated, a few seconds: a longer record is searched over its first lags (for N = 100,
-    the first 500 hours), where a record of random frequencies comes closest to repeating
-    only as slowly as √(2·ln(B·T)/N) grows.
-    """
-    w = np.asarray(frequency, dtype=np.float64)
-    a2 = np.asarray(amplitude, dtype=np.float64) ** 2
-    weights = a2 / np.sum(a2)
-    dtau = math.pi / (8.0 * float(np.max(w)))
-    count = math.ceil((duration + dtau) / dtau)  # the lags of np.arange(0, duration + dtau, dtau)
-    n = len(w)
-    count = min(count, max(2, _REPEAT_WORK // max(n, 64)))
-    block = max(1, min(256, 1_000_000 // n))  # matrices of at most about 1e6 values
-    # products below OpenBLAS's threading threshold (M·N·K < 2**18): on a loaded machine its
-    # threads made the check 4 times slower (32 ms against 7.6 ms at N = 100, 3 h, load 4)
-    starts_per_pass = max(1, (1 << 18) // (n * block))
-    offsets = np.multiply.outer(w, np.arange(block) * dtau)  # (N, block)
-    cos_offsets, sin_offsets = np.cos(offsets), np.sin(offsets)
-    first, best = -1, -math.inf
-    n_blocks = -(-count // block)
-    for j0 in range(0, n_blocks, starts_per_pass):
-        starts = np.arange(j0, min(j0 + starts_per_pass, n_blocks)) * (block * dtau)
-        phase = np.multiply.outer(starts, w)  # (J, N)
-        rho = (np.cos(phase) * weights) @ cos_offsets - (np.sin(phase) * weights) @ sin_offsets
-        base = j0 * block
-        flat = rho.ravel()[: count - base]
-        if first < 0:
-            below = np.flatnonzero(flat < 0.5)
-            first = base + int(below[0]) if below.size else -1
-        if first >= 0 and 2 * first - base < flat.size:
-            best = max(best, float(flat[max(0, 2 * first - base) :].max()))
-    if first < 0:
-        return math.nan
-    return best if best > -math.inf else 0.0
 
 
 def _kernel(

@@ -71,11 +71,12 @@ REPEAT_LIMIT = 0.5
 #: seconds; at least 64 components are counted); a longer record is searched over its first
 #: lags only, with a warning.
 REPEAT_WORK = 2**31
-# the repeat check's blocks: lags per block, phasors per table (E and C, complex: 32 MB), and
-# values of ρ per group of blocks (16 MB)
-_LAG_BLOCK = 4096
-_TABLE_VALUES = 2**21
-_GROUP_VALUES = 2**20
+# the repeat check's blocks of lags: at most about 1e6 cosines of offsets, and matrix products
+# below OpenBLAS's threading threshold (M·N·K < 2**18): on a loaded machine its threads made the
+# check 4 times slower (32 ms against 7.6 ms at N = 100 over 3 h, load 4)
+_LAG_BLOCK = 256
+_OFFSET_VALUES = 1_000_000
+_PRODUCT_VALUES = 1 << 18
 # bytes of one drawn component in the arrays of `realisations` (amplitude, frequency, phase)
 _COMPONENT_BYTES = 3 * 8
 
@@ -335,10 +336,10 @@ class Realisation:
         frequencies over a band B. A record shorter than that (ρ does not fall below 1/2
         within it: shorter than its correlation time) has no lag at which to repeat: 0.
 
-        The lags are spaced π/(8·ω_max) (ρ within 2 % of its maxima) and ρ is evaluated as
-        complex phasor products, in blocks. At most ``REPEAT_WORK`` (lag, component) pairs
-        are evaluated: a longer record is searched over its first lags only, with a warning,
-        and the result is then a lower bound.
+        The lags are spaced π/(8·ω_max) (ρ within 2 % of its maxima) and ρ is evaluated in
+        blocks of lags as matrix products (:func:`repeat_peak`). At most ``REPEAT_WORK``
+        (lag, component) pairs are evaluated: a longer record is searched over its first lags
+        only, with a warning, and the result is then a lower bound.
 
         Parameters
         ----------
@@ -364,24 +365,16 @@ class Realisation:
         duration = self.duration if duration is None else finite_float("duration", duration)
         if not duration > 0:
             raise InvalidArgumentError(f"duration = {duration}: must be > 0 (s)")
-        weights = self.amplitude**2 / np.sum(self.amplitude**2)
-        w = self.frequency
-        n = len(w)
-        # lags fine enough for the highest frequency (a quarter of its period / π)
-        dtau = math.pi / (8.0 * max(float(np.max(np.abs(w))), 1e-300))
-        lags = int(min(duration / dtau, 2.0**62)) + 1
-        most = max(2, REPEAT_WORK // max(n, 64))  # few components: the per-lag work counts
-        if lags > most:
+        rho, searched = repeat_peak(self.amplitude, self.frequency, duration)
+        if searched < duration:
             warnings.warn(
-                f"repeat_correlation: searched lags up to {(most - 1) * dtau:.4g} s of the "
-                f"duration {duration:g} s only ({lags} lags of {n} components is more than "
-                f"REPEAT_WORK = {REPEAT_WORK}); the value is a lower bound",
+                f"repeat_correlation: searched lags up to {searched:.4g} s of the duration "
+                f"{duration:g} s only (the lags of {len(self.frequency)} components over it are "
+                f"more than REPEAT_WORK = {REPEAT_WORK} pairs); the value is a lower bound",
                 RangeWarning,
                 stacklevel=2,
             )
-            lags = most
-        # 0 when ρ never falls below 1/2: shorter than its correlation time, no lag to repeat at
-        return _repeat_peak(weights, w, dtau, lags)
+        return rho
 
     def __repr__(self) -> str:
         return (
@@ -391,34 +384,54 @@ class Realisation:
         )
 
 
-def _repeat_peak(weights: FloatArray, w: FloatArray, dtau: float, lags: int) -> float:
-    """The largest ρ(j·dτ) = Σ_k weights_k·cos(ω_k·j·dτ) over j from twice the first j where
-    ρ < 1/2 up to lags - 1 (0 when there is none), streamed over blocks of lags.
+def repeat_peak(
+    amplitude: FloatArray, frequency: FloatArray, duration: float
+) -> tuple[float, float]:
+    """The largest ρ(τ) = Σa²·cos(ωτ) / Σa² of a record over the lags τ = j·δ, δ = π/(8·max ω),
+    from twice the first lag where ρ < 1/2 up to ``duration`` (s); 0 when ρ does not fall
+    below 1/2 within it (a record shorter than its correlation time cannot repeat).
 
-    Each block is Re(E·C): E[i, k] = e^(iω_k·i·dτ) over the block's lags, C[k, g] =
-    weights_k·e^(iω_k·τ_g) at each block's start τ_g, so that the work is a matrix product.
+    The lags j = j0 + m of a block split cos(ω·τ) by the angle-addition formula into two matrix
+    products, of the cosines and sines of the block starts and of the offsets m·δ, so that only
+    about 2·√(lags)·N cosines are taken. At most ``REPEAT_WORK`` (lag, component) pairs are
+    evaluated (at least 64 components counted).
+
+    Returns
+    -------
+    rho : float
+        The largest ρ, between 0 and 1 (a lower bound when not every lag was searched).
+    searched : float
+        ``duration`` when every lag was searched, else the longest lag searched (s).
     """
+    w = np.asarray(frequency, dtype=np.float64)
+    a2 = np.asarray(amplitude, dtype=np.float64) ** 2
+    weights = a2 / np.sum(a2)
     n = len(w)
-    block = max(1, min(_LAG_BLOCK, _TABLE_VALUES // n, lags))
-    group = max(1, min(_GROUP_VALUES // block, _TABLE_VALUES // n))
-    table = np.exp(1j * np.multiply.outer(np.arange(block) * dtau, w))
-    starts = np.arange(0, lags, block)
-    crossing: int | None = None
-    best = 0.0
-    for i in range(0, len(starts), group):
-        first = starts[i : i + group]
-        phasors = weights[:, None] * np.exp(1j * np.multiply.outer(w, first * dtau))
-        lo = int(first[0])
-        rho = (table @ phasors).real.T.ravel()[: lags - lo]
-        if crossing is None:
-            below = np.flatnonzero(rho < 0.5)
+    dtau = math.pi / (8.0 * max(float(np.max(np.abs(w))), 1e-300))
+    every = int(min(duration / dtau, 2.0**62)) + 1
+    lags = min(every, max(2, REPEAT_WORK // max(n, 64)))  # few components: the per-lag work counts
+    block = max(1, min(_LAG_BLOCK, _OFFSET_VALUES // n, lags))
+    starts_per_product = max(1, _PRODUCT_VALUES // (n * block))
+    offsets = np.multiply.outer(w, np.arange(block) * dtau)  # (N, block)
+    cos_offsets, sin_offsets = np.cos(offsets), np.sin(offsets)
+    first, best = -1, 0.0
+    blocks = -(-lags // block)
+    for j0 in range(0, blocks, starts_per_product):
+        phase = np.multiply.outer(
+            np.arange(j0, min(j0 + starts_per_product, blocks)) * (block * dtau), w
+        )
+        rho = (np.cos(phase) * weights) @ cos_offsets - (np.sin(phase) * weights) @ sin_offsets
+        base = j0 * block
+        flat = rho.ravel()[: lags - base]
+        if first < 0:
+            below = np.flatnonzero(flat < 0.5)
             if below.size == 0:
                 continue
-            crossing = lo + int(below[0])
-        rest = rho[max(0, 2 * crossing - lo) :]
+            first = base + int(below[0])
+        rest = flat[max(0, 2 * first - base) :]
         if rest.size:
             best = max(best, float(rest.max()))
-    return best
+    return best, duration if lags == every else (lags - 1) * dtau
 
 
 def realisation(
