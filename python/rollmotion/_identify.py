@@ -46,7 +46,7 @@ from ._decay_fit import DecayFit, check_damping
 from ._peaks import correlation_time
 from ._validation import finite_float, positive_int
 from .decay import DecayAnalysis, analyze_record, as_record, warn_if_not_radians
-from .errors import ConvergenceError, InvalidArgumentError, NegativeDampingWarning
+from .errors import ConvergenceError, InvalidArgumentError, NegativeDampingWarning, RangeWarning
 from .models import GzRestoring, Restoring, RollModel
 from .simulate import Status, Trajectory, simulate
 
@@ -391,9 +391,13 @@ class _Problem:
     def run_of(self, p: FloatArray) -> Trajectory:
         """The simulated decay of the parameters ``p`` on the window (normalised record)."""
         h, size = self.record.h, self.record.t.size
-        return simulate(self.space.model(p[3:].tolist()), float(p[0]), float(p[1]),
-                        t_end=(size - 1) * h, dt=h / self.substeps, keep_every=self.substeps,
-                        capsize_angle=self.limit)  # fmt: skip
+        with warnings.catch_warnings():
+            # an iterate may start beyond a GZ table: its run ends OUT_OF_RANGE at once, which
+            # the residual counts (decay_of); the warning is for users, not for the optimiser
+            warnings.filterwarnings("ignore", "x0 = .* beyond the GZ table", RangeWarning)
+            return simulate(self.space.model(p[3:].tolist()), float(p[0]), float(p[1]),
+                            t_end=(size - 1) * h, dt=h / self.substeps,
+                            keep_every=self.substeps, capsize_angle=self.limit)  # fmt: skip
 
     def decay_of(self, p: FloatArray) -> FloatArray:
         """The decay of the parameters ``p`` on the window, about the offset."""
