@@ -26,6 +26,7 @@ def _reproduce(args: argparse.Namespace) -> int:
     from .. import paper
 
     out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)  # the folder asked for (its files are not created so)
     for name, table in (("table1", paper.table1()), ("table2", paper.table2())):
         print(table.to_text(), end="\n\n")
         table.to_csv(out / f"{name}.csv")
