@@ -33,6 +33,9 @@ def multipliers(
     ``parametric = (a, q, pe)`` multiplies the restoring by 1 + a·cos(q·ω·t + pe) (the Mathieu
     form, q = We/ω). The error bound is Richardson's estimate of the monodromy matrix's error,
     which bounds the multipliers' error where they are simple (away from a double multiplier).
+    A monodromy matrix that is not finite (an orbit past a GZ table's last angle, where R' is
+    NaN, or RK4 unstable on an orbit far slower than its natural frequency) gives NaN
+    multipliers and an infinite error bound: such an orbit is never counted stable.
     """
     frequency = np.ascontiguousarray(frequency, dtype=np.float64)
     coefficients = np.ascontiguousarray(coefficients, dtype=np.float64)
@@ -53,7 +56,13 @@ def multipliers(
                                               np.ascontiguousarray(coefficients[pick]),
                                               steps=int(steps * f),
                                               parametric=parametric)  # fmt: skip
-        values[pick] = np.linalg.eigvals(matrices)
-        errors[pick] = error
+        matrices = np.asarray(matrices)
+        finite = np.all(np.isfinite(matrices), axis=(1, 2))
+        got = np.full((len(pick), 2), np.nan, dtype=np.complex128)
+        if finite.any():
+            got[finite] = np.linalg.eigvals(matrices[finite])
+        values[pick] = got
+        errors[pick] = np.where(finite, error, np.inf)
+    # NaN moduli sort last: a finite multiplier, if any, stays first
     order = np.argsort(-np.abs(values), axis=1)
     return np.take_along_axis(values, order, axis=1), errors
