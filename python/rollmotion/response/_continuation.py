@@ -12,7 +12,9 @@ Methods*, SIAM 2003, ch. 2): with the unknowns z = (c, ω) scaled to z_s = z / s
 
 so the curve is followed through its folds (where ∂g/∂c is singular but the bordered matrix is
 not) without a restart. The step grows after corrections of few iterations and shrinks after
-slow or failed ones or when the tangent turns by more than ``MAX_TURN``. A fold lies where the
+slow or failed ones, when the tangent turns by more than ``MAX_TURN``, or when the corrector
+moves the point further than ``MAX_DRIFT`` of the step from the predictor (it would land on
+another branch: a jump, not the curve followed). A fold lies where the
 ω component of the tangent changes sign; it is refined by the secant method on that component
 along the arc, to ~1e-12 in the tangent (so the fold frequency to rounding).
 """
@@ -33,6 +35,9 @@ Residual = Callable[[FloatArray, float], tuple[FloatArray, FloatArray, FloatArra
 __all__ = ["Arc", "Continuation", "newton_at"]
 
 MAX_TURN = 0.25  # rad between successive tangents: resolves folds, avoids branch jumps
+#: The farthest the corrector may move a point from its predictor, in steps: on a smooth curve
+#: it moves ~MAX_TURN/2 of one; much further and it has converged onto another branch.
+MAX_DRIFT = 0.5
 MAX_ITERATIONS = 10
 STEP_TOL = 1e-11  # largest Newton update accepted as converged, in scaled units
 RESIDUAL_TOL = 1e-10  # largest |g| accepted, relative to the size of the balancing terms
@@ -45,9 +50,10 @@ class Arc:
     z: list[FloatArray] = field(default_factory=list)
     tangent: list[FloatArray] = field(default_factory=list)
     iterations: list[int] = field(default_factory=list)
-    #: 'range' (left the frequency range), 'amplitude' (passed the amplitude limit), 'closed'
-    #: (returned to its start: an isola), 'points' (max_points reached), 'stalled' (the
-    #: corrector failed at the smallest step)
+    #: 'range' (left the frequency range), 'amplitude' (passed the amplitude limit), 'table'
+    #: (passed the last angle of a GZ table), 'closed' (returned to its start: an isola),
+    #: 'points' (max_points reached), 'stalled' (the corrector failed at the smallest step),
+    #: or another reason the caller's ``stop`` names
     end: str = ""
     #: (index i, fold z, tangent there): a fold between points i and i + 1
     folds: list[tuple[int, FloatArray]] = field(default_factory=list)
@@ -175,20 +181,17 @@ class Continuation:
     ) -> Arc:
         """Accepted points from (z0, t0) until ``stop(z, previous)`` names a reason (non-empty)
         or the curve returns to ``closes_at`` (then ``end == 'closed'``). A stop named
-        ``'upright'`` ends the arc before the fold test of its last step (a branch that returns
-        to the upright state turns there in ω without a fold).
+        ``'upright'`` or ``'table'`` ends the arc before the fold test of its last step (a
+        branch that returns to the upright state turns there in ω without a fold; an orbit past
+        a GZ table's last angle is not one of the model). A fold in the last step of an arc
+        that left the range (``'range'``) is kept only where ``stop`` finds it inside.
         """
         arc = Arc(z=[np.asarray(z0, dtype=np.float64)], tangent=[t0], iterations=[0])
         ds = self.step
         travelled = 0.0
         while True:
             z, t = arc.z[-1], arc.tangent[-1]
-            new, jac, iterations = self.correct(z, t, ds)
-            t_new = None
-            if new is not None:
-                t_new = self.tangent(new, t, jac)
-                if float(t_new @ t) < math.cos(MAX_TURN) and ds > self.min_step:
-                    new = None
+            new, t_new, iterations = self._step(z, t, ds)
             if new is None or t_new is None:
                 if ds <= self.min_step:
                     arc.end = "stalled"
@@ -203,11 +206,15 @@ class Continuation:
             arc.tangent.append(t_new)
             arc.iterations.append(iterations)
             reason = stop(new, z)
-            if reason == "upright":
+            if reason in ("upright", "table"):
                 arc.end = reason
                 return arc
             if np.sign(t_new[-1]) != np.sign(t[-1]) and t[-1] != 0.0:
-                arc.folds.append((len(arc.z) - 2, self.refine_fold(z, t, ds)))
+                fold = self.refine_fold(z, t, ds)
+                # a corrected point beyond the range ends the arc; a fold found on the way
+                # there counts only where it lies inside the range
+                if reason != "range" or stop(fold, z) != "range":
+                    arc.folds.append((len(arc.z) - 2, fold))
             if reason:
                 arc.end = reason
                 return arc
@@ -216,6 +223,25 @@ class Continuation:
                 return arc
             growth = {1: 1.6, 2: 1.6, 3: 1.3, 4: 1.0}.get(iterations, 0.6)
             ds = min(max(ds * growth, self.min_step), self.max_step)
+
+    def _step(
+        self, z: FloatArray, t: FloatArray, ds: float
+    ) -> tuple[FloatArray | None, FloatArray | None, int]:
+        """One predictor-corrector step of length ds: the new point and tangent, or None where
+        the corrector failed, the tangent turned by more than ``MAX_TURN`` (accepted at the
+        smallest step) or the point landed further than ``MAX_DRIFT·ds`` from its predictor
+        (never accepted: a jump to another branch).
+        """
+        new, jac, iterations = self.correct(z, t, ds)
+        if new is None:
+            return None, None, iterations
+        predicted = z / self.scale + ds * t
+        if float(np.linalg.norm(new / self.scale - predicted)) > MAX_DRIFT * ds:
+            return None, None, iterations
+        t_new = self.tangent(new, t, jac)
+        if float(t_new @ t) < math.cos(MAX_TURN) and ds > self.min_step:
+            return None, None, iterations
+        return new, t_new, iterations
 
     def _passes(self, a: FloatArray, b: FloatArray, target: FloatArray) -> bool:
         """Whether the segment a-b passes within a tenth of its length of ``target``."""
