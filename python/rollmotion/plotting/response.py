@@ -142,16 +142,21 @@ def _draw_upright(ax: Any, curve: FrequencyResponse) -> None:
     points, stable beyond them, and the branch points marked.
     """
     points = sorted(curve.bifurcations)
-    if not points:
+    if not points or not len(curve):
         return
-    lo, hi = min(points[0], float(np.min(curve.frequency))), float(np.max(curve.frequency))
-    edges = [lo, *points, max(hi, points[-1])]
+    # drawn over the curve's span; branch points beyond it (found outside the range) set
+    # which stretches are unstable
+    lo, hi = float(np.min(curve.frequency)), float(np.max(curve.frequency))
+    within = [p for p in points if lo <= p <= hi]
+    before = sum(p < lo for p in points)
+    edges = [lo, *within, hi]
     for k, (a, b) in enumerate(itertools.pairwise(edges)):
-        unstable = k % 2 == 1
+        unstable = (k + before) % 2 == 1
         ax.plot([a, b], [0.0, 0.0], "--" if unstable else "-", color="tab:blue",
                 linewidth=1.1 if unstable else 1.6)  # fmt: skip
-    ax.plot(points, np.zeros(len(points)), "s", color="tab:purple", markersize=5,
-            label="branch point of the upright state")  # fmt: skip
+    if within:
+        ax.plot(within, np.zeros(len(within)), "s", color="tab:purple", markersize=5,
+                label="branch point of the upright state")  # fmt: skip
 
 
 def _upright_is_stable(curve: FrequencyResponse, frequency: float) -> bool:

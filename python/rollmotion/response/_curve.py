@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -13,10 +14,11 @@ from ..models import RollModel
 from ._assemble import assemble
 from ._balance import Balance, model_terms
 from ._result import FrequencyResponse
-from ._stability import DEFAULT_STEPS
-from ._trace import follow, follow_parametric, natural, start_argument
+from ._stability import DEFAULT_STEPS, multipliers
+from ._trace import Issues, Limits, follow, natural, start_argument
+from ._trace_parametric import BEYOND, ParametricBranches, follow_parametric
 
-__all__ = ["MAX_HARMONICS", "frequency_response"]
+__all__ = ["MAX_HARMONICS", "flag", "frequency_response", "positive_tolerance"]
 
 FloatArray = NDArray[np.float64]
 
@@ -33,6 +35,9 @@ LARGEST_LINEAR_RESPONSE = 1e3
 MAX_FLOQUET_STEPS = 1 << 16
 #: Default largest accepted truncation estimate (first neglected harmonics over max |x|).
 DEFAULT_TOL = 1e-6
+#: The largest |μ - 1| of a fold's multiplier nearest +1 accepted without a warning (a true
+#: fold has 1 to the harmonic truncation and the Floquet error, ~1e-7).
+FOLD_MULTIPLIER_TOL = 1e-3
 
 
 def frequency_response(
@@ -54,10 +59,17 @@ def frequency_response(
     series of H harmonics of W whose residual is balanced harmonic by harmonic, the moments
     being evaluated on time samples (so |v|·v damping, the s2·v² term and any restoring law
     work as polynomials do) and taken back by numpy's FFT; Newton's method with the AFT
-    Jacobian. The curve is followed by pseudo-arclength continuation, through its folds, from
-    the lower end of the range (or from ``start``) until it leaves the range; folds are refined
-    to the point; every point's stability comes from its Floquet multipliers, computed in the
-    Rust core from the reconstructed orbit.
+    Jacobian. The curve is followed by pseudo-arclength continuation in (c, ln W), through its
+    folds, from the lower end of the range (or from ``start``) until it leaves the range, each
+    step changing W by at most about 5 % of itself (so a wide range such as 0.3..700 rad/s is
+    followed through the resonance without jumping between branches); where it does not reach
+    the upper end (it turns back, or stops at capsize), the curve from the upper end down is
+    followed as well, as a second branch (``branch``). Folds are refined to the point; every
+    point's stability comes from its Floquet multipliers, computed in the Rust core from the
+    reconstructed orbit. Without a wave moment (parametric roll alone) the branches start from
+    the upright state's branch points in the range and within half and twice its ends (a
+    range that starts inside the instability tongue has its stable branch leave from the
+    tongue's edge below it), cut to the range.
 
     Parameters
     ----------
@@ -81,7 +93,7 @@ def frequency_response(
         curve from the lower end never reaches. The result is then ``closed`` if it is one.
     tol : float
         Largest accepted truncation estimate (the first neglected harmonics' size, from the
-        residual there, over max |x|);
+        residual there, over max |x|), > 0;
         beyond it a ``ConvergenceWarning`` says to raise ``harmonics``.
     max_points : int
         The most points the continuation takes.
@@ -98,7 +110,8 @@ def frequency_response(
     Raises
     ------
     InvalidArgumentError
-        A bad argument (named with its value), a model without forcing and no ``amplitude``.
+        A bad argument (named with its value: ``tol`` <= 0, ``strict`` or ``continuation``
+        not a bool, ...), a model without forcing and no ``amplitude``.
     ConvergenceError
         No periodic solution found at the start; with ``strict``, any convergence warning.
 
@@ -106,10 +119,16 @@ def frequency_response(
     -----
     ConvergenceWarning
         The corrector failed before the end of the range (the curve stops there), the
-        truncation estimate exceeds ``tol``, or ``max_points`` was reached.
+        truncation estimate exceeds ``tol``, or ``max_points`` was reached; part of the range
+        that no branch reaches (named: give ``start`` there); a fold whose multiplier nearest
+        +1 is off 1 by more than 1e-3 (not a true fold, or an inaccurate orbit); orbits whose
+        Floquet multipliers are not finite (NaN, reported not stable); without a wave moment,
+        an empty curve (saying whether the upright state is stable there, by its multipliers)
+        or a range end inside an instability tongue whose edge was not found.
     RangeWarning
-        The response passed the angle of vanishing stability (capsize), or 10 rad where the
-        model has none (an undamped resonance): the curve stops there.
+        The response passed the angle of vanishing stability (capsize), 10 rad where the
+        model has none (an undamped resonance), or a GZ table's last angle (its orbit would
+        leave the table): the curve stops there.
 
     Notes
     -----
@@ -123,7 +142,9 @@ def frequency_response(
         raise InvalidArgumentError(f"harmonics = {harmonics}: must be <= {MAX_HARMONICS}")
     if amplitude is not None:
         amplitude = finite_float("amplitude", amplitude)
-    tol = finite_float("tol", tol)
+    tol = positive_tolerance("tol", tol)
+    continuation = flag("continuation", continuation)
+    strict = flag("strict", strict)
     max_points = positive_int("max_points", max_points)
     floquet_steps = positive_int("floquet_steps", floquet_steps)
     if not (16 <= floquet_steps <= MAX_FLOQUET_STEPS and floquet_steps % 2 == 0):
@@ -134,7 +155,7 @@ def frequency_response(
     terms = model_terms(model, amplitude)
     balance = Balance(terms, harmonics)
     _check_size(balance, lo / terms.sweep, amplitude)
-    issues: list[tuple[type[Warning], str]] = []
+    issues: Issues = []
     try:
         # the model's moments are evaluated far from where they were fitted: an overflow there
         # is a model or a wave moment too large for any periodic roll, said as such
@@ -159,6 +180,21 @@ def frequency_response(
     return result
 
 
+def positive_tolerance(name: str, value: object) -> float:
+    """A tolerance: a finite float > 0."""
+    tol = finite_float(name, value)
+    if not tol > 0:
+        raise InvalidArgumentError(f"{name} = {tol!r}: a tolerance must be > 0")
+    return tol
+
+
+def flag(name: str, value: object) -> bool:
+    """True or False (a numpy bool too), never a truthy string or number."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InvalidArgumentError(f"{name} = {value!r}: must be True or False")
+    return bool(value)
+
+
 def _check_size(balance: Balance, w: float, amplitude: float | None) -> None:
     """Refuses a wave moment whose linear response at the range's start is beyond any roll."""
     guess = float(np.max(np.abs(balance.linear_guess(w)))) if balance.size else 0.0
@@ -178,18 +214,21 @@ def _trace(
     start: tuple[float, float, float] | None,
     max_points: int,
     floquet_steps: int,
-    issues: list[tuple[type[Warning], str]],
+    issues: Issues,
 ) -> FrequencyResponse:
     """The curve: natural or arclength continuation, or the branches of parametric roll."""
     lo, hi, requested = band
     terms = balance.terms
+    sweep = terms.sweep  # the swept frequency over the balance's base frequency
     limit = model.angle_of_vanishing_stability
     # past the angle of vanishing stability the ship capsizes; without one, past MAX_AMPLITUDE
-    # the response is an undamped resonance's (or no ship's)
+    # the response is an undamped resonance's (or no ship's); past a table's last angle the
+    # restoring moment is not defined
     capsize = MAX_AMPLITUDE if limit is None or limit <= 0 else min(float(limit), MAX_AMPLITUDE)
-    sweep = terms.sweep  # the swept frequency over the balance's base frequency
+    limits = Limits(lo / sweep, hi / sweep, capsize, float(model.max_angle))
     parametric_only = terms.parametric is not None and terms.forcing_amplitude == 0.0
     bifurcations: list[float] = []
+    closed = False
     if not continuation:
         if parametric_only:
             raise InvalidArgumentError(
@@ -198,25 +237,105 @@ def _trace(
             )
         branches = [natural(balance, requested / sweep, issues)]
         folds_z: list[list[tuple[int, FloatArray]]] = [[]]
-        closed = False
     elif parametric_only and start is None:
-        traced = follow_parametric(balance, lo / sweep, hi / sweep, capsize, max_points, issues)
-        branches, folds_z, bifurcations = traced
-        closed = False
-        if not bifurcations:
-            issues.append((ConvergenceWarning,
-                           f"the upright state is stable over W = {lo:.6g}..{hi:.6g} rad/s: no "
-                           "parametric roll in this range (an empty curve)"))  # fmt: skip
+        found = follow_parametric(balance, limits, max_points, issues)
+        branches, folds_z, bifurcations = found.branches, found.folds, found.points
+        _check_upright(model, balance, limits, found, floquet_steps, issues)
     else:
         begin = None
         if start is not None:
             w0, x0, v0 = start_argument(start, lo, hi)
             begin = (w0 / sweep, x0, v0)
-        points, folds, closed = follow(balance, lo / sweep, hi / sweep, begin, capsize,
-                                       max_points, issues)  # fmt: skip
-        branches, folds_z = [points], [folds]
-    return assemble(model, balance, branches, folds_z, closed, floquet_steps,
-                    [w * sweep for w in bifurcations])  # fmt: skip
+        branches, folds_z, closed = follow(balance, limits, begin, max_points, issues)
+    result = assemble(model, balance, branches, folds_z, closed, floquet_steps,
+                      [w * sweep for w in bifurcations])  # fmt: skip
+    _check_result(result, issues)
+    return result
+
+
+def _check_result(result: FrequencyResponse, issues: Issues) -> None:
+    """Warnings on points whose Floquet multipliers are not finite and on folds whose
+    multiplier nearest +1 is not 1 (a spurious fold: a jump between branches).
+    """
+    bad = ~np.all(np.isfinite(result.multipliers), axis=1)
+    if bad.any():
+        w = result.frequency[bad]
+        message = (
+            f"the Floquet multipliers of {int(bad.sum())} of {len(result)} orbits (W = "
+            f"{w.min():.6g}..{w.max():.6g} rad/s) are not finite (an orbit past the table's "
+            "range, or far slower than its natural frequency for RK4 at floquet_steps): their "
+            "stability is unknown, reported as not stable"
+        )
+        issues.append((ConvergenceWarning, message))
+    for fold in result.folds:
+        if not abs(fold.multiplier - 1.0) <= FOLD_MULTIPLIER_TOL:
+            issues.append((ConvergenceWarning,
+                           f"the fold at W = {fold.frequency:.6g} rad/s has the multiplier "
+                           f"{fold.multiplier:.6g} nearest +1, where a fold has 1 (|μ - 1| > "
+                           f"{FOLD_MULTIPLIER_TOL:g}): it is not a true fold (a jump between "
+                           "branches?) or its orbit is inaccurate (raise harmonics)"))  # fmt: skip
+
+
+def _upright_multiplier(model: RollModel, balance: Balance, w: float, steps: int) -> float:
+    """The largest |Floquet multiplier| of the upright state x = 0 at base frequency w (over
+    one response period: two encounter periods).
+    """
+    par = balance.terms.parametric
+    assert par is not None
+    samples = np.zeros(balance.n_samples)
+    stiffest = np.sqrt(np.max(np.abs(balance.stiffness(samples))))
+    modulation = (par.amplitude, float(par.harmonic), par.phase)
+    upright = np.zeros((1, 2 * balance.highest + 1))
+    mu, _ = multipliers(model, np.array([w]), upright, steps, np.array([stiffest]), modulation)
+    return float(np.abs(mu[0, 0]))
+
+
+def _check_upright(
+    model: RollModel,
+    balance: Balance,
+    limits: Limits,
+    found: ParametricBranches,
+    steps: int,
+    issues: Issues,
+) -> None:
+    """What parametric branches may be missing, from the upright state's Floquet multipliers:
+    none in the range at all, or the range starting (ending) inside an instability tongue whose
+    edge beyond it was not found.
+    """
+    sweep = balance.terms.sweep
+    lo, hi = limits.lo * sweep, limits.hi * sweep
+    near, far = lo / BEYOND, hi * BEYOND
+    if not found.branches:
+        mid = math.sqrt(limits.lo * limits.hi)
+        mu = _upright_multiplier(model, balance, mid, steps)
+        if mu < 1.0:
+            issues.append((ConvergenceWarning,
+                           f"the upright state is stable over We = {lo:.6g}..{hi:.6g} rad/s "
+                           f"(|μ| = {mu:.6g} < 1 at We = {mid * sweep:.6g}) and no branch of "
+                           f"rolling from a tongue edge within We = {near:.6g}..{far:.6g} rad/s "
+                           "enters it: no parametric roll found in this range (an empty "
+                           "curve)"))  # fmt: skip
+        else:
+            issues.append((ConvergenceWarning,
+                           f"the upright state is unstable over We = {lo:.6g}..{hi:.6g} rad/s "
+                           f"(|μ| = {mu:.6g} > 1 at We = {mid * sweep:.6g}: inside an "
+                           "instability tongue), but no branch of rolling from its edges "
+                           f"(looked for within We = {near:.6g}..{far:.6g} rad/s) enters the "
+                           "range: an empty curve; widen the range, or give start=(We, x0, v0) "
+                           "near a rolling state (e.g. from rm.parametric_roll)"))  # fmt: skip
+        return
+    for w, beyond, side in ((limits.lo, found.below, "below"), (limits.hi, found.above, "above")):
+        if beyond:
+            continue
+        mu = _upright_multiplier(model, balance, w, steps)
+        if mu > 1.0 + 1e-9:
+            edge = f"{near:.6g}..{lo:.6g}" if side == "below" else f"{hi:.6g}..{far:.6g}"
+            issues.append((ConvergenceWarning,
+                           f"the upright state is unstable at We = {w * sweep:.6g} rad/s (|μ| = "
+                           f"{mu:.6g}: the range's end lies inside an instability tongue) and no "
+                           f"tongue edge was found {side} it (within We = {edge} rad/s): rolling "
+                           "branches that leave from there were not traced; widen the range, or "
+                           "give start=(We, x0, v0) near a rolling state"))  # fmt: skip
 
 
 def _frequencies(frequency: ArrayLike, continuation: bool) -> tuple[float, float, FloatArray]:

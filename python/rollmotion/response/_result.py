@@ -98,10 +98,13 @@ class FrequencyResponse:
         We = (q/p)·W sets a period of p wave periods, We/2 for parametric roll without a wave
         moment (the coefficients are harmonics of ω).
     branch : ndarray (m,) of int
-        Which traced branch each point belongs to (parametric roll may have several).
+        Which traced branch each point belongs to: parametric roll may have several, and a
+        forced curve that does not reach the upper end of the range from the lower one has a
+        second branch, followed down from the upper end.
     bifurcations : tuple of float
         Without a wave moment: the encounter frequencies where rolling branches leave the
-        upright state (the edges of the parametric instability tongue), rad/s.
+        upright state (the edges of the parametric instability tongue), rad/s, sorted: those in the
+        range and those found within half and twice its ends.
     """
 
     frequency: FloatArray
@@ -252,12 +255,15 @@ class FrequencyResponse:
 
         Raises
         ------
+        InvalidArgumentError
+            ``path`` is not a path (a str or os.PathLike).
         OSError
             ``path`` cannot be written.
         """
         from .._files import atomic_write_text
+        from .._validation import path_like
 
-        atomic_write_text(path, self.to_csv_text())
+        atomic_write_text(path_like("path", path), self.to_csv_text())
 
     def to_pandas(self) -> pandas.DataFrame:
         """A DataFrame of :meth:`columns`, one row per point along the curve (needs pandas)."""

@@ -1,5 +1,6 @@
-"""Tracing the response curve: its start, natural and arclength continuation, the branches of
-parametric roll from the upright state, and what is reported where a branch ends.
+"""Tracing the forced response curve: its start, natural and arclength continuation (in ln ω),
+the second branch from the upper end, and what is reported where a branch ends or leaves part of
+the range uncovered.
 
 Everything here works in the base frequency ω of the balance (the response's fundamental);
 messages give the swept frequency W = sweep·ω (``balance.terms.sweep``).
@@ -8,7 +9,8 @@ messages give the swept frequency W = sweep·ω (``balance.terms.sweep``).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -16,20 +18,42 @@ from numpy.typing import NDArray
 
 from .._validation import finite_float
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
-from ._balance import Balance
-from ._branches import branch_points, null_vector
+from ._balance import Balance, orbit_extremes
 from ._continuation import Arc, Continuation, newton_at
 
-__all__ = ["follow", "follow_parametric", "natural", "start_argument"]
+__all__ = [
+    "Issues",
+    "Limits",
+    "drop_beyond_table",
+    "extreme",
+    "follow",
+    "in_frequency",
+    "land",
+    "limit_reason",
+    "natural",
+    "report_end",
+    "start_argument",
+    "tracer",
+]
 
 FloatArray = NDArray[np.float64]
 Issues = list[tuple[type[Warning], str]]
-#: A parametric branch is back at the upright state below this share of its amplitude scale.
-_UPRIGHT = 1e-6
+#: The most ln ω changes in one unit of scaled arclength (a step is at most 0.05 of one: ω
+#: changes by at most about 5 % a step, however wide the range).
+_LOG_SCALE = 1.0
+#: A corrector that fails with the orbit beyond this share of a GZ table's last angle failed
+#: because the orbit's samples left the table.
+_NEAR_TABLE_END = 0.99
 
 
 def _swept(balance: Balance, w: float) -> float:
     return w * balance.terms.sweep
+
+
+def _named(balance: Balance) -> str:
+    """The swept frequency's name: We for parametric roll without a wave moment, else W."""
+    terms = balance.terms
+    return "We" if terms.parametric is not None and terms.forcing_amplitude == 0.0 else "W"
 
 
 def _start_solution(balance: Balance, w: float, guess: FloatArray | None) -> FloatArray:
@@ -102,53 +126,208 @@ def _march(balance: Balance, c: FloatArray, w0: float, w1: float) -> tuple[Any, 
     return c, message
 
 
+@dataclass(frozen=True)
+class Limits:
+    """Where a branch is followed to: the range [lo, hi] of base frequencies, the amplitude
+    limit (the angle of vanishing stability, or ``MAX_AMPLITUDE``) and the last angle of a GZ
+    table (inf for a polynomial), all in rad/s and rad.
+    """
+
+    lo: float
+    hi: float
+    capsize: float
+    table: float = math.inf
+
+
+class LogFrequency:
+    """The balance in u = ln ω: g(c, e^u), with ∂g/∂u = ω·∂g/∂ω. Continuation in u bounds each
+    step's change of ω by a share of ω itself (``_LOG_SCALE``·``max_step``, about 5 %), at
+    1e-8 rad/s as at 1e8, where steps in ω scaled by the width of a wide range would leap over
+    the resonance and onto another branch.
+    """
+
+    def __init__(self, balance: Balance) -> None:
+        self.balance = balance
+
+    def residual(self, c: FloatArray, u: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """g, ∂g/∂c and ∂g/∂u at (c, u)."""
+        w = math.exp(u)
+        g, jac_c, jac_w = self.balance.residual(c, w)
+        return g, jac_c, jac_w * w
+
+    def scale(self, c: FloatArray, u: float) -> float:
+        """The size of the balancing terms at ω = e^u."""
+        return self.balance.scale(c, math.exp(u))
+
+
+def tracer(balance: Balance, reference: float, lo: float, hi: float) -> Continuation:
+    """Arclength continuation of the balance in (c, ln ω), c scaled by the amplitude scale
+    ``reference`` and ln ω by ln(hi/lo) (at most ``_LOG_SCALE``).
+    """
+    log_scale = min(math.log(hi / lo), _LOG_SCALE)
+    scale = np.append(np.full(balance.size, reference), log_scale)
+    log = LogFrequency(balance)
+    return Continuation(log.residual, log.scale, scale, step=0.01, min_step=1e-7,
+                        max_step=0.05)  # fmt: skip
+
+
+def in_frequency(arc: Arc, w0: float) -> None:
+    """The arc's points and folds from (c, ln ω) to (c, ω), its first at exactly w0."""
+    arc.z = [np.append(z[:-1], math.exp(z[-1])) for z in arc.z]
+    arc.z[0][-1] = w0
+    arc.folds = [(i, np.append(z[:-1], math.exp(z[-1]))) for i, z in arc.folds]
+
+
+def extreme(balance: Balance, c: FloatArray) -> float:
+    """The largest |x| of the orbit, refined between the samples (``orbit_extremes``)."""
+    high, low = orbit_extremes(balance.full_coefficients(c))
+    return float(max(abs(high[0]), abs(low[0])))
+
+
+def limit_reason(balance: Balance, c: FloatArray, limits: Limits) -> str:
+    """'table' past a GZ table's last angle, 'amplitude' past the amplitude limit, else ''."""
+    peak = _peak(balance, c)
+    if math.isfinite(limits.table) and (peak > limits.table or extreme(balance, c) > limits.table):
+        return "table"
+    return "amplitude" if peak > limits.capsize else ""
+
+
+def _stop(balance: Balance, limits: Limits) -> Callable[[FloatArray, FloatArray], str]:
+    """The forced curve's stop, on points (c, ln ω): out of the range, past the table or the
+    amplitude limit.
+    """
+
+    def stop(z: FloatArray, _previous: FloatArray) -> str:
+        if not limits.lo <= math.exp(z[-1]) <= limits.hi:
+            return "range"
+        return limit_reason(balance, z[:-1], limits)
+
+    return stop
+
+
 def follow(
     balance: Balance,
-    lo: float,
-    hi: float,
+    limits: Limits,
     start: tuple[float, float, float] | None,
-    capsize: float,
     max_points: int,
-    issues: list[tuple[type[Warning], str]],
-) -> tuple[list[FloatArray], list[tuple[int, FloatArray]], bool]:
+    issues: Issues,
+) -> tuple[list[list[FloatArray]], list[list[tuple[int, FloatArray]]], bool]:
+    """The forced curve: from the lower end of the range up, and, where that does not reach the
+    upper end, from the upper end down as a second branch; or through ``start`` both ways.
+    Returns (branches of points (c, ω), their folds, whether the curve closed). Wherever the
+    branches leave part of the range uncovered, a ``ConvergenceWarning`` names it.
+    """
+    lo, hi = limits.lo, limits.hi
     if start is None:
         w0, guess = lo, None
     else:
         w0, x0, v0 = start
         guess = _guess_from_state(balance, w0, x0, v0)
     c0 = _start_solution(balance, w0, guess)
-    reference = max(_peak(balance, c0), _resonant_amplitude(balance, capsize))
-    scale = np.append(np.full(balance.size, max(reference, 1e-9)), hi - lo)
-    tracer = Continuation(balance.residual, balance.scale, scale, step=0.01, min_step=1e-7,
-                          max_step=0.05)  # fmt: skip
-    z0 = np.append(c0, w0)
+    reference = max(_peak(balance, c0), _resonant_amplitude(balance, limits.capsize))
+    trace = tracer(balance, max(reference, 1e-9), lo, hi)
+    stop = _stop(balance, limits)
+    z0 = np.append(c0, math.log(w0))
     t0 = np.zeros(balance.size + 1)
     t0[-1] = 1.0
-    t0 = tracer.tangent(z0, t0)
-
-    def stop(z: FloatArray, _previous: FloatArray) -> str:
-        if z[-1] < lo or z[-1] > hi:
-            return "range"
-        return "amplitude" if _peak(balance, z[:-1]) > capsize else ""
-
-    forward = tracer.run(z0, t0, stop=stop, max_points=max_points,
-                         closes_at=z0 if start is not None else None)  # fmt: skip
-    _report_end(balance, forward, capsize, issues)
-    _land(balance, forward, lo, hi)
-    if start is None or forward.end == "closed":
-        closed = forward.end == "closed"
-        if closed:
-            forward.z.append(z0)
-        return forward.z, forward.folds, closed
-    backward = tracer.run(z0, -t0, stop=stop, max_points=max_points)
-    _report_end(balance, backward, capsize, issues)
-    _land(balance, backward, lo, hi)
+    t0 = trace.tangent(z0, t0)
+    forward = trace.run(z0, t0, stop=stop, max_points=max_points,
+                        closes_at=z0 if start is not None else None)  # fmt: skip
+    last = forward.z[-1]
+    _finish(balance, forward, w0, limits, issues)
+    if forward.end == "closed":
+        forward.z.append(np.append(c0, w0))
+        return [forward.z], [forward.folds], True
+    if start is None:
+        branches, folds = [forward.z], [forward.folds]
+        # left through the upper end (landed there or not): the whole range is crossed
+        top = forward.end == "range" and math.exp(last[-1]) > hi
+        if not top and forward.end != "points":
+            down = _from_top(balance, trace, stop, limits, last, max_points, issues)
+            if down is not None and len(down.z) > 1:
+                branches.append(down.z)
+                folds.append(down.folds)
+        _report_coverage(balance, branches, lo, hi, issues)
+        return branches, folds, False
+    backward = trace.run(z0, -t0, stop=stop, max_points=max_points)
+    _finish(balance, backward, w0, limits, issues)
     n_back = len(backward.z)
     points = backward.z[:0:-1] + forward.z
-    folds = [(n_back - 2 - i, z) for i, z in backward.folds] + [
+    merged = [(n_back - 2 - i, z) for i, z in backward.folds] + [
         (i + n_back - 1, z) for i, z in forward.folds
     ]
-    return points, sorted(folds, key=lambda f: f[0]), False
+    _report_coverage(balance, [points], lo, hi, issues)
+    return [points], [sorted(merged, key=lambda f: f[0])], False
+
+
+def _finish(balance: Balance, arc: Arc, w0: float, limits: Limits, issues: Issues) -> None:
+    """The arc in ω, its end reported, a last point beyond the range landed on its edge and one
+    past a GZ table's last angle dropped.
+    """
+    in_frequency(arc, w0)
+    report_end(balance, arc, limits, issues)
+    drop_beyond_table(balance, arc, limits)
+    land(balance, arc, limits.lo, limits.hi)
+
+
+def drop_beyond_table(balance: Balance, arc: Arc, limits: Limits) -> None:
+    """Drops the last point of an arc that ended past a GZ table's last angle (its orbit
+    leaves the table, where the model is not defined).
+    """
+    last = arc.z[-1][:-1]
+    if arc.end == "table" and len(arc.z) > 1 and extreme(balance, last) > limits.table:
+        arc.z.pop()
+
+
+def _from_top(
+    balance: Balance,
+    trace: Continuation,
+    stop: Callable[[FloatArray, FloatArray], str],
+    limits: Limits,
+    met: FloatArray,
+    max_points: int,
+    issues: Issues,
+) -> Arc | None:
+    """The curve from the upper end of the range down (None where no periodic response is found
+    there from the linear one), until it leaves the range or meets ``met`` (the end, in
+    (c, ln ω), of the curve from the lower end: the same curve, past where that one stopped).
+    """
+    hi = limits.hi
+    c, ok, _ = newton_at(balance.residual, balance.scale, balance.linear_guess(hi), hi)
+    if not ok or limit_reason(balance, c, limits):
+        return None
+    z0 = np.append(c, math.log(hi))
+    t0 = np.zeros(balance.size + 1)
+    t0[-1] = -1.0
+    t0 = trace.tangent(z0, t0)
+    arc = trace.run(z0, t0, stop=stop, max_points=max_points, closes_at=met)
+    _finish(balance, arc, hi, limits, issues)
+    return arc
+
+
+def _report_coverage(
+    balance: Balance, branches: list[list[FloatArray]], lo: float, hi: float, issues: Issues
+) -> None:
+    """A ``ConvergenceWarning`` naming the parts of [lo, hi] that no branch reaches."""
+    spans = sorted((float(min(p[-1] for p in b)), float(max(p[-1] for p in b)))
+                   for b in branches if b)  # fmt: skip
+    gaps, reached = [], lo
+    for a, b in spans:
+        if a > reached:
+            gaps.append((reached, a))
+        reached = max(reached, b)
+    if reached < hi:
+        gaps.append((reached, hi))
+    gaps = [(a, b) for a, b in gaps if b - a > 1e-9 * hi]
+    if not gaps:
+        return
+    shown = ", ".join(f"{_swept(balance, a):.6g}..{_swept(balance, b):.6g}" for a, b in gaps)
+    message = (
+        f"the curve does not reach W = {shown} rad/s of the range (it turned back, stopped, or "
+        "another branch lies there): give start=(W, x0, v0) in that part, e.g. a steady state "
+        "of rm.response_sweep, to follow the branch there"
+    )
+    issues.append((ConvergenceWarning, message))
 
 
 def start_argument(start: Any, lo: float, hi: float) -> tuple[float, float, float]:
@@ -192,27 +371,36 @@ def _peak(balance: Balance, c: FloatArray) -> float:
     return float(np.max(np.abs(balance.basis @ c)))
 
 
-def _report_end(
-    balance: Balance, arc: Arc, capsize: float, issues: list[tuple[type[Warning], str]]
-) -> None:
+def report_end(balance: Balance, arc: Arc, limits: Limits, issues: Issues) -> None:
+    """The warning for how an arc (in ω) ended, where it ended other than at the range's edge."""
     w = _swept(balance, float(arc.z[-1][-1]))
+    at = f"{_named(balance)} = {w:.6g} rad/s"
+    capsize = limits.capsize
+    # a corrector that fails at the end of a table: its samples left it
+    near_end = math.isfinite(limits.table) and arc.end == "stalled"
+    if near_end and extreme(balance, arc.z[-1][:-1]) > _NEAR_TABLE_END * limits.table:
+        arc.end = "table"
     if arc.end == "stalled":
         issues.append((ConvergenceWarning,
-                       f"the continuation corrector failed at W = {w:.6g} rad/s even at the "
+                       f"the continuation corrector failed at {at} even at the "
                        "smallest step: the curve stops there"))  # fmt: skip
     elif arc.end == "points":
-        issues.append(
-            (ConvergenceWarning, f"max_points reached at W = {w:.6g} rad/s: the curve stops there")
-        )
+        issues.append((ConvergenceWarning, f"max_points reached at {at}: the curve stops there"))
+    elif arc.end == "table":
+        issues.append((RangeWarning,
+                       f"the response reached the GZ table's last angle {limits.table:.4g} rad "
+                       f"({math.degrees(limits.table):.4g} deg) at {at}, where the "
+                       "restoring moment is not defined: the curve stops there (extend the "
+                       "table)"))  # fmt: skip
     elif arc.end == "amplitude":
         what = ("the angle of vanishing stability" if capsize < 10.0 else "the largest amplitude "
                 "followed (an undamped resonance?)")  # fmt: skip
         issues.append((RangeWarning,
-                       f"the response passed {what} {capsize:.4g} rad at W = {w:.6g} rad/s: the "
+                       f"the response passed {what} {capsize:.4g} rad at {at}: the "
                        "curve stops there"))  # fmt: skip
 
 
-def _land(balance: Balance, arc: Arc, lo: float, hi: float) -> None:
+def land(balance: Balance, arc: Arc, lo: float, hi: float) -> None:
     """Moves a last point beyond the range onto its end (solved there, from the chord)."""
     if arc.end != "range" or len(arc.z) < 2:
         return
@@ -225,56 +413,3 @@ def _land(balance: Balance, arc: Arc, lo: float, hi: float) -> None:
         arc.z[-1] = np.append(c, edge)
     else:
         arc.z.pop()
-
-
-def follow_parametric(
-    balance: Balance,
-    lo: float,
-    hi: float,
-    capsize: float,
-    max_points: int,
-    issues: Issues,
-) -> tuple[list[list[FloatArray]], list[list[tuple[int, FloatArray]]], list[float]]:
-    """The branches of parametric roll without a wave moment: one from each branch point of the
-    upright state in [lo, hi] (unless an earlier branch ended there), each until it leaves the
-    range, passes the capsize angle or returns upright. Returns (branches of points, their
-    folds, the branch points).
-    """
-    points = branch_points(balance, lo, hi)
-    if not points:
-        return [], [], []
-    reference = min(0.3, 0.5 * capsize)
-    scale = np.append(np.full(balance.size, reference), hi - lo)
-    tracer = Continuation(balance.residual, balance.scale, scale, step=0.01, min_step=1e-7,
-                          max_step=0.05)  # fmt: skip
-
-    def stop(z: FloatArray, previous: FloatArray) -> str:
-        # back upright: near it, or through it (c turned to -c: the same motion, shifted)
-        near = _peak(balance, z[:-1]) < _UPRIGHT * reference
-        if near or float(z[:-1] @ previous[:-1]) < 0.0:
-            return "upright"
-        if z[-1] < lo or z[-1] > hi:
-            return "range"
-        return "amplitude" if _peak(balance, z[:-1]) > capsize else ""
-
-    branches: list[list[FloatArray]] = []
-    folds: list[list[tuple[int, FloatArray]]] = []
-    reached: list[float] = []
-    for wb in points:
-        if any(abs(wb - r) <= 1e-6 * (hi - lo) for r in reached):
-            continue
-        reached.append(wb)
-        z0 = np.append(np.zeros(balance.size), wb)
-        t0 = np.append(null_vector(balance, wb) / scale[:-1], 0.0)
-        t0 /= float(np.linalg.norm(t0))
-        arc = tracer.run(z0, t0, stop=stop, max_points=max_points)
-        if arc.end == "upright":
-            end = min(points, key=lambda p: abs(p - float(arc.z[-1][-1])))
-            arc.z[-1] = np.append(np.zeros(balance.size), end)
-            reached.append(end)
-        else:
-            _report_end(balance, arc, capsize, issues)
-            _land(balance, arc, lo, hi)
-        branches.append(arc.z)
-        folds.append(arc.folds)
-    return branches, folds, points

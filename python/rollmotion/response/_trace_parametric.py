@@ -1,0 +1,187 @@
+"""Tracing the branches of parametric roll without a wave moment: from each branch point of the
+upright state (an edge of an instability tongue) in the range, and from those found within a
+factor ``BEYOND`` outside it, whose branches may lean into the range (a range that starts inside
+a tongue has its stable branch leave from an edge below it). Every branch is cut to the range.
+
+Everything here works in the base frequency ω of the balance (half the encounter frequency).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._balance import Balance
+from ._branches import branch_points, null_vector
+from ._continuation import newton_at
+from ._trace import (
+    Issues,
+    Limits,
+    drop_beyond_table,
+    in_frequency,
+    limit_reason,
+    report_end,
+    tracer,
+)
+
+__all__ = ["BEYOND", "ParametricBranches", "follow_parametric"]
+
+FloatArray = NDArray[np.float64]
+Folds = list[tuple[int, FloatArray]]
+#: A parametric branch is back at the upright state below this share of its amplitude scale.
+_UPRIGHT = 1e-6
+#: Branch points are looked for down to lo / BEYOND and up to hi·BEYOND as well.
+BEYOND = 2.0
+
+
+@dataclass
+class ParametricBranches:
+    """The traced branches (points (c, ω) inside the range) with their folds, and the branch
+    points found: ``points`` all of them (in and beyond the range, sorted), ``below`` and
+    ``above`` whether any lies below lo or above hi.
+    """
+
+    branches: list[list[FloatArray]] = field(default_factory=list)
+    folds: list[Folds] = field(default_factory=list)
+    points: list[float] = field(default_factory=list)
+    below: bool = False
+    above: bool = False
+
+
+def follow_parametric(
+    balance: Balance, limits: Limits, max_points: int, issues: Issues
+) -> ParametricBranches:
+    """One branch from each branch point (unless an earlier branch ended there), each until it
+    leaves the range (one that starts beyond it: until it moves away from the range), passes the
+    capsize angle or the table's end, or returns upright; cut to the range.
+    """
+    lo, hi = limits.lo, limits.hi
+    inside = branch_points(balance, lo, hi)
+    below = [w for w in branch_points(balance, lo / BEYOND, lo) if w < lo]
+    above = [w for w in branch_points(balance, hi, hi * BEYOND) if w > hi]
+    found = ParametricBranches(points=sorted(inside + below + above), below=bool(below),
+                               above=bool(above))  # fmt: skip
+    if not found.points:
+        return found
+    reference = min(0.3, 0.5 * limits.capsize)
+    trace = tracer(balance, reference, lo, hi)
+    reached: list[float] = []
+    edges: list[FloatArray] = []  # the points of the kept pieces on the range's edges
+    # those in the range first, then the others nearest the range first
+    for wb in inside + below[::-1] + above:
+        if any(abs(wb - r) <= 1e-6 * (hi - lo) for r in reached):
+            continue
+        reached.append(wb)
+        window = (min(lo, wb), max(hi, wb))
+        z0 = np.append(np.zeros(balance.size), math.log(wb))
+        t0 = np.append(null_vector(balance, wb) / trace.scale[:-1], 0.0)
+        t0 /= float(np.linalg.norm(t0))
+        arc = trace.run(z0, t0, stop=_stop(balance, limits, window, reference),
+                        max_points=max_points)  # fmt: skip
+        in_frequency(arc, wb)
+        if arc.end == "upright":
+            end = min(found.points, key=lambda p: abs(p - float(arc.z[-1][-1])))
+            arc.z[-1] = np.append(np.zeros(balance.size), end)
+            reached.append(end)
+        elif lo <= arc.z[-1][-1] <= hi or arc.end == "points":
+            report_end(balance, arc, limits, issues)
+        drop_beyond_table(balance, arc, limits)
+        for points, folds in clip(balance, arc.z, arc.folds, lo, hi):
+            if lo <= wb <= hi or not _repeats(points, edges, lo, hi, reference):
+                found.branches.append(points)
+                found.folds.append(folds)
+                edges += [p for p in (points[0], points[-1]) if p[-1] in (lo, hi)]
+    return found
+
+
+def _stop(
+    balance: Balance, limits: Limits, window: tuple[float, float], reference: float
+) -> Callable[[FloatArray, FloatArray], str]:
+    """A branch's stop, on points (c, ln ω): upright again, out of ``window`` (the range, or
+    from a branch point beyond it to the range's far end), past the table or the amplitude
+    limit.
+    """
+
+    def stop(z: FloatArray, previous: FloatArray) -> str:
+        # back upright: near it, or through it (c turned to -c: the same motion, shifted)
+        near = float(np.max(np.abs(balance.basis @ z[:-1]))) < _UPRIGHT * reference
+        if near or float(z[:-1] @ previous[:-1]) < 0.0:
+            return "upright"
+        if not window[0] <= math.exp(z[-1]) <= window[1]:
+            return "range"
+        return limit_reason(balance, z[:-1], limits)
+
+    return stop
+
+
+def clip(
+    balance: Balance, points: list[FloatArray], folds: Folds, lo: float, hi: float
+) -> list[tuple[list[FloatArray], Folds]]:
+    """The runs of consecutive points (c, ω) inside [lo, hi], each with the points where it
+    crosses an edge solved there (from the chord) and with its folds inside the range, indexed
+    within the run.
+    """
+    inside = [lo <= float(p[-1]) <= hi for p in points]
+    pieces = []
+    i, n = 0, len(points)
+    while i < n:
+        if not inside[i]:
+            i += 1
+            continue
+        j = i
+        while j + 1 < n and inside[j + 1]:
+            j += 1
+        run = list(points[i : j + 1])
+        offset = i
+        if i > 0:
+            entry = _edge_point(balance, points[i - 1], points[i], lo, hi)
+            if entry is not None:
+                run.insert(0, entry)
+                offset -= 1
+        if j + 1 < n:
+            leaving = _edge_point(balance, points[j], points[j + 1], lo, hi)
+            if leaving is not None:
+                run.append(leaving)
+        kept = [(k - offset, z) for k, z in folds
+                if 0 <= k - offset <= len(run) - 2 and lo <= float(z[-1]) <= hi]  # fmt: skip
+        if len(run) > 1:
+            pieces.append((run, kept))
+        i = j + 1
+    return pieces
+
+
+def _edge_point(
+    balance: Balance, a: FloatArray, b: FloatArray, lo: float, hi: float
+) -> FloatArray | None:
+    """The solution at the edge of [lo, hi] between a and b (one inside, one beyond), from
+    their chord; None where Newton's method fails there.
+    """
+    outside = b if not lo <= float(b[-1]) <= hi else a
+    edge = lo if float(outside[-1]) < lo else hi
+    s = (edge - float(a[-1])) / (float(b[-1]) - float(a[-1]))
+    guess = a[:-1] + s * (b[:-1] - a[:-1])
+    c, ok, _ = newton_at(balance.residual, balance.scale, guess, edge)
+    return np.append(c, edge) if ok else None
+
+
+def _repeats(
+    points: list[FloatArray], edges: list[FloatArray], lo: float, hi: float, reference: float
+) -> bool:
+    """Whether a piece from a branch point beyond the range enters it where a kept piece
+    already crosses the edge (the same branch, traced from its other end; c and -c are the
+    same motion, half a response period apart).
+    """
+    for p in (points[0], points[-1]):
+        if p[-1] not in (lo, hi):
+            continue
+        for q in edges:
+            if q[-1] != p[-1]:
+                continue
+            for sign in (1.0, -1.0):
+                if np.allclose(p[:-1], sign * q[:-1], rtol=1e-6, atol=1e-9 * reference):
+                    return True
+    return False
