@@ -10,10 +10,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import finite_array, finite_float, positive_int
-from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError
+from .._validation import finite_array, path_like, positive_int
+from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from ..models import RollModel
 from ._balance import Balance, model_terms
+from ._curve import flag, positive_tolerance
 
 if TYPE_CHECKING:
     import pandas
@@ -78,11 +79,14 @@ class Backbone:
 
         Raises
         ------
+        InvalidArgumentError
+            ``path`` is not a path (a str or os.PathLike).
         OSError
             ``path`` cannot be written.
         """
         from .._files import atomic_write_text
 
+        path = path_like("path", path)
         columns = self.columns()
         lines = [",".join(columns)]
         lines += [",".join(map(repr, row)) for row in zip(*(c.tolist() for c in columns.values()))]
@@ -108,15 +112,16 @@ def backbone(
     Parameters
     ----------
     model : RollModel
-        The restoring law is used; damping and forcing are ignored.
+        The restoring law is used; damping, forcing (of any kind) and a parametric term are
+        ignored.
     amplitudes : array_like (n,)
         Turning angles A > 0 (rad).
     harmonics : int
         H, the highest harmonic (odd ones only for an odd restoring law).
     tol : float
-        Largest accepted truncation estimate before a ``ConvergenceWarning``.
+        Largest accepted truncation estimate before a ``ConvergenceWarning``, > 0.
     strict : bool
-        Raise ``ConvergenceError`` instead of warning.
+        Raise ``ConvergenceError`` instead of warning (True or False).
 
     Returns
     -------
@@ -125,15 +130,19 @@ def backbone(
     Raises
     ------
     InvalidArgumentError
-        An amplitude that is not finite and > 0, a bad ``harmonics``, a model with R'(0) <= 0.
+        An amplitude that is not finite and > 0, a bad ``harmonics``, ``tol`` <= 0, a
+        ``strict`` that is not a bool, a model with R'(0) <= 0.
     ConvergenceError
         With ``strict``: an amplitude without a solution or a truncation estimate above ``tol``.
 
     Warns
     -----
     ConvergenceWarning
-        No oscillation of that amplitude (past the angle of vanishing stability: frequency NaN),
-        or the truncation estimate above ``tol``.
+        No oscillation of that amplitude (past the angle of vanishing stability, or the balance
+        did not converge: frequency NaN), or the truncation estimate above ``tol``.
+    RangeWarning
+        An amplitude beyond a GZ table's last angle, where the restoring moment is not defined
+        (frequency NaN).
 
     Notes
     -----
@@ -145,7 +154,8 @@ def backbone(
         bad = float(values[np.argmax(values <= 0)])
         raise InvalidArgumentError(f"amplitudes = {bad}: must be > 0 (rad)")
     harmonics = positive_int("harmonics", harmonics)
-    tol = finite_float("tol", tol)
+    tol = positive_tolerance("tol", tol)
+    strict = flag("strict", strict)
     terms = model_terms(model, None, unforced=True)
     stiffness = float(terms.restoring_slope(np.zeros(1))[0])
     if not stiffness > 0:
@@ -158,9 +168,17 @@ def backbone(
     size = balance.size
     solutions = np.full((len(values), size + 1), np.nan)
     guess = np.append(np.zeros(size), np.sqrt(stiffness))
-    issues: list[str] = []
+    issues: list[tuple[type[Warning], str]] = []
+    table = float(model.max_angle)
+    vanishing = model.angle_of_vanishing_stability
     for j in order:
         a = float(values[j])
+        if a > table:
+            issues.append((RangeWarning,
+                           f"amplitude {a:g} rad is beyond the GZ table's last angle {table:.4g} "
+                           f"rad ({np.degrees(table):.4g} deg), where the restoring moment is not "
+                           "defined: frequency NaN (extend the table)"))  # fmt: skip
+            continue
         previous = guess[:size]
         scale = a / max(float(np.sum(previous)), 1e-300) if np.any(previous) else 0.0
         start = guess.copy()
@@ -170,8 +188,7 @@ def backbone(
             start[list(balance.orders).index(1)] = a
         z, ok = _solve(balance, a, start)
         if not ok:
-            issues.append(f"no free oscillation of amplitude {a:g} rad found (beyond the angle of "
-                          "vanishing stability?): frequency NaN")  # fmt: skip
+            issues.append((ConvergenceWarning, _no_oscillation(a, vanishing)))
             continue
         solutions[j] = z
         guess = z
@@ -183,14 +200,24 @@ def backbone(
     ])  # fmt: skip
     worst = float(np.nanmax(truncation)) if np.any(np.isfinite(truncation)) else 0.0
     if worst > tol:
-        issues.append(f"harmonic truncation estimate {worst:.2e} exceeds tol = {tol:g}: raise "
-                      f"harmonics (now {harmonics})")  # fmt: skip
-    for message in issues:
+        issues.append((ConvergenceWarning,
+                       f"harmonic truncation estimate {worst:.2e} exceeds tol = {tol:g}: raise "
+                       f"harmonics (now {harmonics})"))  # fmt: skip
+    for category, message in issues:
         if strict:
             raise ConvergenceError(message)
-        warnings.warn(message, ConvergenceWarning, stacklevel=2)
+        warnings.warn(message, category, stacklevel=2)
     return Backbone(amplitude=values, frequency=w, period=2 * np.pi / w, coefficients=full,
                     truncation=truncation, harmonics=harmonics, model=model)  # fmt: skip
+
+
+def _no_oscillation(amplitude: float, vanishing: float | None) -> str:
+    """Why no free oscillation of this amplitude was found, as far as it is known."""
+    if vanishing is not None and 0 < vanishing <= amplitude:
+        why = f"beyond the angle of vanishing stability {vanishing:.4g} rad"
+    else:
+        why = "the balance did not converge from the previous one: give amplitudes closer together"
+    return f"no free oscillation of amplitude {amplitude:g} rad found ({why}): frequency NaN"
 
 
 def _solve(balance: Balance, amplitude: float, z: FloatArray) -> tuple[FloatArray, bool]:

@@ -135,8 +135,9 @@ def model_terms(model: RollModel, amplitude: float | None, *, unforced: bool = F
         raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
     restoring = model.restoring
     damping = Damping() if unforced else model.damping
-    forcing = model.forcing
-    if forcing is not None and not isinstance(forcing, Harmonic):  # Harmonics of several
+    # the free oscillation drops the forcing, whatever it is
+    forcing = None if unforced else model.forcing
+    if forcing is not None and not isinstance(forcing, Harmonic):
         raise InvalidArgumentError(
             f"model.forcing = {forcing!r}: a response curve needs one wave component (a Harmonic)"
         )
