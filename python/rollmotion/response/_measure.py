@@ -15,7 +15,9 @@ _MULTIPLES = (1, 2, 3)
 
 @dataclass(frozen=True)
 class Steady:
-    """Per run: extremes over the measured periods, the period multiple, the final state."""
+    """Per run: extremes over the measured periods, the period multiple, the final state, and
+    whether it capsized or left a GZ table's range (``out_of_range``; not a capsize).
+    """
 
     amplitude: FloatArray
     x_max: FloatArray
@@ -24,6 +26,7 @@ class Steady:
     capsized: NDArray[np.bool_]
     x_end: FloatArray
     v_end: FloatArray
+    out_of_range: NDArray[np.bool_]
 
     def with_velocity_scale(self, factor: FloatArray) -> Steady:
         """The same with v_end multiplied by ``factor`` (from τ = W·t back to t)."""
@@ -82,16 +85,20 @@ def measure_steady(
     capsized: NDArray[np.bool_],
     x_end: FloatArray,
     v_end: FloatArray,
+    out_of_range: NDArray[np.bool_] | None = None,
 ) -> Steady:
     """Extremes of the kept states (n, P·m + 1) and the smallest k <= 3 (k <= P) for which the
     final state returns within ``rtol`` after k periods: |Δx| <= rtol·A and |Δv| <= rtol·V, A and
-    V the largest |x| and |v| measured.
+    V the largest |x| and |v| measured. ``out_of_range``: the lanes that left a GZ table's
+    range (reported as such, not as capsized).
     """
     n = len(x)
+    beyond = np.zeros(n, dtype=bool) if out_of_range is None else np.asarray(out_of_range, bool)
     # a lane that stopped holds NaN after its stop and is reported as such below; the others
     # are finite (a capsize angle or an overflow stops a lane before its states grow unbounded)
     usable = np.all(np.isfinite(x), axis=1) & np.all(np.isfinite(v), axis=1)
-    capsized = np.asarray(capsized, dtype=bool) | ~usable
+    failed = np.asarray(capsized, dtype=bool) | beyond | ~usable
+    capsized = failed & ~beyond
     filled_x = np.where(usable[:, None], x, 0.0)
     filled_v = np.where(usable[:, None], v, 0.0)
     x_max, x_min = hermite_extremes(filled_x, filled_v, h)
@@ -107,11 +114,12 @@ def measure_steady(
         multiple = np.where(dx & dv, k, multiple)
     nan = np.full(n, np.nan)
     return Steady(
-        amplitude=np.where(capsized, nan, amplitude),
-        x_max=np.where(capsized, nan, x_max),
-        x_min=np.where(capsized, nan, x_min),
-        period_multiple=np.where(capsized, 0, multiple),
+        amplitude=np.where(failed, nan, amplitude),
+        x_max=np.where(failed, nan, x_max),
+        x_min=np.where(failed, nan, x_min),
+        period_multiple=np.where(failed, 0, multiple),
         capsized=capsized,
         x_end=np.asarray(x_end, dtype=np.float64),
         v_end=np.asarray(v_end, dtype=np.float64),
+        out_of_range=beyond,
     )

@@ -28,11 +28,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import _rollcore
 from .._sweep import CAPSIZED, NON_FINITE, OUT_OF_RANGE, sweep
-from .._validation import finite_array, finite_float, positive_int
-from ..errors import ConvergenceWarning, InvalidArgumentError
+from .._validation import finite_array, finite_float, path_like, positive_int, shown
+from ..errors import ConvergenceWarning, InvalidArgumentError, OutputTooLargeError, RangeWarning
 from ..models import Damping, Harmonic, Restoring, RollModel
-from ._curve import FREQUENCY_LIMITS
+from ..simulate import DEFAULT_MAX_BYTES
+from ._curve import FREQUENCY_LIMITS, positive_tolerance
 from ._measure import Steady, measure_steady
 
 if TYPE_CHECKING:
@@ -44,8 +46,13 @@ FloatArray = NDArray[np.float64]
 _DIRECTIONS = ("up", "down", "both", None)
 #: The most periods measured at the end of a run.
 MAX_MEASURE = 100
-#: The most RK4 steps of one run (t_end/dt times the frequency ratio of a scaled grid): hours.
+#: The most RK4 steps of one run (its transient and its measured periods; in a grid of a
+#: polynomial model, of the lowest frequency's steps per period times the highest's periods):
+#: hours.
 MAX_STEPS = 1e12
+#: The run statuses that end a run: the ship capsized (or, without a capsize angle, its state
+#: overflowed), or a step left a GZ table's range (reported apart, as ``out_of_range``).
+_CAPSIZED = (CAPSIZED, NON_FINITE)
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,7 +71,8 @@ class ResponseSweep:
         The state the run started from (rad, rad/s), at wave phase 0.
     amplitude : ndarray (r,)
         max |x| over the last ``measure`` periods (rad), peaks refined between steps by cubic
-        Hermite interpolation of (x, x'); NaN where the ship capsized.
+        Hermite interpolation of (x, x'); NaN where the ship capsized or the run left a GZ
+        table.
     x_max, x_min : ndarray (r,)
         Largest and smallest angle over those periods (rad).
     period_multiple : ndarray (r,) of int
@@ -77,6 +85,9 @@ class ResponseSweep:
         |x| passed the capsize angle (or, without one, the state overflowed).
     x_end, v_end : ndarray (r,)
         The final state (at wave phase 0).
+    out_of_range : ndarray (r,) of bool
+        The run left the range of the model's GZ table (|x| passed its last angle, short of
+        any capsize angle): no amplitude (NaN), and not counted as capsized.
     """
 
     frequency: FloatArray
@@ -93,6 +104,7 @@ class ResponseSweep:
     x_end: FloatArray
     v_end: FloatArray
     model: RollModel = field(repr=False)
+    out_of_range: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
 
     def __len__(self) -> int:
         return len(self.frequency)
@@ -100,8 +112,10 @@ class ResponseSweep:
     def __repr__(self) -> str:
         counts = {d: int((self.direction == d).sum()) for d in ("up", "down", "grid")}
         kinds = ", ".join(f"{count} {d}" for d, count in counts.items() if count)
+        beyond = int(self.out_of_range.sum())
+        table = f", {beyond} left the GZ table" if beyond else ""
         return (f"ResponseSweep({len(self)} runs: {kinds}; {int((~self.steady).sum())} not "
-                f"steady, {int(self.capsized.sum())} capsized)")  # fmt: skip
+                f"steady, {int(self.capsized.sum())} capsized{table})")  # fmt: skip
 
     def branch(self, direction: str, start: int = 0) -> tuple[FloatArray, FloatArray]:
         """(frequency, amplitude) of one sweep, in the order it ran.
@@ -182,7 +196,8 @@ class ResponseSweep:
     def columns(self) -> dict[str, NDArray[Any]]:
         """The per-run arrays by name."""
         names = ("frequency", "direction", "start", "x0", "v0", "amplitude", "x_max", "x_min",
-                 "period_multiple", "steady", "capsized", "x_end", "v_end")  # fmt: skip
+                 "period_multiple", "steady", "capsized", "out_of_range", "x_end",
+                 "v_end")  # fmt: skip
         return {name: getattr(self, name) for name in names}
 
     def to_pandas(self) -> pandas.DataFrame:
@@ -201,11 +216,14 @@ class ResponseSweep:
 
         Raises
         ------
+        InvalidArgumentError
+            ``path`` is not a path (a str or os.PathLike).
         OSError
             ``path`` cannot be written.
         """
         from .._files import atomic_write_text
 
+        path = path_like("path", path)
         columns = self.columns()
         lines = [",".join(columns)]
         values = [c.tolist() for c in columns.values()]
@@ -260,7 +278,7 @@ def response_sweep(
         stability, when it has one. A chain that capsizes restarts from its initial state.
     steady_rtol : float
         Relative tolerance of the periodicity check (state after k periods against the state
-        now, relative to the amplitude and W times it).
+        now, relative to the amplitude and W times it), > 0.
     progress : bool, optional
         A tqdm bar over frequencies (extra ``[progress]``); by default shown for long sweeps.
 
@@ -271,12 +289,19 @@ def response_sweep(
     Raises
     ------
     InvalidArgumentError
-        A bad argument (named with its value), a model without forcing and no ``amplitude``.
+        A bad argument (named with its value: ``initial`` not a pair, ``steady_rtol`` <= 0,
+        ...), a model without forcing and no ``amplitude``, or runs longer than
+        ``MAX_STEPS`` RK4 steps (each takes at least ``measure`` + 1 periods).
+    OutputTooLargeError
+        The measured periods of a run would keep more states than 2 GiB (a frequency so low
+        that ``measure`` of its periods take too many steps of ``dt``).
 
     Warns
     -----
     ConvergenceWarning
         Some runs are not steady at the end (raise ``t_end``): their amplitudes are transient.
+    RangeWarning
+        Some runs left the model's GZ table (``out_of_range``): no amplitude there.
     """
     runs = _Setup(model, frequency, t_end, dt, direction, initial, amplitude, measure,
                   capsize_angle, steady_rtol)  # fmt: skip
@@ -291,7 +316,15 @@ def response_sweep(
             parts = list(pool.map(runs.chain, sequences, names, [progress] * len(names)))
         rows = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     result = ResponseSweep(model=model, **rows)
-    unsteady = ~result.steady & ~result.capsized
+    if result.out_of_range.any():
+        table = float(model.max_angle)
+        bad = result.frequency[result.out_of_range]
+        listed = ", ".join(f"{w:.4g}" for w in bad[:5]) + ("..." if len(bad) > 5 else "")
+        warnings.warn(f"{len(bad)} of {len(result)} runs left the GZ table's range at "
+                      f"{table:.4g} rad ({math.degrees(table):.4g} deg) (W = {listed} rad/s), "
+                      "short of any capsize angle: no amplitude (NaN), not counted as capsized; "
+                      "extend the table", RangeWarning, stacklevel=2)  # fmt: skip
+    unsteady = ~result.steady & ~result.capsized & ~result.out_of_range
     if unsteady.any():
         bad = result.frequency[unsteady]
         listed = ", ".join(f"{w:.4g}" for w in bad[:5]) + ("..." if len(bad) > 5 else "")
@@ -317,9 +350,9 @@ class _Setup:
         w = np.sort(finite_array("frequency", frequency))
         low, high = FREQUENCY_LIMITS
         if len(w) == 0 or np.any((w < low) | (w > high)):
-            shown = w.tolist() if len(w) <= 8 else f"{len(w)} values from {w[0]} to {w[-1]}"
+            listed = w.tolist() if len(w) <= 8 else f"{len(w)} values from {w[0]} to {w[-1]}"
             raise InvalidArgumentError(
-                f"frequency = {shown}: must be values > 0 within {low:g}..{high:g} rad/s"
+                f"frequency = {listed}: must be values > 0 within {low:g}..{high:g} rad/s"
             )
         self.frequency = w
         self.t_end = finite_float("t_end", t_end)
@@ -327,18 +360,21 @@ class _Setup:
         if self.t_end <= 0 or self.dt <= 0:
             name, value = ("t_end", self.t_end) if self.t_end <= 0 else ("dt", self.dt)
             raise InvalidArgumentError(f"{name} = {value}: must be > 0 (s)")
-        ratio = self.t_end / self.dt * float(w[-1] / w[0])
-        if ratio > MAX_STEPS:
-            raise InvalidArgumentError(
-                f"t_end / dt = {self.t_end / self.dt:.3g}: more steps a run than a response "
-                f"sweep takes ({MAX_STEPS:.0e}, with the frequency ratio {w[-1] / w[0]:.3g})"
-            )
         self.measure = positive_int("measure", measure)
         if not 3 <= self.measure <= MAX_MEASURE:
             raise InvalidArgumentError(
                 f"measure = {measure}: must be from 3 to {MAX_MEASURE} periods"
             )
-        self.rtol = finite_float("steady_rtol", steady_rtol)
+        self.rtol = positive_tolerance("steady_rtol", steady_rtol)
+        if (
+            isinstance(initial, (str, bytes))
+            or not hasattr(initial, "__len__")
+            or len(initial) != 2
+        ):
+            raise InvalidArgumentError(
+                f"initial = {shown(initial)}: must be (x0, v0), two numbers or two arrays (rad, "
+                "rad/s)"
+            )
         x0 = finite_array("initial[0]", initial[0])
         v0 = finite_array("initial[1]", initial[1])
         if len(x0) != len(v0):
@@ -374,6 +410,43 @@ class _Setup:
         else:
             capsize_angle = finite_float("capsize_angle", capsize_angle)
         self.capsize = capsize_angle
+        self._check_work(direction)
+
+    def _check_work(self, direction: str | None) -> None:
+        """Refuses, before any run, a run of more than ``MAX_STEPS`` steps or whose measured
+        periods keep more states than ``DEFAULT_MAX_BYTES``: each run takes at least
+        ``measure`` + 1 periods of ceil(T/dt) steps, whatever ``t_end``.
+        """
+        w = self.frequency
+        lanes = len(self.x0)
+        if direction is not None:
+            plan = [(float(f), *self._periods(float(f), float(f))) for f in (w[0], w[-1])]
+            runs = [(f, m * k, 2 * math.pi / f / m, self.measure * m, lanes) for f, m, k in plan]
+        elif isinstance(self.model.restoring, Restoring):
+            m, k = self._periods(float(w[0]), float(w[-1]))
+            runs = [(float(w[0]), m * k, 2 * math.pi / m, self.measure * m, lanes * len(w))]
+        else:
+            h = min(self.dt, 2 * math.pi / float(w[-1]) / 8)
+            kept = math.ceil((self.measure + 1) * 2 * math.pi / float(w[0]) / h - 1e-9)
+            steps = max(math.ceil(self.t_end / h - 1e-9), kept)
+            runs = [(float(w[0]), steps, h, kept, lanes * len(w))]
+        for f, steps, h, kept, n in runs:
+            if steps > MAX_STEPS:
+                raise InvalidArgumentError(
+                    f"frequency = {f:g}: a run there takes {steps:.3g} RK4 steps of dt = "
+                    f"{self.dt:g} s (at least measure + 1 = {self.measure + 1} periods), more "
+                    f"than a response sweep takes ({MAX_STEPS:.0e}): raise the lowest frequency "
+                    "or dt"
+                )
+            size, _ = _rollcore.sweep_size(n, t_end=kept * h, dt=h, keep_every=1,
+                                           max_bytes=2**62)  # fmt: skip
+            if size > DEFAULT_MAX_BYTES:
+                raise OutputTooLargeError(
+                    f"frequency = {f:g}: the {self.measure} measured periods of a run there keep "
+                    f"{kept + 1:.3g} states per run ({n} runs at once) at dt = {self.dt:g} s, "
+                    f"{size / 2**30:.3g} GiB (more than {DEFAULT_MAX_BYTES / 2**30:.3g} GiB): "
+                    "raise the lowest frequency or dt, or measure fewer periods"
+                )
 
     def _periods(self, w_min: float, w_max: float) -> tuple[int, int]:
         """(steps per period, periods) covering t_end and dt at every frequency in range."""
@@ -391,10 +464,11 @@ class _Setup:
         last = sweep(model, first.x_end, first.v_end, t_end=self.measure * period,
                      keep_every=1, **common)  # fmt: skip
         # a state that overflowed (no capsize angle to stop it) left the well as surely
-        failed = (CAPSIZED, NON_FINITE, OUT_OF_RANGE)
-        capsized = np.isin(first.status, failed) | np.isin(last.status, failed)
+        capsized = np.isin(first.status, _CAPSIZED) | np.isin(last.status, _CAPSIZED)
+        beyond = (first.status == OUT_OF_RANGE) | (last.status == OUT_OF_RANGE)
         assert last.x is not None and last.v is not None
-        return measure_steady(last.x, last.v, h, m, self.rtol, capsized, last.x_end, last.v_end)
+        return measure_steady(last.x, last.v, h, m, self.rtol, capsized, last.x_end, last.v_end,
+                              out_of_range=beyond)  # fmt: skip
 
     def _model_at(self, w: float) -> RollModel:
         return RollModel(self.model.damping, self.model.restoring, Harmonic(self.m, w, self.phase))
@@ -410,8 +484,9 @@ class _Setup:
                 m, k = self._periods(w, w)
                 got = self._run(self._model_at(float(w)), x, v, 2 * math.pi / w, m, k)
                 rows.append(_rows(got, np.full(n, w), name, x, v))
-                x = np.where(got.capsized, self.x0, got.x_end)
-                v = np.where(got.capsized, self.v0, got.v_end)
+                ended = got.capsized | got.out_of_range
+                x = np.where(ended, self.x0, got.x_end)
+                v = np.where(ended, self.v0, got.v_end)
                 if bar is not None:
                     bar.update(1)
         finally:
@@ -454,19 +529,21 @@ class _Setup:
         first = max(math.ceil(max(self.t_end - kept * h, 0.0) / h - 1e-9), 0)
         t1 = first * h
         common: dict[str, Any] = {"dt": h, "capsize_angle": self.capsize, "progress": False}
-        failed = (CAPSIZED, NON_FINITE, OUT_OF_RANGE)
         model = self._model_at(float(w[0]))  # the wave moment M; W and its phase per lane
         x1, v1 = x0, v0
         stopped = np.zeros(len(lanes_w), dtype=bool)
+        beyond = np.zeros(len(lanes_w), dtype=bool)
         if first:
             run = sweep(model, x0, v0, t_end=t1,
                         params={"frequency": lanes_w, "phase": np.full_like(lanes_w, self.phase)},
                         **common)  # fmt: skip
-            x1, v1, stopped = run.x_end, run.v_end, np.isin(run.status, failed)
+            x1, v1 = run.x_end, run.v_end
+            stopped, beyond = np.isin(run.status, _CAPSIZED), run.status == OUT_OF_RANGE
         phase = np.mod(self.phase + lanes_w * t1, 2 * math.pi)
         last = sweep(model, x1, v1, t_end=kept * h, keep_every=1,
                      params={"frequency": lanes_w, "phase": phase}, **common)  # fmt: skip
-        stopped |= np.isin(last.status, failed)
+        stopped |= np.isin(last.status, _CAPSIZED)
+        beyond |= last.status == OUT_OF_RANGE
         assert last.x is not None and last.v is not None
         parts = []
         for j, wj in enumerate(w):
@@ -477,7 +554,7 @@ class _Setup:
             s = end - periods[j] * (self.measure - np.arange(self.measure * m + 1) / m)
             x, v = self._resample(last.x[lanes], last.v[lanes], h, s, float(wj), phase[j * n])
             got = measure_steady(x, v, periods[j] / m, m, self.rtol, stopped[lanes],
-                                 x[:, -1], v[:, -1])  # fmt: skip
+                                 x[:, -1], v[:, -1], out_of_range=beyond[lanes])  # fmt: skip
             parts.append(_rows(got, np.full(n, wj), "grid", self.x0, self.v0))
         return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
 
@@ -543,6 +620,7 @@ def _rows(got: Steady, w: FloatArray, name: str, x0: FloatArray, v0: FloatArray,
         "capsized": got.capsized,
         "x_end": got.x_end,
         "v_end": got.v_end,
+        "out_of_range": got.out_of_range,
     }
 
 
