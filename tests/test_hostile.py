@@ -954,16 +954,8 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
     ("ikeda.components", AssertionError, "nan"): "a nan argument gives nan, ikeda",
     ("ikeda.simplified", OverflowError, "too large"): "10**400, ikeda",
     ("decay.find_release", RuntimeWarning, "empty"): "decay: an empty record",
-    ("waves.clopper_pearson", OverflowError, ""): "seas",
-    ("waves.clopper_pearson", TypeError, ""): "seas",
-    ("waves.clopper_pearson", ValueError, ""): "seas",
-    ("waves.clopper_pearson", RuntimeWarning, ""): "seas",
-    ("waves.garwood", Exception, ""): "seas: no conversion of k or confidence yet",
-    ("waves.garwood", RuntimeWarning, ""): "seas",
-    ("waves.spectra", OverflowError, ""): "seas: hs of 1e191",
     ("waves.spectra", RuntimeWarning, ""): "seas",
     ("ikeda.components", RuntimeWarning, "overflow|invalid|divide"): "B/d 1e16, ω̂ = 0, ikeda",
-    ("ikeda.simplified", ValueError, "zero-size array"): "empty arrays, ikeda",
 }
 
 
