@@ -44,13 +44,18 @@ print(f"wave frequency {wave_frequency:.4f} rad/s, ω0 = {ship.natural_frequency
 # The map and the linear threshold
 # --------------------------------
 # Each cell runs 1650 s from a small heel (3°) and from a large one (25°); the steady amplitude
-# is the largest ``|x|`` over the last 150 s. The linear chart of the same grid gives the
-# threshold: the smallest variation of GZ at which the upright ship is unstable, at each speed.
+# is the largest ``|x|`` over the last 150 s. The map checks itself: a cell whose largest
+# ``|x|`` over the two halves of those 150 s differ by more than 1 % has not settled
+# (``roll.steady`` is False there, and a ``ConvergenceWarning`` names such cells). The linear
+# chart of the same grid gives the threshold: the smallest variation of GZ at which the upright
+# ship is unstable, at each speed.
 a = np.linspace(0.0, 0.6, 61)  # relative variation of GZ in waves (-)
 roll = rm.parametric_roll(ship, ratio, a, x0=np.radians([3.0, 25.0]), t_end=1650.0, dt=0.1,
                           settle=1500.0, capsize_angle=vanishing)  # fmt: skip
 threshold = roll.chart().threshold
 print(roll)
+unsettled = ~roll.steady & ~roll.capsized  # a capsized run has no steady state either
+print(f"not settled: {unsettled.sum()} of {unsettled.size} runs, near the tongue's edges")
 print(f"capsized: {roll.capsized[0].mean():.1%} of the cells from 3°, "
       f"{roll.capsized[1].mean():.1%} from 25°")  # fmt: skip
 j = int(np.nanargmin(threshold))

@@ -265,3 +265,24 @@ def test_leaving_the_table_ends_the_run_out_of_range() -> None:
     r = rm.sweep(model, [0.0, 0.0, top * 1.1], [0.0, 2.0, 0.0], t_end=60.0, dt=0.01)
     assert list(r.status) == [0, 3, 3] and r.out_of_range.tolist() == [False, True, True]
     assert r.x_end[1] == traj.x[-1] and "2 out of range" in repr(r)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        (
+            {"gm": 2.2250738585072014e-308, "natural_frequency": 1.0},
+            "gm = 2.225.*e-308 m: the moment",
+        ),
+        ({"gm": 1.0, "natural_frequency": 1e200}, "natural_frequency = 1e"),
+    ],
+)
+def test_a_moment_beyond_the_range_of_a_float_is_refused_by_name(kwargs, match):
+    """The randomized hostile run's find: GM = 2.2e-308 m gave a table whose potential at the
+    last angle was inf."""
+    with pytest.raises(rm.InvalidArgumentError, match=match):
+        rm.Restoring.from_gz([0.0, 0.3, 0.6, 0.9], [0.0, 0.2, 0.3, 0.25], **kwargs)
+    # a small but finite scale still works, with its exact potential
+    tiny = rm.Restoring.from_gz([0.0, 0.3, 0.6, 0.9], [0.0, 0.2, 0.3, 0.25], gm=1e-300,
+                                natural_frequency=1.0)  # fmt: skip
+    assert math.isfinite(float(tiny.potential(tiny.max_angle)))

@@ -661,3 +661,23 @@ def test_table_csv_and_plot(tmp_path):
     figure = by_frequency.plot()
     assert "omega" in figure.axes[0].get_xlabel()
     assert "IkedaDamping(shape=(20,)" in repr(by_frequency)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"natural_frequency": 1.4e308}, r"non-finite values for these particulars .*ω̂ = 1.79"),
+        ({"beam": 5e-324}, r"bBK/B is not finite: .*beam = 5e-324"),
+    ],
+)
+def test_particulars_whose_ratios_overflow_are_refused_by_name(kwargs, match):
+    """The randomized hostile run's finds: an overflow RuntimeWarning, and an error naming the
+    internal ratio breadth_beam."""
+    hull = {"lpp": 230.0, "beam": 32.2, "draft": 10.8, "cb": 0.651, "cmid": 0.98, "kg": 14.37,
+            "natural_frequency": 0.2, "amplitude": 0.1, "bilge_keel_length": 36.0,
+            "bilge_keel_breadth": 0.5}  # fmt: skip
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        warnings.simplefilter("ignore", rm.RangeWarning)
+        with pytest.raises(rm.InvalidArgumentError, match=match):
+            rm.ikeda.simplified(**{**hull, **kwargs})

@@ -113,3 +113,9 @@ def test_figures_label_the_differences_with_their_unit(tmp_path, monkeypatch):
     figure = plotting.hpm_comparison_figure([0.0, 1.0], {"a": [0.0, 1.0]}, [0.0, 1.0],
                                                ylabel="x", title="t", unit="deg")  # fmt: skip
     assert figure.axes[1].get_ylabel() == "|HPM - RK4| (deg)"
+
+
+@pytest.mark.parametrize("corrected", [np.array([1.0, 2.0]), "yes", 1])
+def test_published_table_corrected_must_be_a_bool(corrected):
+    with pytest.raises(rm.InvalidArgumentError, match=r"corrected = .*: must be True or False"):
+        rm.paper.published_table(1, corrected=corrected)

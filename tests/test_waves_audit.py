@@ -174,6 +174,34 @@ def test_clopper_pearson_names_bad_k_and_n(k, n, match):
         W.clopper_pearson(k, n)
 
 
+@pytest.mark.parametrize(
+    ("k", "n", "match"),
+    [
+        (
+            np.array([1, 2]),
+            np.array([3, 1]),
+            r"k\[1\] = 2: must be an integer from 0 to n\[1\] = 1",
+        ),
+        (np.array([1, 2]), np.array([3, 4, 5]), r"k has the shape \(2,\) and n \(3,\)"),
+        (1, np.array([4, 0]), r"n\[1\] = 0: must be an integer >= 1"),
+        (1, np.array([4, 2.5]), r"n\[1\] = 2.5: must be an integer >= 1"),
+    ],
+)
+def test_clopper_pearson_names_bad_counts_per_bin(k, n, match):
+    with pytest.raises(rm.InvalidArgumentError, match=match):
+        W.clopper_pearson(k, n)
+
+
+def test_clopper_pearson_per_bin_is_scipys_exact_interval():
+    """One count of trials per bin (as the dask gallery example bins by amplitude)."""
+    k, n = np.array([0, 3, 5, 2]), np.array([10, 10, 5, 2027])
+    low, high = W.clopper_pearson(k, n)
+    for i in range(k.size):
+        ci = binomtest(int(k[i]), int(n[i])).proportion_ci(confidence_level=0.95, method="exact")
+        assert low[i] == pytest.approx(ci.low, abs=5e-13)
+        assert high[i] == pytest.approx(ci.high, abs=5e-13)
+
+
 def test_clopper_pearson_of_valid_arrays_is_scipys_exact_interval():
     low, high = W.clopper_pearson(np.array([[0, 3], [7, 10]]), 10)
     for (i, j), k in np.ndenumerate(np.array([[0, 3], [7, 10]])):

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
-from ._validation import float_array, real_number
+from ._validation import float_array, real_number, shown
 from .errors import InvalidArgumentError, RangeWarning
 
 if TYPE_CHECKING:
@@ -68,6 +68,24 @@ class PolynomialFit(NamedTuple):
     restoring: Restoring
     max_error: float
     max_angle: float
+
+
+def _check_scale(omega: float, gm: float, given: bool, levers: FloatArray, last: float) -> None:
+    """Refuses a table whose moment ωn²·GZ/GM (or its potential, at most max|R|·last angle)
+    is beyond the range of a float: a GM or ωn far outside any ship's.
+    """
+    peak = omega**2 * float(np.max(np.abs(levers))) / gm
+    if math.isfinite(peak * max(last, 1.0) * 1e3):  # the margin: the pieces' integrals
+        return
+    if not math.isfinite(omega**2 * 1e3):
+        raise InvalidArgumentError(
+            f"natural_frequency = {shown(omega)} rad/s: ωn² overflows the moment ωn²·GZ/GM"
+        )
+    what = f"gm = {shown(gm)}" if given else f"gm = {shown(gm)} (the curve's slope at 0)"
+    raise InvalidArgumentError(
+        f"{what} m: the moment ωn²·GZ/GM would reach {peak:.3g} 1/s², beyond the range of a "
+        "float (a GM in m of a real ship)"
+    )
 
 
 def _warn_degrees(last: float, slope_gm: float | None) -> None:
@@ -188,6 +206,7 @@ class GzRestoring:
         levers = _vector("gz", gz)
         given = None if gm is None else real_number("gm", gm)
         core = _rollcore.CoreGzTable(angles, levers, omega, given)
+        _check_scale(omega, core.gm, given is not None, levers, float(angles[-1]))
         if units == "rad" and angles[-1] > DEGREES_LIMIT:
             _warn_degrees(float(angles[-1]), None if given is not None else core.gm)
         return cls(tuple(angles.tolist()), tuple(levers.tolist()), omega, core.gm)

@@ -66,7 +66,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
-from ._validation import finite_float, float_array, integer, positive_int, real
+from ._validation import finite_float, flag, float_array, integer, positive_int, real
 from .errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from .models import Restoring, RollModel
 from .tables import Table
@@ -217,8 +217,7 @@ def hpm(
                                                                                 max_products),
     }  # fmt: skip
     rtol = _rtol(rtol)
-    if not isinstance(strict, bool):
-        raise InvalidArgumentError(f"strict = {strict!r}: must be True or False")
+    strict = flag("strict", strict)
     core = _rollcore.HpmCore(model._core, x0, v0, order=order, stage=stage, harmonics=k,
                              **limits)  # fmt: skip
     series = HpmSeries(model, x0, v0, order, stage, k, rtol, strict, core)

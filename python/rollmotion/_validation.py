@@ -131,6 +131,13 @@ def integer(name: str, value: Any, *, low: int = 1, high: int = U64_MAX) -> int:
     return number
 
 
+def flag(name: str, value: object) -> bool:
+    """True or False (a numpy bool too), never a truthy string, array or number."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InvalidArgumentError(f"{name} = {value!r}: must be True or False")
+    return bool(value)
+
+
 def positive_int(name: str, value: Any) -> int:
     """``value`` as an int from 1 to 2⁶⁴ − 1."""
     return integer(name, value, low=1)

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _rollcore
-from ._validation import choice, float_array, integer, integers, path_like, shown
+from ._validation import choice, flag, float_array, integer, integers, path_like, shown
 from .errors import InvalidArgumentError
 from .models import Damping, Restoring, RollModel
 from .simulate import simulate
@@ -200,7 +200,7 @@ def published_table(
     Raises
     ------
     InvalidArgumentError
-        ``number`` is neither 1 nor 2.
+        ``number`` is neither 1 nor 2, or ``corrected`` is not True or False.
     """
     import csv  # here, not at the top: they are slow to import and rarely needed
     from importlib import resources
@@ -209,7 +209,7 @@ def published_table(
     text = resources.files("rollmotion").joinpath(f"data/table{number}_published.csv").read_text()
     rows = list(csv.DictReader(text.splitlines()))
     columns = {name: np.array([float(r[name]) for r in rows]) for name in rows[0]}
-    if corrected:
+    if flag("corrected", corrected):
         for (table, name, t), value in PUBLISHED_CORRECTIONS.items():
             if table == number:
                 columns[name][np.isclose(columns["t"], t)] = value

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import finite_float
+from .._validation import finite_float, shown
 from ..errors import InvalidArgumentError, RangeWarning
 from ._components import bilge_keel, eddy, friction, wave
 
@@ -426,7 +426,8 @@ def simplified(
         gm=gm,
     )
     phi, omega = _amplitude_and_frequency(amplitude, natural_frequency)
-    omega_hat = omega * math.sqrt(p["beam"] / (2.0 * p["g"]))
+    with np.errstate(over="ignore"):  # a non-finite ω̂ is refused below, by name
+        omega_hat = omega * math.sqrt(p["beam"] / (2.0 * p["g"]))
     ratios = {
         "Cb": p["cb"],
         "B/d": p["beam"] / p["draft"],
@@ -438,6 +439,7 @@ def simplified(
     if has_bilge_keel:
         ratios["bBK/B"] = p["bilge_keel_breadth"] / p["beam"]
         ratios["lBK/Lpp"] = p["bilge_keel_length"] / p["lpp"]
+    _check_finite_ratios(ratios, p)
     messages = _out_of_range(ratios)
     if messages and strict:
         raise InvalidArgumentError("; ".join(messages) + " (strict=True)")
@@ -544,6 +546,23 @@ def _particulars(**values: Any) -> dict[str, Any]:
             raise InvalidArgumentError(f"gm = {gm}: must be > 0 (m)")
     p["gm"] = gm
     return p
+
+
+def _check_finite_ratios(ratios: dict[str, Any], p: dict[str, Any]) -> None:
+    """Refuses particulars whose ratios overflow (a beam of 5e-324 m, ωn of 1e308 rad/s): the
+    regressions would give inf or NaN, or name their own internal ratio.
+    """
+    for name, value in ratios.items():
+        if np.all(np.isfinite(value)):
+            continue
+        inputs = ", ".join(f"{k} = {shown(float(v))}" for k, v in p.items()
+                           if k in ("lpp", "beam", "draft", "kg", "bilge_keel_length",
+                                    "bilge_keel_breadth"))  # fmt: skip
+        if name == "ω̂":
+            inputs = f"natural_frequency (rad/s) and beam = {shown(float(p['beam']))} m"
+        raise InvalidArgumentError(
+            f"{name} is not finite: the particulars are far outside any hull's ({inputs})"
+        )
 
 
 def _amplitude_and_frequency(

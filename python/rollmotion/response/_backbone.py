@@ -10,11 +10,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import finite_array, path_like, positive_int
+from .._validation import finite_array, flag, path_like, positive_int
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from ..models import RollModel
 from ._balance import Balance, model_terms
-from ._curve import flag, positive_tolerance
+from ._curve import positive_tolerance
 
 if TYPE_CHECKING:
     import pandas

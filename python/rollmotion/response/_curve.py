@@ -8,7 +8,7 @@ import warnings
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import finite_array, finite_float, positive_int
+from .._validation import finite_array, finite_float, flag, positive_int
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError
 from ..models import RollModel
 from ._assemble import assemble
@@ -186,13 +186,6 @@ def positive_tolerance(name: str, value: object) -> float:
     if not tol > 0:
         raise InvalidArgumentError(f"{name} = {tol!r}: a tolerance must be > 0")
     return tol
-
-
-def flag(name: str, value: object) -> bool:
-    """True or False (a numpy bool too), never a truthy string or number."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise InvalidArgumentError(f"{name} = {value!r}: must be True or False")
-    return bool(value)
 
 
 def _check_size(balance: Balance, w: float, amplitude: float | None) -> None:

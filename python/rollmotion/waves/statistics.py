@@ -97,21 +97,50 @@ def _confidence(confidence: Any) -> float:
     return c
 
 
-def _successes(k: ArrayLike, n: int) -> NDArray[np.float64]:
-    """``k`` as an array of integers in [0, n], or an error naming the first that is not."""
-    counts = float_array("k", k, ndim=None, finite=True)
-    bad = np.flatnonzero((counts != np.floor(counts)) | (counts < 0) | (counts > n))
+def _trials(n: ArrayLike) -> NDArray[np.float64]:
+    """``n`` as an array of integers >= 1, or an error naming the first that is not."""
+    if np.ndim(n) == 0:
+        return np.asarray(float(integer("n", n, low=1, high=_MAX_COUNT)))
+    counts = float_array("n", n, ndim=None, finite=True)
+    bad = np.flatnonzero((counts != np.floor(counts)) | (counts < 1))
     if bad.size:
         index = tuple(int(i) for i in np.unravel_index(int(bad[0]), counts.shape))
-        where = f"[{', '.join(map(str, index))}]" if index else ""
         raise InvalidArgumentError(
-            f"k{where} = {shown(np.asarray(k)[index])}: must be an integer from 0 to n = {n}"
+            f"n[{', '.join(map(str, index))}] = {_count(counts[index])}: must be an integer >= 1"
         )
     return counts
 
 
-def clopper_pearson(k: ArrayLike, n: int, confidence: float = 0.95) -> tuple[Any, Any]:
-    """The Clopper–Pearson interval of a binomial proportion k/n (elementwise in k).
+def _successes(k: ArrayLike, n: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``k`` as an array of integers in [0, n] (broadcast with ``n``), or an error naming the
+    first that is not.
+    """
+    counts = float_array("k", k, ndim=None, finite=True)
+    try:
+        counts, trials = np.broadcast_arrays(counts, n)
+    except ValueError:
+        raise InvalidArgumentError(
+            f"k has the shape {counts.shape} and n {n.shape}: they must broadcast"
+        ) from None
+    bad = np.flatnonzero((counts != np.floor(counts)) | (counts < 0) | (counts > trials))
+    if bad.size:
+        index = tuple(int(i) for i in np.unravel_index(int(bad[0]), counts.shape))
+        where = f"[{', '.join(map(str, index))}]" if index else ""
+        raise InvalidArgumentError(
+            f"k{where} = {_count(counts[index])}: must be an integer from 0 to "
+            f"n{where if np.ndim(n) else ''} = {_count(trials[index])}"
+        )
+    return counts
+
+
+def _count(value: float) -> str:
+    """A count as it was given: 3 for 3.0, and other values as they are."""
+    value = float(value)
+    return str(int(value)) if value.is_integer() else shown(value)
+
+
+def clopper_pearson(k: ArrayLike, n: ArrayLike, confidence: float = 0.95) -> tuple[Any, Any]:
+    """The Clopper–Pearson interval of a binomial proportion k/n (elementwise in k and n).
 
     .. math:: [B(\\alpha/2;\\ k, n - k + 1),\\ B(1 - \\alpha/2;\\ k + 1, n - k)]
 
@@ -122,30 +151,31 @@ def clopper_pearson(k: ArrayLike, n: int, confidence: float = 0.95) -> tuple[Any
     ----------
     k : array_like of int
         Successes (capsizes, exceedances), 0 <= k <= n.
-    n : int
-        Trials (realisations), >= 1.
+    n : int or array_like of int
+        Trials (realisations), >= 1; broadcast with ``k`` (one count per bin, say).
     confidence : float
         The interval's confidence level, in (0, 1).
 
     Returns
     -------
     low, high : ndarray or float
-        The interval's ends, of the shape of ``k``.
+        The interval's ends, of the shape of ``k`` and ``n`` broadcast.
 
     Raises
     ------
     InvalidArgumentError
-        ``n`` not an integer >= 1, ``k`` not integers from 0 to n, ``confidence`` not in
-        (0, 1).
+        ``n`` not integers >= 1, ``k`` not integers from 0 to n, shapes that do not
+        broadcast, ``confidence`` not in (0, 1).
     """
     from scipy.stats import beta
 
     alpha = 1.0 - _confidence(confidence)
-    n = integer("n", n, low=1, high=_MAX_COUNT)
-    k_arr = _successes(k, n)
+    trials = _trials(n)
+    k_arr = _successes(k, trials)
+    trials = np.broadcast_to(trials, k_arr.shape)
     with np.errstate(invalid="ignore", divide="ignore"):
-        low = np.where(k_arr > 0, beta.ppf(alpha / 2, k_arr, n - k_arr + 1), 0.0)
-        high = np.where(k_arr < n, beta.ppf(1 - alpha / 2, k_arr + 1, n - k_arr), 1.0)
+        low = np.where(k_arr > 0, beta.ppf(alpha / 2, k_arr, trials - k_arr + 1), 0.0)
+        high = np.where(k_arr < trials, beta.ppf(1 - alpha / 2, k_arr + 1, trials - k_arr), 1.0)
     return low, high
 
 
