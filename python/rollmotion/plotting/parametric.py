@@ -83,7 +83,7 @@ def stability_chart(chart: StabilityChart, path: str | os.PathLike[str] | None =
 def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | None = None, *,
                     chart: bool = True, units: str = "deg") -> Figure:  # fmt: skip
     """Heat maps of the steady roll amplitude, one panel per initial disturbance, capsized cells
-    in black, cells that did not settle (:attr:`~rollmotion.ParametricRollMap.steady` False)
+    in black, cells that did not settle (``ParametricRollMap.steady`` False)
     marked (still growing: a red cross, still decaying: a white dot), with the boundary of the
     linear chart's unstable set drawn over them.
 

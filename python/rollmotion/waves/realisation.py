@@ -337,7 +337,7 @@ class Realisation:
         within it: shorter than its correlation time) has no lag at which to repeat: 0.
 
         The lags are spaced π/(8·ω_max) (ρ within 2 % of its maxima) and ρ is evaluated in
-        blocks of lags as matrix products (:func:`repeat_peak`). At most ``REPEAT_WORK``
+        blocks of lags as matrix products (``repeat_peak``). At most ``REPEAT_WORK``
         (lag, component) pairs are evaluated: a longer record is searched over its first lags
         only, with a warning, and the result is then a lower bound.
 
