@@ -149,10 +149,22 @@ def test_undamped_threshold_is_0_at_ratio_2_over_n() -> None:
     assert not chart.unstable[0].any() and chart.unstable[1, [0, 2]].all()
     # as the docstring says: damping ratios near the rounding at r = 2
     w0 = math.sqrt(K0)
-    for zeta, expected, rtol in ((1e-6, 4e-6, 5e-3), (3e-7, 0.0, 0.0)):
+    for zeta, rtol in ((1e-6, 5e-3), (3e-7, 0.03), (1e-7, 0.25)):
         model = rm.RollModel(rm.Damping(linear=2 * zeta * w0), rm.Restoring(c1=K0))
         h = rm.stability_chart(model, [2.0], [0.0, 0.1]).threshold[0]
-        assert h == pytest.approx(expected, rel=rtol, abs=0.0)
+        assert h == pytest.approx(4 * zeta, rel=rtol, abs=0.0)
+
+
+def test_lightly_damped_threshold_is_not_taken_for_zero() -> None:
+    # review of the fix above: with the rounding shortcut taken for any damping, ζ = 1e-7 gave
+    # threshold 0 at r = 1 and 2 (before: 1.06e-3 and 4.9e-7). A damped column is stable at
+    # a = 0 (margin < 0), so Brent brackets it from there; on another grid, the same threshold
+    model = rm.RollModel(rm.Damping(linear=1e-7), rm.Restoring(c1=0.25))
+    coarse = rm.stability_chart(model, [1.0, 2.0], [0.0, 0.01, 0.1]).threshold
+    fine = rm.stability_chart(model, [1.0, 2.0], [0.0, 5e-4, 2e-3]).threshold
+    assert np.all(coarse > 0) and np.all(fine > 0)
+    np.testing.assert_allclose(coarse, fine, rtol=0.01)
+    assert coarse[1] == pytest.approx(4 * 1e-7, rel=0.25)  # 4ζ, ζ = d1/(2ω0) = 1e-7
 
 
 @pytest.mark.parametrize("zeta", [1e-2, 1e-3, 1e-4])

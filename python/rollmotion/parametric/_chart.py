@@ -337,13 +337,14 @@ class StabilityChart:
         max|μ| = 1, and smooth there) in the amplitude, bracketed by the first unstable row of
         the grid and the row below it (or 0), to 1e-12 in the amplitude where the margin
         crosses zero with a slope; each evaluation is a run of the Rust kernel. A column
-        unstable at amplitude 0 (d1 < 0), or whose margin at amplitude 0 is zero to within its
-        rounding, 1e-12·(1 + e^(-d1·T)) (undamped exactly at r = 2/n, where the tongue touches
-        a = 0), has threshold 0. Near a = 0 the margin of the n-th tongue is flat (of order
-        a^(2n) less a term in d1²), so there its rounding (about 5e-14), not Brent, limits the
-        threshold: undamped, Brent from a = 0 would return 3e-7 at r = 2 and 6e-4 at r = 1
-        instead of 0; at r = 2 a damping ratio ζ below about 4e-7 gives 0 and one of 1e-6 a
-        threshold within 0.5 % of 4ζ.
+        unstable at amplitude 0 (d1 < 0, or a margin >= 0 there), or an undamped one whose
+        margin at amplitude 0 is zero to within its rounding, 1e-12·(1 + e^(-d1·T)) (exactly
+        at r = 2/n, where the tongue touches a = 0), has threshold 0. Near a = 0 the margin of
+        the n-th tongue is flat (of order a^(2n) less a term in d1²), so there its rounding
+        (about 5e-14), not Brent, limits the threshold: undamped, Brent from a = 0 would
+        return 3e-7 at r = 2 and 6e-4 at r = 1 instead of 0; damped at r = 2, a damping ratio
+        ζ of 1e-6 gives a threshold within 0.5 % of 4ζ, 3e-7 within 3 %, 1e-7 within 25 %,
+        and below that the rounding dominates (ζ = 1e-8: 7 times 4ζ).
         """
         cached = self.__dict__.get("_threshold_cache")
         if cached is None:
@@ -536,6 +537,16 @@ def _quantised(steps: int) -> int:
     return int(min(-(-steps // grain) * grain, _MAX_STEPS))
 
 
+def _unstable_at_zero(margin: float, damping: float, liouville: float) -> bool:
+    """Whether the upright state is unstable (or neutral) already at a = 0: the margin there is
+    >= 0; for an undamped model at r = 2/n it is 0 up to RK4's rounding (-3e-14 to -5e-14
+    measured), which is no bracket end for Brent. A damped one, however lightly, is stable at 0
+    (margin < 0) and has its threshold above (ζ = 1e-7: about 4ζ at r = 2, 1e-3 at r = 1).
+    """
+    rounding = 1e-12 * (1.0 + float(liouville))
+    return margin >= 0.0 or (damping == 0.0 and margin >= -rounding)
+
+
 def _thresholds(chart: StabilityChart) -> FloatArray:
     """:attr:`StabilityChart.threshold`: Brent's method per column, on the Rust monodromy."""
     from scipy.optimize import brentq
@@ -564,10 +575,7 @@ def _thresholds(chart: StabilityChart) -> FloatArray:
 
         hi = float(amp[i])
         lo = float(amp[i - 1]) if i > 0 else 0.0
-        # at a = 0 the margin of an undamped column at r = 2/n is 0 up to RK4's rounding
-        # (-3e-14 to -5e-14 measured), not a bracket end Brent should start from
-        rounding = 1e-12 * (1.0 + float(liouville[j]))
-        if hi == 0.0 or (lo == 0.0 and margin(0.0) >= -rounding):
+        if hi == 0.0 or (lo == 0.0 and _unstable_at_zero(margin(0.0), chart.damping, liouville[j])):
             out[j] = 0.0
             continue
         out[j] = brentq(margin, lo, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
