@@ -111,3 +111,12 @@ def test_head_seas_with_wavelength_equal_to_length_reach_the_principal_resonance
     speeds = np.linspace(0.0, 6.0, 7)
     ratio = rm.waves.encounter_frequency(w, speeds, 180.0) / w0
     assert np.all(np.diff(ratio) > 0) and ratio[0] == pytest.approx(w / w0)
+
+
+def test_a_reversed_table_names_the_angle_first():
+    # review: crest[0] was checked before angle, so a reversed table was told "crest[0] = 0.05"
+    angle = np.arange(0, 61, 10.0)[::-1]  # deg, from 60 down to 0
+    crest = [0.05, 0.08, 0.15, 0.18, 0.15, 0.08, 0.0]  # GZ (m) at those angles
+    trough = [0.5, 0.7, 0.78, 0.7, 0.5, 0.25, 0.0]
+    with pytest.raises(rm.InvalidArgumentError, match=r"angle\[0\] = 60.0: must be 0"):
+        rm.Restoring.gz_in_waves(angle, crest, trough, natural_period=20.0, units="deg")

@@ -311,7 +311,10 @@ class _Check:
 
     def _named(self, runs: NDArray[np.intp], cells: tuple[FloatArray, ...]) -> str:
         """The runs, the largest relative change first (five of them): r, a, x0 and both maxima."""
-        relative = np.abs(self.second - self.first) / np.maximum(self.first, self.second)
+        larger = np.maximum(self.first, self.second)
+        change = np.abs(self.second - self.first)
+        # a run at rest (x0 = v0 = 0) beside the named ones: 0/0, ranked last
+        relative = np.divide(change, larger, out=np.zeros_like(change), where=larger > 0)
         worst = runs[np.argsort(-relative[runs], kind="stable")]
         shown = "; ".join(
             f"r = {cells[0][k]:.4g}, a = {cells[1][k]:.4g}, x0 = {cells[2][k]:.4g} rad: "
@@ -345,11 +348,13 @@ class _Check:
                 + " (raise t_end and settle)"
             )
         if short.any():
+            halves = (f"each half of t = {settle:g}..{t_end:g} s lasts {self.window:.4g} s"
+                      if self.window > 0 else
+                      f"t = {settle:g}..{t_end:g} s is too short to halve")  # fmt: skip
             parts.append(
-                f"{int(short.sum())} of {total} runs were not checked: each half of t = "
-                f"{settle:g}..{t_end:g} s lasts {self.window:.4g} s, less than their period (up "
-                f"to {float(np.max(self.need[short])):.4g} s: the natural period, two encounter "
-                f"periods, the wave period) (give a longer t_end - settle)"
+                f"{int(short.sum())} of {total} runs were not checked: {halves}, less than "
+                f"their period (up to {float(np.max(self.need[short])):.4g} s: the natural "
+                "period, two encounter periods, the wave period) (give a longer t_end - settle)"
             )
         if parts:
             message = "; also ".join(parts)

@@ -126,6 +126,10 @@ def gz_in_waves(
     angles = float_array("angle", angle, finite=False)  # the core checks the values
     crest_a = float_array("crest", crest)
     trough_a = float_array("trough", trough)
+    if angles.size and angles[0] != 0.0:  # before crest[0]: a reversed table's cause is here
+        raise InvalidArgumentError(
+            f"angle[0] = {float(angles[0])!r}: must be 0 (the table starts upright, increasing)"
+        )
     for name, values in (("crest", crest_a), ("trough", trough_a)):
         if values.size != angles.size:
             raise InvalidArgumentError(
