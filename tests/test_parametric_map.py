@@ -259,3 +259,13 @@ def test_settle_is_checked_after_its_rounding(dt: float, settle: float) -> None:
     with pytest.raises(rm.InvalidArgumentError, match=rf"settle = {settle}: rounded to a "
                        rf"multiple of dt = {dt} it is 1\.\d+, not < t_end \(1\.0\)"):  # fmt: skip
         rm.parametric_roll(GROWING_SHIP, [2.0], [0.3], t_end=1.0, dt=dt, settle=settle)
+
+
+def test_a_run_at_rest_beside_an_unsettled_one_gives_no_runtime_warning():
+    # review: x0 = 0 (max|x| 0 in both halves) made the ranking of the named runs 0/0
+    ship = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25, c3=-0.1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        with pytest.warns(rm.ConvergenceWarning, match="1 of 2 runs did not settle"):
+            rm.parametric_roll(ship, [2.0], [0.15], x0=[0.0, 0.01], t_end=150.0, dt=0.05,
+                               settle=100.0)  # fmt: skip
