@@ -401,17 +401,25 @@ def test_a_sweep_warns_when_its_realisations_repeat():
      (100, 30.0), (37, 1234.5)],
 )  # fmt: skip
 @pytest.mark.parametrize("amplitudes", ["equal", "rayleigh"])
-def test_the_sweeps_repeat_check_is_that_of_the_realisation(components, duration, amplitudes):
+def test_the_sweeps_repeat_check_is_the_direct_sum(components, duration, amplitudes):
     """Blocks of lags by the angle-addition formula (two matrix products) against the direct
-    sum of Realisation.repeat_correlation over the same lags."""
+    sum ρ(τ) = Σa²·cos(ωτ)/Σa² on the same lags, written out here."""
     from rollmotion.waves.realisation import repeat_peak
 
     for seed in (1, 2):
         sea = rm.waves.Seaway(SEA.excitation, seed=seed, components=components,
                               amplitudes=amplitudes)  # fmt: skip
         real = sea.realisation(3, duration, check=False)
-        fast, _ = repeat_peak(real.amplitude, real.frequency, duration)
-        assert fast == pytest.approx(real.repeat_correlation(), abs=1e-12)
+        weights = real.amplitude**2 / np.sum(real.amplitude**2)
+        dtau = math.pi / (8 * np.max(real.frequency))
+        tau = np.arange(int(duration / dtau) + 1) * dtau
+        rho = np.cos(np.multiply.outer(tau, real.frequency)) @ weights
+        below = np.flatnonzero(rho < 0.5)
+        rest = rho[2 * below[0] :] if below.size else np.empty(0)
+        expected = max(0.0, float(rest.max())) if rest.size else 0.0
+        fast, searched = repeat_peak(real.amplitude, real.frequency, duration)
+        assert fast == pytest.approx(expected, abs=1e-12)
+        assert searched == duration
 
 
 def test_the_repeat_check_of_one_component_is_its_cosine():
@@ -452,3 +460,30 @@ def test_the_seaways_tiles_count_towards_max_bytes():
     with pytest.raises(rm.OutputTooLargeError, match=r"^sea\.components = 1000000: .* \(5\.744 "):
         rm.sweep(SOFT, np.zeros(2), 0.0, t_end=1.0, dt=0.1, threads=1,
                  sea=dataclasses.replace(sea, components=10**6))  # fmt: skip
+
+
+def test_a_model_of_another_stiffness_than_the_beam_sea_is_refused():
+    """Review of the audit fix: params['c1'] was refused, but a model of another c1 on the same
+    seaway ran with the wave moment of the first ship (a factor 2 in roll rms)."""
+    stiff = SOFT.replace(c1=0.8)
+    with pytest.raises(
+        rm.InvalidArgumentError, match=r"model: its stiffness at upright .* differs"
+    ):
+        rm.sweep(stiff, np.zeros(2), 0.0, t_end=60.0, dt=0.05, sea=SEA)
+
+
+@pytest.mark.parametrize("case", ["warmup", "parametric"])
+def test_a_seaway_sweep_the_core_refuses_leaves_the_store_unclaimed(case, tmp_path):
+    """Review: the seaway kernel's own checks ran after the store had written its manifest."""
+    store = tmp_path / "store"
+    model, sea = SOFT, SEA
+    if case == "warmup":
+        sea = dataclasses.replace(SEA, warmup=50.0)
+    else:
+        model = rm.RollModel(SOFT.damping, SOFT.restoring, parametric=rm.Parametric(0.2, 1.0))
+    with pytest.raises(rm.InvalidArgumentError, match=r"warmup = 50|model\.parametric"):
+        rm.sweep(model, np.zeros(8), 0.0, t_end=20.0, dt=0.1, sea=sea, store=store)
+    assert not store.exists() or not any(store.iterdir())
+    done = rm.sweep(SOFT, np.zeros(8), 0.0, t_end=20.0, dt=0.1, sea=SEA, store=store)
+    assert np.array_equal(done.roll_rms, rm.sweep(SOFT, np.zeros(8), 0.0, t_end=20.0, dt=0.1,
+                                                  sea=SEA).roll_rms)  # fmt: skip

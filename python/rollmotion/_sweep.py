@@ -282,7 +282,7 @@ def sweep(
         return _result(out, model, run)
     if store is not None:
         # every value the core checks, checked before the store claims the folder
-        _check_values(model, x0_arr, v0_arr, param_arrays, kwargs)
+        _check_values(model, x0_arr, v0_arr, param_arrays, kwargs, sea)
     block = _block_size(block_size, store, client, n, steps)
     blocks = [(s, min(s + block, n)) for s in range(0, n, block)]
     chunks = _Blocks(model, x0_arr, v0_arr, param_arrays, kwargs, blocks, store, sea)
@@ -318,12 +318,18 @@ def _check_values(
     v0: FloatArray,
     params: list[tuple[str, FloatArray]],
     kwargs: dict[str, Any],
+    sea: Seaway | None,
 ) -> None:
     """The core's checks of every input (lengths, finite values, names the model has, ranges)
-    without a step: a sweep of t_end = 0, whose outputs are the size of the summaries.
+    without a step: a sweep of t_end = 0, whose outputs are the size of the summaries; in a
+    seaway, also the seaway kernel's own checks (a parametric term, the params it cannot vary,
+    the warm-up), on no trajectory.
     """
     check = {**kwargs, "t_end": 0.0, "keep_every": None}
     _rollcore.sweep(model._core, x0, v0, params=params, **check)
+    if sea is not None:
+        none = [(name, values[:0]) for name, values in params]
+        _kernel(model, sea, 0, x0[:0], v0[:0], none, kwargs)
 
 
 def _check_sea(sea: Any, model: RollModel, t_end: float) -> None:
@@ -336,6 +342,18 @@ def _check_sea(sea: Any, model: RollModel, t_end: float) -> None:
             f"model.forcing = {model.forcing!r}: must be None with sea= (the seaway is the "
             "wave moment)"
         )
+    k0 = sea.excitation.parameters.get("k0")
+    if k0 is not None:
+        from .waves import restoring_stiffness
+
+        k = restoring_stiffness(model)
+        if abs(k - k0) > 1e-12 * abs(k0):
+            raise InvalidArgumentError(
+                f"model: its stiffness at upright {shown(k)} 1/s² differs from the k0 = "
+                f"{shown(float(k0))} 1/s² the seaway's excitation F = k0·r·α was built for "
+                "by beam_sea, so the ship would meet the wave moment of another ship (build the "
+                "excitation with beam_sea(spectrum, model))"
+            )
     if sea.duration is not None and t_end > sea.duration:
         raise InvalidArgumentError(
             f"t_end = {t_end}: longer than the seaway's duration ({sea.duration:g} s), the "
