@@ -392,3 +392,15 @@ def test_seaway_realisation_still_takes_check():
         warnings.simplefilter("error")
         r = W.Seaway(EXC, seed=1, components=2).realisation(0, duration=2000.0, check=False)
     assert len(r) == 2
+
+
+def test_counts_given_as_integral_floats_are_counts():
+    # review: clopper_pearson(1, 3.0) and garwood(3.0) worked before the audit fix, and an
+    # array of floats is accepted; 3.5 is still refused
+    assert W.clopper_pearson(1, 3.0) == W.clopper_pearson(1, 3)
+    assert W.clopper_pearson(1, np.float64(7)) == W.clopper_pearson(1, 7)
+    assert W.garwood(3.0) == W.garwood(3)
+    with pytest.raises(rm.InvalidArgumentError, match=r"n = 3\.5"):
+        W.clopper_pearson(1, 3.5)
+    with pytest.raises(rm.InvalidArgumentError, match=r"k = 2\.5"):
+        W.garwood(2.5)

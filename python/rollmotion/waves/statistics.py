@@ -97,10 +97,23 @@ def _confidence(confidence: Any) -> float:
     return c
 
 
+def _whole(value: Any) -> Any:
+    """A float of integral value (3.0, np.float64(7): a count summed from a float column) as
+    the int it is; anything else as it is, for :func:`integer` to take or refuse by name.
+    """
+    if (
+        isinstance(value, float | np.floating)
+        and math.isfinite(value)
+        and float(value).is_integer()
+    ):
+        return int(value)
+    return value
+
+
 def _trials(n: ArrayLike) -> NDArray[np.float64]:
     """``n`` as an array of integers >= 1, or an error naming the first that is not."""
     if np.ndim(n) == 0:
-        return np.asarray(float(integer("n", n, low=1, high=_MAX_COUNT)))
+        return np.asarray(float(integer("n", _whole(n), low=1, high=_MAX_COUNT)))
     counts = float_array("n", n, ndim=None, finite=True)
     bad = np.flatnonzero((counts != np.floor(counts)) | (counts < 1))
     if bad.size:
@@ -204,7 +217,7 @@ def garwood(k: int, confidence: float = 0.95) -> tuple[float, float]:
     from scipy.stats import chi2
 
     alpha = 1.0 - _confidence(confidence)
-    events = float(integer("k", k, low=0, high=_MAX_COUNT))  # scipy takes floats, not big ints
+    events = float(integer("k", _whole(k), low=0, high=_MAX_COUNT))  # scipy takes floats
     low = 0.0 if events == 0 else float(chi2.ppf(alpha / 2, 2 * events)) / 2.0
     high = float(chi2.ppf(1 - alpha / 2, 2 * events + 2)) / 2.0
     return low, high
