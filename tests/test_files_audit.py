@@ -83,3 +83,14 @@ def test_a_folder_as_the_target_is_an_error_naming_it(tmp_path: Path):
     (tmp_path / "file").write_text("")
     with pytest.raises(rm.InvalidArgumentError, match=r"its folder '.*/file' is not a folder"):
         atomic_write_text(tmp_path / "file" / "x.csv", "x\n")
+
+
+@pytest.mark.parametrize("path", [3, None, b"x.csv", ""])
+def test_every_writer_names_a_path_that_is_not_one(path):
+    # review: the path check was at five call sites; Spectrum.to_csv(3) and .plot(3) still
+    # raised a bare TypeError. It is now in the one helper every writer goes through.
+    spectrum = rm.waves.jonswap(4.0, 10.0)
+    writers = (spectrum.to_csv,) if path is None else (spectrum.to_csv, spectrum.plot)
+    for write in writers:  # plot(None) returns the figure unsaved
+        with pytest.raises(rm.InvalidArgumentError, match=r"path = .*: must be a path"):
+            write(path)

@@ -14,6 +14,7 @@ import stat
 import tempfile
 from pathlib import Path
 
+from ._validation import path_like
 from .errors import InvalidArgumentError
 
 
@@ -42,7 +43,7 @@ def _mode_for(target: Path) -> int:
 
 
 def _checked_target(path: str | os.PathLike[str]) -> Path:
-    target = Path(path)
+    target = path_like("path", path)  # every writer's check: 3 or None is named, not a TypeError
     shown = repr(os.fspath(path))
     if target.is_dir():
         raise InvalidArgumentError(f"path = {shown}: is a folder; give a file's name in it")
@@ -73,7 +74,7 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     Raises
     ------
     InvalidArgumentError
-        ``path`` is a folder, or its folder does not exist (it is not created).
+        ``path`` is not a path, is a folder, or its folder does not exist (it is not created).
     OSError
         The file cannot be written (the message names ``path``).
     """
@@ -114,7 +115,7 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     Raises
     ------
     InvalidArgumentError
-        ``path`` is a folder, or its folder does not exist (it is not created).
+        ``path`` is not a path, is a folder, or its folder does not exist (it is not created).
     OSError
         The file cannot be written (the message names ``path``).
     """

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 from .._files import atomic_write_bytes
 from .._optional import require
+from .._validation import path_like
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -50,9 +51,12 @@ def save_figure(figure: Figure, path: str | os.PathLike[str], dpi: int = 120) ->
     ------
     MissingDependencyError
         matplotlib is not installed (the extra ``[plot]``).
+    InvalidArgumentError
+        ``path`` is not a path, is a folder, or its folder does not exist.
     OSError
         ``path`` cannot be written.
     """
+    path = path_like("path", path)
     buffer = io.BytesIO()
     suffix = os.fspath(path).rsplit(".", 1)[-1].lower()
     figure.savefig(buffer, dpi=dpi, format=suffix if suffix in {"png", "pdf", "svg"} else "png",

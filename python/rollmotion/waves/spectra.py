@@ -386,6 +386,8 @@ class Spectrum:
 
         Raises
         ------
+        InvalidArgumentError
+            ``path`` is not a path, is a folder, or its folder does not exist.
         OSError
             ``path`` cannot be written.
         """
