@@ -87,3 +87,15 @@ def test_csv_path_must_be_a_path(path):
     # it was a TypeError from os.fspath or pathlib
     with pytest.raises(rm.InvalidArgumentError, match=r"path = .*: must be a path"):
         unit_table().to_csv(path)
+
+
+def test_a_note_with_any_line_break_stays_in_comment_lines():
+    # review: a lone "\r" in a note left a line that pandas.read_csv(comment="#") read as data
+    pd = pytest.importorskip("pandas")
+    import io
+
+    table = rm.Table.from_columns("T", {"a": [1.0], "b": [2.0]}, notes=["x\ry", "p\r\nq\nr"])
+    text = table.to_csv()
+    assert all(line.startswith("#") for line in text.splitlines()[1:-1])
+    frame = pd.read_csv(io.StringIO(text), comment="#")
+    assert frame.shape == (1, 2) and frame["a"][0] == 1.0 and frame["b"][0] == 2.0

@@ -243,7 +243,9 @@ class Table:
         lines = [f"# {line}" for line in self.title.splitlines() or [""]]
         if self.units:
             lines.append("# units: " + ", ".join(f"{n} {u}" for n, u in self.units.items()))
-        lines += [f"# note: {note}".replace("\n", "\n#   ") for note in self.notes]
+        for note in self.notes:  # any line break (\r too) continues the note on a # line
+            first, *rest = note.splitlines() or [""]
+            lines += [f"# note: {first}", *(f"#   {line}" for line in rest)]
         return lines
 
     def to_pandas(self) -> pandas.DataFrame:

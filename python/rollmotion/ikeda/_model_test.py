@@ -170,7 +170,7 @@ class DecayComparison:
 
         Its notes hold the scale, the fitted d1 and d2, the conventions, the particulars at
         both scales and every RangeWarning of the estimate; ``table().to_csv(path)`` writes
-        them as ``#`` lines above the header (read it back with
+        them as ``#`` lines after the header (read it back with
         ``pandas.read_csv(path, comment="#")``, see :meth:`rollmotion.Table.to_csv`).
         """
         from ..tables import Table

@@ -227,7 +227,7 @@ class IkedaDamping:
     def to_csv(self, path: str | os.PathLike[str] | None = None) -> str:
         """The columns as CSV, full precision; written atomically when ``path`` is given.
 
-        Comment lines (``#``) above the header carry the title, the columns' units, the
+        Comment lines (``#``) after the header carry the title, the columns' units, the
         conventions (B̂44, OG), the particulars and every RangeWarning of the estimate (see
         :meth:`rollmotion.Table.to_csv`); read it back with
         ``pandas.read_csv(path, comment="#")`` or
