@@ -272,3 +272,22 @@ def test_help_gives_the_unit_of_every_coefficient(command):
         found = re.search(rf"{re.escape(option)} \S+ (.*?)(?= --|$)", text)
         assert found is not None, option
         assert unit in found.group(1), (option, found.group(1))
+
+
+def test_the_csv_readers_skip_comment_lines_and_count_lines_of_the_file(tmp_path):
+    # review: read_decay skips the "#" lines rollmotion writes, the CLI's readers did not, and
+    # the gz_table reader numbered the lines after dropping blank ones
+    (tmp_path / "gz.csv").write_text(
+        "angle,gz\n# units: angle deg, gz m\n0,0\n\n10,0.17\n20,0.36\n30,x\n"
+    )
+    (tmp_path / "ship.toml").write_text(
+        '[damping]\nlinear = 0.02\n[restoring]\ngz_table = "gz.csv"\nunits = "deg"\n'
+        "natural_period = 12.0\n"
+    )
+    result = run("simulate", "--config", "ship.toml", "--t-end", "1", "--dt", "0.5", cwd=tmp_path)
+    assert result.returncode != 0
+    assert "line 7, gz = 'x': not a number" in result.stderr
+    (tmp_path / "init.csv").write_text("x0,v0\n# two states\n0.1,0\n0.2,0\n")
+    result = run("sweep", "--c1", "1", "--initial", "init.csv", "--t-end", "1", "--dt", "0.5",
+                 cwd=tmp_path)  # fmt: skip
+    assert result.returncode == 0, result.stderr

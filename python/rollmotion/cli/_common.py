@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from . import _model
-from ._model import COEFFICIENT_OPTIONS, MODEL_SCHEMA, CommandError, add_model_options
+from ._model import COEFFICIENT_OPTIONS, MODEL_SCHEMA, CommandError, add_model_options, csv_rows
 
 __all__ = ["COEFFICIENT_OPTIONS", "RUN_OPTIONS", "TOML_SCHEMA", "CommandError", "Parser",
            "add_model_options", "model_from", "read_config", "read_toml"]  # fmt: skip
@@ -312,8 +312,7 @@ def read_initial(path: Path, coefficients: tuple[str, ...]) -> dict[str, Any]:
     where = f"--initial {path}"
     try:
         with path.open(newline="", encoding="utf-8-sig") as handle:
-            rows = [(n, row) for n, row in enumerate(csv.reader(handle), start=1)
-                    if any(cell.strip() for cell in row)]  # fmt: skip
+            rows = csv_rows(handle)
     except (OSError, UnicodeDecodeError, csv.Error) as err:
         raise CommandError(f"{where}: cannot be read ({err})") from None
     if not rows:

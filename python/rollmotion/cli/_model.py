@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -140,22 +141,34 @@ def _gz_restoring(args: argparse.Namespace, table: dict[str, Any], coefficients:
                              units=table.get("units", "rad"))  # fmt: skip
 
 
+def csv_rows(handle: Iterable[str]) -> list[tuple[int, list[str]]]:
+    """The rows of a CSV file with their line numbers in it, without blank rows and ``#``
+    comment lines (as rollmotion's own CSV files carry their units and notes).
+    """
+    reader = csv.reader(handle)
+
+    def kept(row: list[str]) -> bool:
+        return any(cell.strip() for cell in row) and not row[0].lstrip().startswith("#")
+
+    return [(reader.line_num, row) for row in reader if kept(row)]
+
+
 def _read_columns(path: Path, names: tuple[str, str]) -> tuple[list[float], list[float]]:
     """Two named columns of numbers from the CSV file at ``path`` (a header row first)."""
     where = f"[restoring] gz_table = {str(path)!r}"
     try:
         with path.open(newline="", encoding="utf-8") as handle:
-            rows = [row for row in csv.reader(handle) if row and any(c.strip() for c in row)]
-    except (OSError, UnicodeDecodeError) as err:
+            rows = csv_rows(handle)
+    except (OSError, UnicodeDecodeError, csv.Error) as err:
         raise CommandError(f"{where}: {getattr(err, 'strerror', None) or err}") from None
-    header = [cell.strip() for cell in rows[0]] if rows else []
+    header = [cell.strip() for cell in rows[0][1]] if rows else []
     absent = [name for name in names if name not in header]
     if absent:
         found = ", ".join(header) or "none"
         raise CommandError(f"{where}: no column {absent[0]!r} (columns: {found}; set "
                            "angle_column / gz_column)")  # fmt: skip
     columns: tuple[list[float], list[float]] = ([], [])
-    for line, row in enumerate(rows[1:], start=2):
+    for line, row in rows[1:]:
         for index, name in enumerate(names):
             cell = row[header.index(name)].strip() if header.index(name) < len(row) else ""
             try:
