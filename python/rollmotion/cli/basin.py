@@ -6,13 +6,10 @@ import argparse
 import math
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from . import _common
 from ._common import add_grid_options, add_model_options, grid_ranges, model_from
-
-if TYPE_CHECKING:
-    from ..basin import SafeBasin
 
 
 def add(sub: Any) -> None:
@@ -39,9 +36,7 @@ def _basin(args: argparse.Namespace) -> int:
     x_range, v_range = grid_ranges(args, model)
     basin = safe_basin(model, x_range, v_range, n=tuple(args.n), t_end=args.t_end, dt=args.dt,
                        capsize_angle=args.capsize_angle)  # fmt: skip
-    without_well = basin.in_safe_well(0.0, 0.0) is None  # no angle of vanishing stability
-    if without_well:
-        basin = _without_well(basin)
+    if basin.in_safe_well(0.0, 0.0) is None:  # no angle of vanishing stability: integrity NaN
         integrity = "integrity n/a (no safe well: the model has no angle of vanishing stability)"
     elif math.isnan(basin.integrity):
         integrity = ("integrity n/a (no grid point lies in the safe well: widen --x-range and "
@@ -53,20 +48,3 @@ def _basin(args: argparse.Namespace) -> int:
         basin.plot(args.plot)
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0
-
-
-def _without_well(basin: SafeBasin) -> SafeBasin:
-    """``basin`` with a NaN integrity, for a model without a safe well: the plot's title shows
-    the integrity, and ``SafeBasin.integrity`` raised there before it returned NaN (this copy
-    keeps the plot working with either).
-    """
-    import dataclasses
-
-    from ..basin import SafeBasin
-
-    class _NoWell(SafeBasin):
-        @property
-        def integrity(self) -> float:
-            return math.nan
-
-    return _NoWell(**{f.name: getattr(basin, f.name) for f in dataclasses.fields(basin)})
