@@ -681,3 +681,20 @@ def test_particulars_whose_ratios_overflow_are_refused_by_name(kwargs, match):
         warnings.simplefilter("ignore", rm.RangeWarning)
         with pytest.raises(rm.InvalidArgumentError, match=match):
             rm.ikeda.simplified(**{**hull, **kwargs})
+
+
+@pytest.mark.parametrize(
+    ("component", "kwargs"),
+    [
+        (eddy, {"beam_draft": 4.0, "cb": 1e-300, "cmid": 0.98, "og_draft": -0.2,
+                "omega_hat": 0.5, "amplitude": 0.1}),
+        (wave, {"beam_draft": 4.0, "cb": 0.65, "cmid": 0.98, "og_draft": -1e300,
+                "omega_hat": 0.5}),
+    ],
+)  # fmt: skip
+def test_a_component_beyond_a_floats_range_is_refused_naming_its_arguments(component, kwargs):
+    # review: the domain checks let these through as -inf and inf
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        with pytest.raises(rm.InvalidArgumentError, match=r"gives non-finite values for .*cb ="):
+            component(**kwargs)

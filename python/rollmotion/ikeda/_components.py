@@ -30,13 +30,14 @@ and warns.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import float_array
+from .._validation import float_array, shown
 from ..errors import InvalidArgumentError
 
 __all__ = ["bilge_keel", "eddy", "friction", "wave"]
@@ -96,6 +97,35 @@ def _inputs(**named: ArrayLike) -> list[FloatArray]:
     return arrays
 
 
+class NonFiniteComponent(InvalidArgumentError):
+    """A component regression that gives inf or NaN (its arguments far outside any hull's)."""
+
+    def __init__(self, component: str, message: str) -> None:
+        super().__init__(message)
+        self.component = component
+
+
+def _finite(component: Callable[..., FloatArray]) -> Callable[..., FloatArray]:
+    """``component`` whose value, non-finite for arguments far outside any hull's (cb = 1e-300:
+    eddy = -inf; og_draft = -1e300: wave = inf), is an error naming them instead.
+    """
+
+    @functools.wraps(component)
+    def checked(**named: ArrayLike) -> FloatArray:
+        with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+            value = component(**named)
+        if np.all(np.isfinite(value)):
+            return value
+        given = ", ".join(f"{name} = {shown(arg)}" for name, arg in named.items())
+        raise NonFiniteComponent(
+            component.__name__,
+            f"{component.__name__}: the regression gives non-finite values for {given}: they "
+            "are far outside any hull's",
+        )
+
+    return checked
+
+
 def _poly(coefficients: Sequence[float], x: ArrayLike) -> FloatArray:
     """Σ c_k·x^(n-k) for coefficients c_0..c_n from the highest power down (Horner)."""
     x = np.asarray(x, dtype=np.float64)
@@ -117,6 +147,7 @@ def _poly_rows(rows: Sequence[Sequence[float]], inner: ArrayLike, outer: ArrayLi
 
 
 # -- friction ----------------------------------------------------------------------------------
+@_finite
 def friction(
     *,
     lpp: ArrayLike,
@@ -263,6 +294,7 @@ _AA3_NONIC = (-1.05584, 12.688, -63.70534, 172.84571, -274.05701, 257.68705, -14
 _AA3_CONSTANT = (-0.0495, 0.4518, -0.61655)  # Q, in B/d
 
 
+@_finite
 def wave(
     *,
     beam_draft: ArrayLike,
@@ -325,6 +357,7 @@ def wave(
 
 
 # -- eddy --------------------------------------------------------------------------------------
+@_finite
 def eddy(
     *,
     beam_draft: ArrayLike,
@@ -400,6 +433,7 @@ def eddy(
 
 
 # -- bilge keel --------------------------------------------------------------------------------
+@_finite
 def bilge_keel(
     *,
     beam_draft: ArrayLike,

@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import finite_float, shown
 from ..errors import InvalidArgumentError, RangeWarning
-from ._components import bilge_keel, eddy, friction, wave
+from ._components import NonFiniteComponent, bilge_keel, eddy, friction, wave
 
 if TYPE_CHECKING:
     import pandas
@@ -453,9 +453,14 @@ def simplified(
         "og_draft": ratios["OG/d"],
         "omega_hat": omega_hat,
     }
-    with np.errstate(all="ignore"):  # overflow is reported below, by name
-        components = _components(p, hull, ratios, phi, omega, has_bilge_keel)
     described = ", ".join(f"{k} = {_span(v)}" for k, v in ratios.items())
+    try:
+        components = _components(p, hull, ratios, phi, omega, has_bilge_keel)
+    except NonFiniteComponent as err:  # told in the hull's ratios, not the regression's inputs
+        raise InvalidArgumentError(
+            f"the {err.component} regression gives non-finite values for these particulars "
+            f"({described}): they are far outside its range"
+        ) from None
     for name, values in components.items():
         if not np.all(np.isfinite(values)):
             raise InvalidArgumentError(
