@@ -5,6 +5,7 @@ against scipy's DOP853."""
 from __future__ import annotations
 
 import dataclasses
+import warnings
 
 import numpy as np
 import pytest
@@ -199,3 +200,39 @@ def test_a_separate_varying_restoring_r1_against_dop853():
                     rtol=1e-12, atol=1e-14)  # fmt: skip
     reference = np.sort_complex(np.linalg.eigvals(out.y[:, -1].reshape(2, 2)))
     np.testing.assert_allclose(np.sort_complex(curve.multipliers[i]), reference, atol=1e-7)
+
+
+@pytest.mark.parametrize(
+    ("damping", "band"),
+    [(0.02, (0.1, 200.0)), (0.02, (0.01, 1000.0)), (0.0749, (0.01, 1000.0))],
+)
+def test_branch_points_are_found_on_wide_ranges(damping, band):
+    """The upright state's branch points are scanned on a geometric grid finer than the
+    principal tongue (We ≈ 2·ω0·(1 ± h/4), narrowed by damping): over 0.1..200 and 0.01..1000
+    rad/s (a linear 401-point scan has a spacing wider than the tongue there) both edges are
+    found, also of a tongue only 0.9 % wide just above its damping threshold (d1 = 0.0749 against
+    h·ω0/2 = 0.075). The edges are checked against the chart's thresholds (a = 0.3 there, and
+    unstable just inside, stable just outside) and against DOP853's monodromy of the linear
+    Mathieu equation, det(M - I) = 0 over two encounter periods."""
+    model = rm.RollModel(rm.Damping(linear=damping), rm.Restoring(c1=0.25, c3=0.2),
+                         parametric=Parametric(0.3, 1.0))  # fmt: skip
+    with warnings.catch_warnings():  # the curves reach the amplitude limit far above the tongue
+        warnings.simplefilter("ignore")
+        curve = rm.frequency_response(model, band)
+    assert len(curve.bifurcations) == 2
+    lo, hi = curve.bifurcations
+    omega0 = 0.5
+    if damping == 0.02:  # the tongue of the review's reproducers: 0.926..1.071 rad/s
+        assert lo == pytest.approx(0.92629, abs=1e-5) and hi == pytest.approx(1.07059, abs=1e-5)
+    assert 0.9 < lo < 1.0 < hi < 1.1 and hi - lo > 0.005
+    chart = rm.stability_chart(model, [lo / omega0, hi / omega0], [0.0, 0.6])
+    np.testing.assert_allclose(chart.threshold, 0.3, rtol=1e-6)
+    ratios = np.array([lo * (1 - 1e-4), lo * (1 + 1e-4), hi * (1 - 1e-4), hi * (1 + 1e-4)])
+    inside = rm.stability_chart(model, ratios / omega0, [0.3]).unstable[0]
+    assert inside.tolist() == [False, True, True, False]
+    linear = rm.RollModel(rm.Damping(linear=damping), rm.Restoring(c1=0.25))
+    for we in (lo, hi):
+        rhs = rhs_of(linear, 0.3, we, 0.0)
+        columns = [solve_ivp(rhs, (0, 4 * np.pi / we), e, method="DOP853", rtol=1e-12,
+                             atol=1e-14).y[:, -1] for e in ([1.0, 0.0], [0.0, 1.0])]  # fmt: skip
+        assert abs(np.linalg.det(np.array(columns).T - np.eye(2))) < 1e-8, we
