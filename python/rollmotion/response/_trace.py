@@ -184,10 +184,17 @@ def extreme(balance: Balance, c: FloatArray) -> float:
     return float(max(abs(high[0]), abs(low[0])))
 
 
+def beyond(balance: Balance, c: FloatArray, angle: float) -> bool:
+    """Whether the orbit's largest |x| exceeds ``angle``: refined (``extreme``) only where the
+    cheap bound max |x| <= Σ|c_k| does not already settle it.
+    """
+    return float(np.sum(np.abs(c))) > angle and extreme(balance, c) > angle
+
+
 def limit_reason(balance: Balance, c: FloatArray, limits: Limits) -> str:
     """'table' past a GZ table's last angle, 'amplitude' past the amplitude limit, else ''."""
     peak = _peak(balance, c)
-    if math.isfinite(limits.table) and (peak > limits.table or extreme(balance, c) > limits.table):
+    if math.isfinite(limits.table) and (peak > limits.table or beyond(balance, c, limits.table)):
         return "table"
     return "amplitude" if peak > limits.capsize else ""
 
@@ -275,7 +282,7 @@ def drop_beyond_table(balance: Balance, arc: Arc, limits: Limits) -> None:
     leaves the table, where the model is not defined).
     """
     last = arc.z[-1][:-1]
-    if arc.end == "table" and len(arc.z) > 1 and extreme(balance, last) > limits.table:
+    if arc.end == "table" and len(arc.z) > 1 and beyond(balance, last, limits.table):
         arc.z.pop()
 
 
@@ -378,7 +385,7 @@ def report_end(balance: Balance, arc: Arc, limits: Limits, issues: Issues) -> No
     capsize = limits.capsize
     # a corrector that fails at the end of a table: its samples left it
     near_end = math.isfinite(limits.table) and arc.end == "stalled"
-    if near_end and extreme(balance, arc.z[-1][:-1]) > _NEAR_TABLE_END * limits.table:
+    if near_end and beyond(balance, arc.z[-1][:-1], _NEAR_TABLE_END * limits.table):
         arc.end = "table"
     if arc.end == "stalled":
         issues.append((ConvergenceWarning,
