@@ -60,10 +60,10 @@ def follow_parametric(
     capsize angle or the table's end, or returns upright; cut to the range.
     """
     lo, hi = limits.lo, limits.hi
-    points = branch_points(balance, lo / BEYOND, hi * BEYOND)  # one scan for all three
-    inside = [w for w in points if lo <= w <= hi]
-    below = [w for w in points if w < lo]
-    above = [w for w in points if w > hi]
+    scanned = branch_points(balance, lo / BEYOND, hi * BEYOND)  # one scan for all three
+    inside = [w for w in scanned if lo <= w <= hi]
+    below = [w for w in scanned if w < lo]
+    above = [w for w in scanned if w > hi]
     found = ParametricBranches(points=sorted(inside + below + above), below=bool(below),
                                above=bool(above))  # fmt: skip
     if not found.points:
