@@ -136,6 +136,11 @@ def test_progress_bar_and_tables(tmp_path):
         ({"dt": -0.1}, "dt = -0.1"),
         ({"measure": 2}, "measure = 2"),
         ({"initial": ([0.1, 0.2], [0.0])}, r"initial\[1\] has 1 values"),
+        ({"initial": {"a": 1, "b": 2}}, r"initial = \{'a': 1, 'b': 2\}: must be \(x0, v0\)"),
+        ({"initial": {0.1, 0.0}}, r"(?s)initial = .*: must be \(x0, v0\)"),
+        ({"initial": 0.1}, r"initial = 0.1: must be \(x0, v0\)"),
+        ({"initial": (0.1, 0.0, 0.0)}, r"(?s)initial = .*: must be \(x0, v0\)"),
+        ({"initial": np.zeros((3, 2))}, r"(?s)initial = .*: must be \(x0, v0\)"),
         ({"amplitude": np.inf}, "amplitude = inf"),
     ],
 )

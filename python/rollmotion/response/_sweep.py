@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import os
 import warnings
+from collections.abc import Iterable, Mapping, Set
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -266,8 +267,9 @@ def response_sweep(
         other, a GZ table, with a frequency per trajectory and the measured periods resampled
         by cubic Hermite interpolation, O(dt⁴)).
     initial : (x0, v0)
-        Initial state(s) in rad, rad/s at wave phase 0: one state or arrays of them; each starts
-        one up and/or down sweep, or, with ``direction=None``, one run at every frequency.
+        Initial state(s) in rad, rad/s at wave phase 0: one state or arrays of them (a sequence
+        of two items, or an array of two rows; not a mapping or a set); each starts one up
+        and/or down sweep, or, with ``direction=None``, one run at every frequency.
     amplitude : float, optional
         M (rad/s²) instead of the model's forcing amplitude; required when it has none.
     measure : int
@@ -334,6 +336,20 @@ def response_sweep(
     return result
 
 
+def _pair(initial: object) -> tuple[ArrayLike, ArrayLike] | None:
+    """``initial`` as the pair (x0, v0), or None where it is not a sequence of two items (a
+    string, a mapping or a set, whose items are not x0 and v0, or an object of another length
+    or none).
+    """
+    if isinstance(initial, (str, bytes, Mapping, Set)) or not isinstance(initial, Iterable):
+        return None
+    try:
+        items = tuple(initial)
+    except (TypeError, KeyError, IndexError):
+        return None
+    return (items[0], items[1]) if len(items) == 2 else None
+
+
 class _Setup:
     """The checked arguments of a response sweep and the runs it is made of."""
 
@@ -366,17 +382,14 @@ class _Setup:
                 f"measure = {measure}: must be from 3 to {MAX_MEASURE} periods"
             )
         self.rtol = positive_tolerance("steady_rtol", steady_rtol)
-        if (
-            isinstance(initial, (str, bytes))
-            or not hasattr(initial, "__len__")
-            or len(initial) != 2
-        ):
+        pair = _pair(initial)
+        if pair is None:
             raise InvalidArgumentError(
                 f"initial = {shown(initial)}: must be (x0, v0), two numbers or two arrays (rad, "
                 "rad/s)"
             )
-        x0 = finite_array("initial[0]", initial[0])
-        v0 = finite_array("initial[1]", initial[1])
+        x0 = finite_array("initial[0]", pair[0])
+        v0 = finite_array("initial[1]", pair[1])
         if len(x0) != len(v0):
             raise InvalidArgumentError(
                 f"initial[1] has {len(v0)} values: must have one per initial angle ({len(x0)})"
