@@ -112,15 +112,24 @@ def test_ranges_that_failed_follow_the_same_curve(wide, band):
     np.testing.assert_allclose(folds, [f.frequency for f in wide[0].folds], rtol=1e-9)
     for w in (5.0, 50.0):
         np.testing.assert_allclose(curve.at(w).amplitude, wide[0].at(w).amplitude, rtol=1e-9)
+    # RK4 at floquet_steps may or may not resolve orbits 1e8 times slower than their natural
+    # frequency: whichever it does, a point whose multipliers are not finite is not reported
+    # stable, and then (only then) one warning says so
     finite = np.all(np.isfinite(curve.multipliers), axis=1)
     assert not np.any(curve.stable[~finite])
     unknown = [m for m in messages(record) if "are not finite" in m]
     assert len(unknown) == (0 if finite.all() else 1)
+    if not finite.all():
+        w = curve.frequency[~finite]
+        assert f"W = {w.min():.6g}..{w.max():.6g} rad/s" in unknown[0]
+    # the ends against closed forms: far above resonance the linear response M/|1 - W² + i·d·W|
+    # (the cubic's share ~0.4·A² < 1e-11), at W = 1e-8 the static heel x + 0.5·x³ = M
+    top = band[1]
+    np.testing.assert_allclose(curve.amplitude[-1], 0.3 / abs(complex(1.0 - top * top, 0.1 * top)),
+                               rtol=1e-9)  # fmt: skip
     if band[0] == 1e-8:
-        assert not finite.all()  # RK4 on orbits 1e8 times slower than their natural frequency
-        static = brentq(lambda x: x + 0.5 * x**3 - 0.3, 0.0, 1.0)  # x + 0.5·x³ = M at W -> 0
+        static = brentq(lambda x: x + 0.5 * x**3 - 0.3, 0.0, 1.0)
         assert abs(curve.amplitude[0] / static - 1) < 3 * curve.truncation[0] + 1e-12
-        np.testing.assert_allclose(curve.amplitude[-1], 0.3 / (1e16 - 1.0), rtol=1e-9)
 
 
 def test_a_fold_whose_multiplier_is_not_one_warns():
