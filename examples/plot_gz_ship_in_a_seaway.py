@@ -30,7 +30,7 @@ fit = table.to_polynomial(max_angle=table.angle_of_vanishing_stability)
 damping = rm.Damping(linear=0.02, quadratic=0.08)
 ship = rm.RollModel(damping, table)
 fitted = rm.RollModel(damping, fit.restoring)
-k = table.natural_frequency**2  # ωn² = R'(0) of the table (1/s²), GM = 1 m
+k = table.natural_frequency**2  # ωn² (1/s²): R/k = GZ/GM, the lever in m as GM = 1 m
 print(f"vanishing angle {np.degrees(table.angle_of_vanishing_stability):.1f} deg; quintic fit: "
       f"max error {fit.max_error:.4f} 1/s², GM {fit.restoring.c1 / k:.2f} m")  # fmt: skip
 
@@ -50,6 +50,10 @@ ax.legend(loc="lower left")
 
 # %%
 # Capsize within 20 minutes (a heel past 65 deg either way), 400 realisations per sea state.
+# A beam sea's moment F = k0·r·α is built for one ship's k0 (a sweep refuses another ship in
+# it); the table ship's moment is given to the fitted ship as a moment spectrum of its own,
+# ``rm.waves.excitation(spectrum, M(ω))`` with M = k0·r·ω²/g (as from a seakeeping code), which
+# does not follow the ship. With the same seed, its realisations are the table ship's.
 heights = np.array([6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0])  # m
 n, exposure = 400, 1200.0  # realisations, s
 capsize_angle = table.angle_of_vanishing_stability  # rad
@@ -58,7 +62,10 @@ for hs in heights:
     spectrum = rm.waves.jonswap(hs=hs, tp=12.0, gamma=3.3)
     own = rm.waves.Seaway(rm.waves.beam_sea(spectrum, ship, effective_slope=0.8), seed=7)
     its = rm.waves.Seaway(rm.waves.beam_sea(spectrum, fitted, effective_slope=0.8), seed=7)
-    for name, model, sea in zip(runs, (ship, fitted, fitted), (own, its, own)):
+    k0 = rm.waves.restoring_stiffness(ship)  # R0'(0) of the PCHIP (1/s²), as beam_sea takes it
+    moment = k0 * 0.8 * spectrum.frequency**2 / rm.waves.GRAVITY  # 1/s² per m of wave
+    given = rm.waves.Seaway(rm.waves.excitation(spectrum, moment), seed=7)
+    for name, model, sea in zip(runs, (ship, fitted, fitted), (own, its, given)):
         result = rm.sweep(model, np.zeros(n), 0.0, t_end=exposure, dt=0.05, sea=sea,
                           capsize_angle=capsize_angle, progress=False)  # fmt: skip
         runs[name].append(rm.waves.capsize_probability(result))
