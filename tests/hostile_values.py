@@ -236,3 +236,34 @@ hostile_path = st.sampled_from([3, None, "", b"out", 1.5, ["out"], object(), "/p
 #: Strings where a name or a choice belongs.
 hostile_text = st.one_of(st.text(max_size=12), st.sampled_from([None, 3, b"rad", ["rad"], "RAD",
                                                                  "deg ", "\x00"]))  # fmt: skip
+
+#: A True/False switch that is not one: truthy or falsy strings, numbers, arrays, None.
+hostile_flag = st.sampled_from([None, 0, 1, 1.0, math.nan, "", "yes", "no", "False", b"1", [],
+                                [False], np.array([True, False]), np.array(1.5), 1j,
+                                object()])  # fmt: skip
+
+#: A number of wave components, realisations or points: refused (including the valid integers
+#: whose arrays no machine holds), or small. Not the valid counts in between, which are work.
+hostile_components = st.one_of(
+    hostile_count,
+    st.sampled_from([10**12, 2**62, 2**63, 2**64 - 1, 2**64, 10**400]),
+)
+
+#: A limit in bytes: refused, or small. Not the valid limits of exabytes: those let a request
+#: through to the allocator (a request the caller allowed).
+hostile_max_bytes = st.one_of(
+    st.sampled_from([0, -1, 2**64, 10**400, -(2**63), 2.5, 3.0, math.nan, math.inf]),
+    st.integers(max_value=0),
+    st.integers(1, 2**31),
+    st.sampled_from(WRONG_TYPES),
+)
+
+
+def sane_grid(
+    low: float, high: float, size: int | None = None, max_size: int = 30
+) -> st.SearchStrategy[np.ndarray]:
+    """A strictly increasing float64 array of ``size`` values (by default 2 to ``max_size``) in
+    [low, high]."""
+    shape = st.integers(2, max_size) if size is None else st.just(size)
+    values = hnp.arrays(np.float64, shape, elements=st.floats(low, high), unique=True)
+    return values.map(np.sort)

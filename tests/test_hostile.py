@@ -27,8 +27,8 @@ so; remove the line with the fix.
 
 Running
 -------
-``pytest tests/test_hostile.py``: the hypothesis profile "hostile-ci", derandomized, 3160
-examples over 41 entries in about half a minute. ``pytest -m hostile_long tests/test_hostile.py``
+``pytest tests/test_hostile.py``: the hypothesis profile "hostile-ci", derandomized, 6760
+examples over 79 entries in about half a minute. ``pytest -m hostile_long tests/test_hostile.py``
 (or ``ROLLMOTION_HOSTILE=long pytest tests/test_hostile.py``) runs 1e5 examples, randomized
 (profile "hostile-long"). RuntimeWarnings are errors inside every call whatever ``-W`` says.
 """
@@ -51,19 +51,24 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 import rollmotion as rm
 from hostile_values import (
     hostile_array,
+    hostile_components,
     hostile_count,
     hostile_duration,
+    hostile_flag,
     hostile_int,
+    hostile_max_bytes,
     hostile_model,
     hostile_path,
     hostile_real,
     hostile_step,
     hostile_text,
     sane_array,
+    sane_grid,
     sane_model,
     sane_wave_model,
 )
@@ -259,6 +264,398 @@ IKEDA_SHIP = {"lpp": 230.0, "beam": 32.2, "draft": 10.8, "cb": 0.651, "cmid": 0.
 IKEDA_HULL = {"beam_draft": 2.98, "cb": 0.651, "cmid": 0.985, "og_draft": -0.33,
               "omega_hat": 0.27, "amplitude": 0.1}  # fmt: skip
 
+
+# -- waves: sane seas, seaways and sweeps, built once (a few ms) ---------------------------------
+W = rm.waves
+GRID = np.linspace(0.2, 2.5, 40)  # rad/s: Tp = 10 s has ωp = 0.63; every sane spectrum has it
+SHIP = rm.RollModel(rm.Damping(0.03, 0.1), rm.Restoring(0.4, -0.5))
+GZ_SHIP = rm.RollModel(
+    rm.Damping(0.05),
+    rm.Restoring.from_gz([0.0, 0.3, 0.6, 0.9], [0.0, 0.2, 0.3, 0.25], natural_frequency=0.6),
+)
+SPECTRA = (
+    W.jonswap(9.0, 10.0, frequency=GRID),
+    W.pierson_moskowitz(4.0, 8.0, frequency=GRID),
+    W.Spectrum.from_arrays(GRID, np.exp(-((GRID - 0.7) ** 2) / 0.02)),  # m²·s/rad
+)
+EXCITATIONS = (
+    W.beam_sea(SPECTRA[0], SHIP, effective_slope=0.8),
+    W.beam_sea(SPECTRA[1], GZ_SHIP),
+    W.excitation(SPECTRA[2], 0.05 * (1.0 + 0.5j * GRID)),  # M(ω) given: no k0
+)
+_EXC = EXCITATIONS[0]
+SEAWAYS = (
+    W.Seaway(_EXC, seed=1, components=20),
+    W.Seaway(_EXC, seed=2**64 - 1, components=20, duration=80.0, amplitudes="rayleigh",
+             warmup=2.0, evaluation="direct"),
+    W.Seaway(EXCITATIONS[2], seed=0, components=1),
+)  # fmt: skip
+REALISATION = SEAWAYS[0].realisation(3, duration=100.0)
+LINEAR = W.linear_response(SHIP, _EXC)
+#: Excitations that are not one: a wave spectrum, one without energy, other objects.
+NOT_EXCITATIONS = st.one_of(
+    hostile_model, st.sampled_from([SPECTRA[0], W.Excitation(GRID, np.zeros(40)), LINEAR, GRID])
+)
+
+
+def _sea_sweep(model: rm.RollModel, seaway: Any, n: int, **kw: Any) -> rm.SweepResult:
+    x0 = np.linspace(-0.2, 0.2, n)
+    return rm.sweep(model, x0, 0.0, dt=0.1, sea=seaway, **kw)
+
+
+# small SweepResults, each a few ms: the inputs of the statistics of rm.waves
+SWEEPS = {
+    "sea": _sea_sweep(SHIP, SEAWAYS[0], 8, t_end=120.0, capsize_angle=0.7, keep_every=5),
+    "sea, no capsize angle": _sea_sweep(SHIP, SEAWAYS[0], 6, t_end=60.0, keep_every=3),
+    "sea, not kept": _sea_sweep(SHIP, SEAWAYS[1], 5, t_end=80.0, capsize_angle=0.7),
+    "sea, GZ": _sea_sweep(GZ_SHIP, W.Seaway(EXCITATIONS[1], seed=5, components=10), 4,
+                          t_end=50.0, capsize_angle=0.85, keep_every=2),
+    "no sea": rm.sweep(FORCED_SOFT, np.linspace(-1.2, 1.2, 7), 0.0, t_end=30.0, dt=0.1,
+                       capsize_angle=1.0, keep_every=4),
+    "diverging": rm.sweep(rm.RollModel(rm.Damping(-2.0), rm.Restoring(1.0, 5.0)),
+                          np.array([0.5, 1.0, 0.0]), 0.0, t_end=200.0, dt=0.1,
+                          capsize_angle=1e100, keep_every=10),  # overflows first
+    "out of range": rm.sweep(GZ_SHIP, np.array([0.1, 0.8, 0.95]), 0.0, t_end=50.0, dt=0.1,
+                             capsize_angle=1.2, keep_every=5),
+    "all capsized": rm.sweep(SHIP, np.array([0.95, -0.99]), 0.0, t_end=20.0, dt=0.1,
+                             capsize_angle=0.9, keep_every=1),
+    "uneven last step": _sea_sweep(SHIP, SEAWAYS[0], 3, t_end=20.05, keep_every=7),
+}  # fmt: skip
+#: What the statistics must refuse: no trajectories, too short, other results, not results.
+NOT_SWEEPS = st.sampled_from([
+    rm.sweep(SHIP, np.zeros(0), 0.0, t_end=10.0, dt=0.1, capsize_angle=0.7, keep_every=2,
+             sea=SEAWAYS[0]),
+    rm.sweep(SHIP, np.zeros(3), 0.0, t_end=0.5, dt=0.1, capsize_angle=0.7, keep_every=1,
+             sea=SEAWAYS[0]),
+    rm.sweep(SHIP, np.zeros(2), 0.0, t_end=0.0, dt=0.1, sea=SEAWAYS[0]),
+    rm.sweep(SHIP, np.zeros(2), 0.0, t_end=10.0, dt=0.1),
+    rm.simulate(SHIP, 0.1, 0.0, t_end=20.0, dt=0.1, capsize_angle=0.7),
+    rm.simulate(SHIP, 0.95, 0.0, t_end=20.0, dt=0.1, capsize_angle=0.9),
+    DECAY, LINEAR, REALISATION, SEAWAYS[0], None, 3, "result", [0.1, 0.2], {"status": [0]},
+    np.zeros(4), object(),
+])  # fmt: skip
+
+
+# -- waves: checks of results --------------------------------------------------------------------
+def _is_flag(value: object) -> bool:
+    return isinstance(value, (bool, np.bool_))
+
+
+def _keyable(obj: Any) -> None:
+    """A sweep store can key on ``obj`` (its description by the store's ``canonical``)."""
+    from rollmotion._store import canonical
+
+    try:
+        canonical(obj)
+    except TypeError as err:
+        raise AssertionError(f"a sweep store cannot key on it: TypeError: {err}") from None
+
+
+def _shown(obj: Any) -> None:
+    """``repr(obj)`` is a string, and raises nothing."""
+    try:
+        text = repr(obj)
+    except Exception as err:
+        raise AssertionError(f"repr: {type(err).__name__}: {err}") from None
+    expect(isinstance(text, str), type(text))
+
+
+def check_spectrum(s: Any, kw: dict[str, Any] | None = None) -> None:
+    """A valid density on a valid grid, whose moments and periods are what they say."""
+    expect(isinstance(s, W.Spectrum), type(s).__name__)
+    w, d = s.frequency, s.density
+    expect(w.dtype == d.dtype == np.float64 and w.ndim == d.ndim == 1, (w.dtype, d.dtype))
+    expect(len(w) == len(d) >= 2 and not w.flags.writeable and not d.flags.writeable, len(w))
+    expect(np.all(np.isfinite(w)) and np.all(np.isfinite(d)), "not finite")
+    expect(w[0] >= 0 and np.all(np.diff(w) > 0) and np.all(d >= 0), "grid or density")
+    m0 = s.m0
+    expect(math.isfinite(m0) and m0 >= 0, f"m0 = {m0!r}")
+    expect(isinstance(s.quantity, str) and isinstance(s.unit, str),
+           f"quantity = {s.quantity!r}, unit = {s.unit!r}: not strings")  # fmt: skip
+    _keyable(s)
+    _shown(s)
+    if m0 > 0:
+        expect(s.hs == 4.0 * math.sqrt(m0), f"hs = {s.hs!r}")
+        for name in ("tp", "tz", "t1"):
+            value = getattr(s, name)
+            # inf: the energy at ω = 0 (or at a frequency so small that 2π/ω overflows)
+            expect(value > 0 and (math.isfinite(value) or w[0] < 1e-300), f"{name} = {value!r}")
+
+
+def check_parametric_spectrum(s: Any, kw: dict[str, Any], shape: str) -> None:
+    """A spectrum of jonswap or pierson_moskowitz: its parameters, its grid, a RangeWarning iff
+    the grid's own Hs is more than 1 % off, and on the default grid DNV's closed forms."""
+    check_spectrum(s)
+    hs, tp = float(kw["hs"]), float(kw["tp"])
+    expect(s.parameters["hs"] == hs and s.parameters["tp"] == tp, s.parameters)
+    if kw["frequency"] is None:
+        expect(np.array_equal(s.frequency, W.default_frequencies(tp)), "not the default grid")
+    grid_hs = 4.0 * math.sqrt(float(np.trapezoid(s.density, s.frequency)))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        getattr(W, shape)(**kw)
+    warned = any(issubclass(c.category, rm.RangeWarning) for c in caught)
+    off = abs(grid_hs / hs - 1.0) > 0.01
+    expect(warned == off, f"Hs over the grid {grid_hs!r} for hs = {hs!r}: warned {warned}")
+    if kw["frequency"] is None and (shape == "pierson_moskowitz" or kw["gamma"] == 1.0):
+        # Tz = Tp·(5π/4)^(-1/4) of the closed form, with the tail the moments add
+        expect(abs(s.tz / tp / (1.25 * math.pi) ** -0.25 - 1.0) < 1e-3, f"tz = {s.tz!r}")
+
+
+def check_excitation(e: Any, kw: dict[str, Any]) -> None:
+    check_spectrum(e)
+    expect(isinstance(e, W.Excitation), repr(e))
+    expect(e.wave is None or isinstance(e.wave, W.Spectrum), f"wave = {e.wave!r}")
+
+
+def check_beam_sea(e: Any, kw: dict[str, Any]) -> None:
+    check_excitation(e, kw)
+    w, k0 = kw["spectrum"].frequency, W.restoring_stiffness(kw["model"])
+    r, g = float(kw["effective_slope"]), float(kw["gravity"])
+    expect(np.array_equal(e.frequency, w) and e.parameters["k0"] == k0, e.parameters)
+    # S_F = (k0·r·ω²/g)²·S (DNV's beam sea of one degree of freedom)
+    np.testing.assert_allclose(
+        e.density, (k0 * r * w**2 / g) ** 2 * kw["spectrum"].density, rtol=1e-12, atol=0
+    )
+
+
+def check_moment_spectrum(e: Any, kw: dict[str, Any]) -> None:
+    check_excitation(e, kw)
+    w = kw["spectrum"].frequency
+    m = kw["moment"](w) if callable(kw["moment"]) else kw["moment"]
+    expect(np.array_equal(e.frequency, w), "grid")
+    np.testing.assert_allclose(e.density, np.abs(m) ** 2 * kw["spectrum"].density, rtol=1e-12)
+
+
+def check_encounter(we: Any, kw: dict[str, Any]) -> None:
+    expect(_is_flag(kw["signed"]), f"accepted signed = {kw['signed']!r}")
+    arrays = [np.asarray(kw[k], dtype=float) for k in ("wave_frequency", "speed", "heading")]
+    shape = np.broadcast_shapes(*(a.shape for a in arrays))
+    expect(np.shape(we) == shape and (shape or isinstance(we, float)), f"shape {np.shape(we)}")
+    we = np.asarray(we)
+    expect(np.all(np.isfinite(we)) and (kw["signed"] or np.all(we >= 0)), repr(we))
+    w, u, _ = np.broadcast_arrays(*arrays)
+    expect(np.all(we[u == 0] == w[u == 0]), "at zero speed ωe = ω")  # no speed, no Doppler
+
+
+def check_seaway(sea: Any, kw: dict[str, Any]) -> None:
+    n = sea.n_components
+    expect(type(n) is int and 1 <= n <= 10**6 and type(sea.seed) is int, (n, sea.seed))
+    expect(n == (100 if kw["components"] is None else int(kw["components"])), n)
+    expect(sea.tile_bytes > 0, sea.tile_bytes)
+    _shown(sea)
+    expect(sea.duration is None or (type(sea.duration) is float and sea.duration > 0))
+    expect(type(sea.warmup) is float and sea.warmup >= 0, sea.warmup)
+    _keyable(sea)
+
+
+def check_plan(plan: Any, kw: dict[str, Any]) -> None:
+    ratio, taps, bound = plan["ratio"], plan["taps"], plan["bound"]
+    expect(ratio >= 1 and ratio == int(ratio) and taps >= 0 and taps == int(taps), plan)
+    expect(math.isfinite(bound) and bound >= 0, plan)
+
+
+def check_components(a: Any, w: Any, p: Any, excitation: Any, n: int, kind: str) -> None:
+    """N components drawn from S_F: amplitudes of mean square 2·m0/N, frequencies on the grid
+    and increasing (one per bin of equal energy), phases in [0, 2π)."""
+    expect(a.shape[-1] == w.shape[-1] == p.shape[-1] == n, (a.shape, w.shape, p.shape))
+    expect(np.all(np.isfinite(a)) and np.all(a >= 0), "amplitude")
+    grid = excitation.frequency
+    expect(np.all((w >= grid[0]) & (w <= grid[-1])), "frequency off the grid")
+    expect(np.all(np.diff(w, axis=-1) >= 0), "frequencies not one per bin")
+    expect(np.all((p >= 0) & (p < 2 * math.pi)), "phase")
+    if kind == "equal":
+        np.testing.assert_allclose(a, math.sqrt(2.0 * excitation.m0 / n), rtol=1e-12)
+
+
+def _n(kw: dict[str, Any]) -> int:
+    return 100 if kw.get("components") is None else int(kw["components"])
+
+
+def check_draw(result: Any, kw: dict[str, Any]) -> None:
+    check_components(*result, kw["excitation"], _n(kw), kw["amplitudes"])
+
+
+def check_realisations(result: Any, kw: dict[str, Any]) -> None:
+    a, w, p = result
+    count = int(kw["count"])
+    expect(a.shape == w.shape == p.shape == (count, _n(kw)), a.shape)
+    check_components(a, w, p, kw["excitation"], _n(kw), kw["amplitudes"])
+    one = W.draw_components(
+        kw["excitation"],
+        seed=kw["seed"],
+        index=int(kw["first"]) + count - 1,
+        components=kw["components"],
+        amplitudes=kw["amplitudes"],
+    )
+    expect(all(np.array_equal(x[-1], y) for x, y in zip(result, one)), "the last row")
+
+
+def check_realisation(real: Any, kw: dict[str, Any]) -> None:
+    expect(isinstance(real, W.Realisation), repr(real))
+    expect(real.index == int(kw["index"]) and real.duration == float(kw["duration"]))
+    check_components(
+        real.amplitude, real.frequency, real.phase, kw["excitation"], _n(kw), kw["amplitudes"]
+    )
+    expect(_is_flag(kw["check"]), f"accepted check = {kw['check']!r}")
+
+
+def check_seaway_realisation(real: Any, kw: dict[str, Any]) -> None:
+    sea = kw["seaway"]
+    duration = sea.duration if kw["duration"] is None else kw["duration"]
+    check_realisation(
+        real,
+        {
+            "excitation": sea.excitation,
+            "components": sea.components,
+            "amplitudes": sea.amplitudes,
+            "index": kw["index"],
+            "duration": duration,
+            "check": kw["kwargs"].get("check", True),
+        },
+    )
+
+
+def check_linear(r: Any, kw: dict[str, Any]) -> None:
+    expect(isinstance(r, W.LinearResponse), repr(r))
+    for name in ("damping", "stiffness", "roll_rms", "velocity_rms"):
+        value = getattr(r, name)
+        expect(type(value) is float and math.isfinite(value) and value >= 0, f"{name} {value!r}")
+    expect(r.damping > 0 and r.stiffness > 0, repr(r))  # rms 0 in a sea without energy
+    expect(math.isfinite(r.integration_error) and r.integration_error >= 0, r.integration_error)
+    check_spectrum(r.spectrum)
+
+
+def check_equivalent(r: Any, kw: dict[str, Any]) -> None:
+    check_linear(r, kw)
+    expect(1 <= r.iterations <= int(kw["max_iter"]), r.iterations)
+    expect(r.converged == (r.change < float(kw["tol"])), (r.converged, r.change))
+    expect(_is_flag(kw["strict"]), f"accepted strict = {kw['strict']!r}")
+
+
+def check_estimate(e: Any, kw: dict[str, Any], probability: bool = False) -> None:
+    expect(isinstance(e, W.Estimate), repr(e))
+    values = (e.low, e.value, e.high, e.exposure)
+    expect(all(math.isfinite(v) for v in values), repr(e))
+    expect(0.0 <= e.low <= e.value <= e.high and e.exposure > 0, repr(e))
+    expect(not probability or e.high <= 1.0, repr(e))
+    expect(e.confidence == float(kw["confidence"]), e.confidence)
+
+
+def _events(result: Any) -> int:
+    return int(np.count_nonzero(np.asarray(result.status) != 0))
+
+
+def check_capsize_probability(e: Any, kw: dict[str, Any]) -> None:
+    check_estimate(e, kw, probability=True)
+    n = len(kw["result"])
+    expect(e.count == _events(kw["result"]) and e.exposure == n, repr(e))
+    expect(e.value == e.count / n and (e.count > 0) == (e.low > 0), repr(e))
+
+
+def check_exceedance(e: Any, kw: dict[str, Any]) -> None:
+    theta = np.asarray(kw["thresholds"], dtype=float).ravel()
+    expect(isinstance(e, W.Exceedance) and e.trials == len(kw["result"]), repr(e))
+    arrays = (e.threshold, e.probability, e.low, e.high, e.count)
+    expect(all(a.shape == theta.shape for a in arrays), [a.shape for a in arrays])
+    expect(np.all(np.isfinite(e.low)) and np.all(np.isfinite(e.high)), repr(e))
+    expect(
+        np.all((e.low >= 0) & (e.low <= e.probability) & (e.probability <= e.high) & (e.high <= 1)),
+        repr(e),
+    )
+    order = np.argsort(theta, kind="stable")
+    expect(np.all(np.diff(e.count[order]) <= 0), "more exceedances of a higher threshold")
+    expect(np.all(e.count >= _events(kw["result"])), "a capsize exceeds every threshold")
+
+
+def check_interval(result: Any, kw: dict[str, Any]) -> None:
+    low, high = (np.asarray(x, dtype=float) for x in result)
+    k = np.asarray(kw["k"], dtype=float)
+    n = np.asarray(kw["n"], dtype=float)
+    shape = np.broadcast_shapes(k.shape, n.shape)
+    expect(low.shape == high.shape == shape, (low.shape, high.shape, shape))
+    expect(np.all(np.isfinite(low)) and np.all(np.isfinite(high)), (low, high))
+    with np.errstate(all="ignore"):
+        p = k / n
+    expect(np.all((low >= 0) & (high <= 1)), f"low {low}, high {high}: not in [0, 1]")
+    expect(np.all((low <= p) & (p <= high)), f"k/n = {p} outside [{low}, {high}]")
+    expect(np.all((low == 0) == (k == 0)) and np.all((high == 1) == (k == n)), (low, high))
+
+
+def check_garwood(result: Any, kw: dict[str, Any]) -> None:
+    low, high = result
+    k = float(kw["k"])
+    expect(type(low) is float and type(high) is float, result)
+    expect(math.isfinite(high) and 0 <= low <= k <= high and (low == 0) == (k == 0), result)
+
+
+def check_roll_spectrum(s: Any, kw: dict[str, Any]) -> None:
+    check_spectrum(s)
+    expect(s.frequency[0] == 0 and s.parameters["trajectories"] >= 1, s.parameters)
+
+
+def check_significant(e: Any, kw: dict[str, Any]) -> None:
+    expect(isinstance(e, W.Estimate) and e.count >= 2, repr(e))
+    expect(all(math.isfinite(v) for v in (e.low, e.value, e.high)), repr(e))
+    expect(e.value >= 0 and e.low <= e.value <= e.high, repr(e))
+
+
+def check_sea_sweep(result: rm.SweepResult, kw: dict[str, Any]) -> None:
+    """Lengths and statuses; trajectory j (first and last) is simulate of realisation j's
+    harmonics: bit for bit with evaluation="direct", within 1e-9 with "interpolated"."""
+    import dataclasses
+
+    if kw["sea"] is None:  # a sweep without a seaway
+        check_sweep(result, kw)
+        return
+    n = len(result)
+    expect(result.roll_rms is not None and len(result.roll_rms) == n, "roll_rms")
+    expect(set(np.unique(result.status).tolist()) <= {0, 1, 2}, result.status)
+    sea, t_end = kw["sea"], float(kw["t_end"])
+    x0 = np.broadcast_to(np.asarray(kw["x0"], dtype=float).ravel(), (n,))
+    v0 = np.broadcast_to(np.asarray(kw["v0"], dtype=float).ravel(), (n,))
+    direct = sea.evaluation == "direct"
+    for j in sorted({0, n - 1} if n else set()):
+        real = sea.realisation(j, duration=max(t_end, 1.0), check=False)
+        params = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,))
+                  for k, v in (kw["params"] or {}).items()}  # fmt: skip
+        model = _model_of(kw["model"], params, j)
+        one = rm.simulate(
+            dataclasses.replace(model, forcing=real.harmonics),
+            x0[j],
+            v0[j],
+            t_end=t_end,
+            dt=kw["dt"],
+            capsize_angle=kw["capsize_angle"],
+        )
+        status = {"completed": 0, "capsized": 1, "non_finite": 2}[one.status.value]
+        if not direct and status != result.status[j]:
+            continue  # a trajectory that grazes the capsize angle may go either way
+        expect(result.status[j] == status, (j, result.status[j], one.status))
+        if status != 0:
+            continue
+        kept = one.x[one.t >= sea.warmup]
+        rms = math.sqrt(float(np.mean(kept**2))) if kept.size else math.nan
+        if direct:
+            expect(result.x_end[j] == one.x[-1] and result.v_end[j] == one.v[-1], j)
+        else:
+            scale = 1e-9 * max(1.0, float(np.max(np.abs(one.x))))
+            expect(abs(result.x_end[j] - one.x[-1]) <= scale, (result.x_end[j], one.x[-1]))
+        if kept.size:
+            expect(abs(result.roll_rms[j] - rms) <= 1e-9 * max(rms, 1e-12), (result.roll_rms, rms))
+    if kw["store"] is not None:  # a second run resumes from the store: the same numbers
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", rm.RangeWarning)  # it warned the first time
+            again = rm.sweep(**kw)
+        expect(
+            all(
+                np.array_equal(a, b, equal_nan=True)
+                for a, b in zip(result.arrays().values(), again.arrays().values())
+            ),
+            "store",
+        )
+
+
 t_end = Arg(st.floats(0.0, 20.0), hostile_duration)
 dt = Arg(st.floats(0.02, 0.5), hostile_step)
 capsize_angle = Arg(optional(st.floats(0.1, 3.0)), hostile_real)
@@ -284,6 +681,431 @@ def _written(text: str) -> Path:
     path = fresh_path(".csv")
     path.write_text(text, encoding="utf-8", errors="surrogatepass")
     return path
+
+
+# -- waves: the entries (rm.waves.__all__, and sweep with sea=) ---------------------------------
+def _touched(s: Any) -> Any:
+    """``s`` after its moments, periods and repr were evaluated, so that what they raise or warn
+    is judged as part of the call."""
+    repr(s)
+    if s.m0 > 0:
+        _ = (s.hs, s.tp, s.tz, s.t1)
+    return s
+
+
+_confidence = Arg(st.floats(0.5, 0.999), hostile_real)
+_seed = Arg(st.integers(0, 2**64 - 1), hostile_int)
+_index = Arg(st.integers(0, 2**64 - 1), hostile_int)
+_components = Arg(optional(st.integers(1, 30)), hostile_components)
+_amplitudes = Arg(st.sampled_from(["equal", "rayleigh"]), hostile_text)
+_excitation = Arg(st.sampled_from(EXCITATIONS), NOT_EXCITATIONS)
+_wave_model = Arg(st.one_of(sane_model(), st.just(GZ_SHIP)), hostile_model)
+_spectrum = Arg(
+    st.sampled_from(SPECTRA),
+    st.one_of(hostile_model, st.sampled_from([LINEAR, GRID, REALISATION, SEAWAYS[0]])),
+)
+_parameters = Arg(
+    st.one_of(
+        st.just({}), st.dictionaries(st.sampled_from(["hs", "tp", "k0"]), st.floats(0.1, 20))
+    ),
+    st.one_of(
+        st.sampled_from([None, 3, "hs", [("hs", 1.0)], {"source": object()}, {1: 2.0, "a": 3.0}]),
+        st.dictionaries(
+            st.one_of(st.text(max_size=4), st.sampled_from([None, 3, b"hs", 1.5])),
+            hostile_real,
+            min_size=1,
+            max_size=2,
+        ),
+    ),
+)
+_sea_sweep_args = {
+    "model": Arg(
+        st.one_of(st.just(SHIP), sane_model(forced=False)),
+        st.one_of(hostile_model, st.just(FORCED_SOFT)),
+    ),
+    "x0": Arg(st.one_of(sane_array(4, -0.3, 0.3), SANE_FLOAT), hostile_array(4)),
+    "v0": Arg(sane_array(4, -0.3, 0.3), hostile_array(4)),
+    "t_end": t_end,
+    "dt": Arg(st.floats(0.05, 0.5), hostile_step),
+    "capsize_angle": capsize_angle,
+    "params": Arg(
+        optional(
+            st.dictionaries(st.sampled_from(["d1", "c3"]), sane_array(4, 0.0, 0.3), max_size=2)
+        ),
+        st.one_of(_hostile_params, st.just({"c1": np.full(4, 0.5)})),
+    ),
+    "keep_every": Arg(optional(st.integers(1, 50)), hostile_int),
+    "store": Arg(st.one_of(st.none(), st.builds(fresh_path)), hostile_path),
+    "max_bytes": Arg(st.integers(10**6, 2**31), hostile_max_bytes),
+    "sea": Arg(
+        st.sampled_from(SEAWAYS),
+        st.one_of(hostile_model, st.sampled_from([W.Seaway(_EXC, seed=1, duration=1.0), _EXC])),
+    ),
+}
+_WAVES: dict[str, Case] = {
+    "waves.jonswap": Case(
+        lambda hs, tp, gamma, frequency: _touched(W.jonswap(hs, tp, gamma, frequency=frequency)),
+        {
+            "hs": Arg(st.floats(0.5, 10.0), hostile_real),
+            "tp": Arg(st.floats(4.0, 20.0), hostile_real),
+            "gamma": Arg(st.one_of(st.just(1.0), st.floats(1.0, 7.0)), hostile_real),
+            "frequency": Arg(optional(sane_grid(0.1, 3.0)), hostile_array(5)),
+        },
+        lambda s, kw: check_parametric_spectrum(s, kw, "jonswap"),
+    ),
+    "waves.pierson_moskowitz": Case(
+        lambda hs, tp, frequency: _touched(W.pierson_moskowitz(hs, tp, frequency=frequency)),
+        {
+            "hs": Arg(st.floats(0.5, 10.0), hostile_real),
+            "tp": Arg(st.floats(4.0, 20.0), hostile_real),
+            "frequency": Arg(optional(sane_grid(0.1, 3.0)), hostile_array(5)),
+        },
+        lambda s, kw: check_parametric_spectrum(s, kw, "pierson_moskowitz"),
+    ),
+    "waves.default_frequencies": Case(
+        W.default_frequencies,
+        {
+            "tp": Arg(st.floats(1.0, 30.0), hostile_real),
+            "points": Arg(st.integers(2, 3000), hostile_components),
+        },
+        lambda w, kw: expect(
+            len(w) == int(kw["points"])
+            and np.all(np.diff(w) > 0)
+            and math.isclose(w[0], 0.3 * 2 * math.pi / float(kw["tp"]), rel_tol=1e-12)
+            and math.isclose(w[-1], 6.0 * 2 * math.pi / float(kw["tp"]), rel_tol=1e-12),
+            repr(w),
+        ),
+    ),
+    "waves.Spectrum": Case(
+        lambda **kw: _touched(W.Spectrum(**kw)),
+        {
+            "frequency": Arg(sane_grid(0.0, 5.0, size=12), hostile_array(12)),
+            "density": Arg(sane_array(12, 0.0, 10.0), hostile_array(12)),
+            "quantity": Arg(st.just("wave elevation"), hostile_text),
+            "unit": Arg(st.just("m²·s/rad"), hostile_text),
+            "parameters": _parameters,
+        },
+        check_spectrum,
+    ),
+    "waves.Spectrum.from_arrays": Case(
+        lambda frequency, density, units: _touched(
+            W.Spectrum.from_arrays(frequency, density, units=units)
+        ),
+        {
+            "frequency": Arg(sane_grid(0.0, 5.0, size=12), hostile_array(12)),
+            "density": Arg(sane_array(12, 0.0, 10.0), hostile_array(12)),
+            "units": Arg(st.sampled_from(["rad/s", "Hz"]), hostile_text),
+        },
+        check_spectrum,
+    ),
+    "waves.Spectrum.moment": Case(
+        lambda spectrum, n: spectrum.moment(n),
+        {
+            "spectrum": Arg(
+                st.sampled_from(
+                    [
+                        *SPECTRA,
+                        *EXCITATIONS,
+                        W.pierson_moskowitz(4.0, 8.0),
+                        W.Spectrum([0.0, 1.0, 2.0], [0.0, 1.0, 0.5]),
+                    ]
+                ),
+                st.nothing(),
+            ),
+            "n": Arg(st.one_of(st.integers(0, 3), st.floats(-2.0, 3.0)), hostile_real),
+        },
+        lambda m, kw: expect(type(m) is float and m >= 0 and (math.isfinite(m) or kw["n"] >= 4), m),
+    ),
+    "waves.Spectrum.to_arrays": Case(
+        lambda spectrum, units: (spectrum, units, spectrum.to_arrays(units)),
+        {
+            "spectrum": Arg(st.sampled_from([*SPECTRA, *EXCITATIONS]), st.nothing()),
+            "units": Arg(st.sampled_from(["rad/s", "Hz"]), hostile_text),
+        },
+        lambda r, kw: np.testing.assert_allclose(
+            W.Spectrum.from_arrays(*r[2], units=r[1]).density, r[0].density, rtol=1e-14
+        ),
+    ),
+    "waves.Excitation": Case(
+        lambda **kw: _touched(W.Excitation(**kw)),
+        {
+            "frequency": Arg(st.just(GRID), hostile_array(40)),
+            "density": Arg(sane_array(40, 0.0, 1e-3), hostile_array(40)),
+            "wave": Arg(st.sampled_from([None, *SPECTRA]), hostile_model),
+            "parameters": _parameters,
+        },
+        check_excitation,
+    ),
+    "waves.encounter_frequency": Case(
+        W.encounter_frequency,
+        {
+            "wave_frequency": Arg(
+                st.one_of(st.floats(0, 3), sane_array(3, 0, 3)), hostile_array(3)
+            ),
+            "speed": Arg(st.one_of(st.floats(-10, 15), sane_array(3, -10, 15)), hostile_array(3)),
+            "heading": Arg(
+                st.one_of(st.floats(-360, 360), sane_array(3, -360, 360)), hostile_array(3)
+            ),
+            "gravity": Arg(st.floats(9.0, 10.0), hostile_real),
+            "signed": Arg(st.booleans(), hostile_flag),
+        },
+        check_encounter,
+    ),
+    "waves.restoring_stiffness": Case(
+        W.restoring_stiffness,
+        {"model": _wave_model},
+        lambda k, kw: expect(type(k) is float and math.isfinite(k), repr(k)),
+        MODEL_NAMES,
+    ),
+    "waves.beam_sea": Case(
+        lambda **kw: _touched(W.beam_sea(**kw)),
+        {
+            "spectrum": _spectrum,
+            "model": _wave_model,
+            "effective_slope": Arg(st.floats(0.1, 1.5), hostile_real),
+            "gravity": Arg(st.floats(9.0, 10.0), hostile_real),
+        },
+        check_beam_sea,
+        MODEL_NAMES,
+    ),
+    "waves.excitation": Case(
+        lambda spectrum, moment: _touched(W.excitation(spectrum, moment)),
+        {
+            "spectrum": _spectrum,
+            "moment": Arg(
+                st.one_of(
+                    st.floats(-2.0, 2.0),
+                    sane_array(40, -2.0, 2.0),
+                    sane_array(40, -1.0, 1.0).map(lambda a: a + 0.5j * a[::-1]),
+                    st.sampled_from([lambda w: 0.1 * w**2, lambda w: 0.3 + 0.1j * w]),
+                ),
+                st.one_of(
+                    hostile_array(40),
+                    hostile_real,
+                    st.sampled_from(
+                        [
+                            lambda w: None,
+                            lambda w: "M",
+                            lambda w: w[:3],
+                            lambda w: np.full_like(w, math.nan),
+                            lambda w: 1e300 * w,
+                        ]
+                    ),
+                ),
+            ),
+        },
+        check_moment_spectrum,
+    ),
+    "waves.Seaway": Case(
+        W.Seaway,
+        {
+            "excitation": _excitation,
+            "seed": _seed,
+            # and one more than MAX_COMPONENTS, which a seaway refuses
+            "components": Arg(_components.sane, st.one_of(hostile_components, st.just(10**6 + 1))),
+            "duration": Arg(optional(st.floats(1.0, 1e4)), hostile_real),
+            "amplitudes": _amplitudes,
+            "warmup": Arg(st.floats(0.0, 100.0), hostile_real),
+            "evaluation": Arg(st.sampled_from(["interpolated", "direct"]), hostile_text),
+        },
+        check_seaway,
+    ),
+    "waves.Seaway.plan": Case(
+        lambda seaway, dt: seaway.plan(dt),
+        {
+            "seaway": Arg(st.sampled_from(SEAWAYS), st.nothing()),
+            "dt": Arg(st.floats(0.01, 1.0), hostile_step),
+        },
+        check_plan,
+    ),
+    "waves.Seaway.realisation": Case(
+        lambda seaway, index, duration, kwargs: seaway.realisation(index, duration, **kwargs),
+        {
+            "seaway": Arg(st.sampled_from(SEAWAYS), st.nothing()),
+            "index": _index,
+            "duration": Arg(optional(st.floats(1.0, 300.0)), hostile_duration),
+            "kwargs": Arg(
+                st.sampled_from([{}, {"check": True}, {"check": False}]),
+                st.sampled_from(
+                    [
+                        {"seed": 3},
+                        {"components": 5},
+                        {"amplitudes": "equal"},
+                        {"excitation": _EXC},
+                        {"bogus": 1},
+                        {"check": "no"},
+                        {"check": None},
+                        {"check": np.array([True])},
+                    ]
+                ),
+            ),
+        },
+        check_seaway_realisation,
+        ("check", "seed", "components", "amplitudes", "excitation", "bogus"),
+    ),
+    "waves.realisation": Case(
+        W.realisation,
+        {
+            "excitation": _excitation,
+            "seed": _seed,
+            "index": _index,
+            "duration": Arg(st.floats(1.0, 300.0), hostile_duration),
+            "components": _components,
+            "amplitudes": _amplitudes,
+            "check": Arg(st.booleans(), hostile_flag),
+        },
+        check_realisation,
+    ),
+    "waves.realisations": Case(
+        W.realisations,
+        {
+            "excitation": _excitation,
+            "seed": _seed,
+            "first": Arg(st.integers(0, 2**64 - 6), hostile_int),
+            "count": Arg(st.integers(1, 5), hostile_components),
+            "components": _components,
+            "amplitudes": _amplitudes,
+            "max_bytes": Arg(st.integers(10**5, 2**31), hostile_max_bytes),
+        },
+        check_realisations,
+    ),
+    "waves.draw_components": Case(
+        W.draw_components,
+        {
+            "excitation": _excitation,
+            "seed": _seed,
+            "index": _index,
+            "components": _components,
+            "amplitudes": _amplitudes,
+            "max_bytes": Arg(st.integers(10**5, 2**31), hostile_max_bytes),
+        },
+        check_draw,
+    ),
+    "waves.Realisation.moment": Case(
+        REALISATION.moment,
+        {"t": Arg(st.one_of(st.floats(0.0, 100.0), sane_array(5, 0.0, 100.0)), hostile_array(5))},
+        lambda f, kw: expect(
+            np.shape(f) == np.shape(np.asarray(kw["t"], dtype=float))
+            and np.all(np.abs(f) <= np.sum(REALISATION.amplitude) * (1 + 1e-12)),
+            repr(f),
+        ),
+    ),
+    "waves.Realisation.repeat_correlation": Case(
+        REALISATION.repeat_correlation,
+        {"duration": Arg(optional(st.floats(1.0, 1e4)), hostile_duration)},
+        lambda rho, kw: expect(type(rho) is float and 0.0 <= rho <= 1.0, repr(rho)),
+    ),
+    "waves.linear_response": Case(
+        W.linear_response,
+        {"model": _wave_model, "excitation": _excitation},
+        check_linear,
+        MODEL_NAMES,
+    ),
+    "waves.LinearResponse.transfer": Case(
+        LINEAR.transfer,
+        {
+            "frequency": Arg(
+                st.one_of(st.floats(0.0, 3.0), sane_array(5, 0.0, 3.0)), hostile_array(5)
+            )
+        },
+        lambda h, kw: expect(
+            h.dtype == np.complex128
+            and h.shape == np.shape(np.asarray(kw["frequency"], dtype=float))
+            and np.all(np.isfinite(h)),
+            repr(h),
+        ),
+    ),
+    "waves.equivalent_linearisation": Case(
+        W.equivalent_linearisation,
+        {
+            "model": _wave_model,
+            "excitation": _excitation,
+            "tol": Arg(st.floats(1e-10, 1e-3), hostile_real),
+            "max_iter": Arg(st.integers(1, 200), hostile_count),
+            "strict": Arg(st.booleans(), hostile_flag),
+        },
+        check_equivalent,
+        # a ConvergenceError names the quantity that has no fixed point
+        (*MODEL_NAMES, "d_eq", "k_eq", "σx"),
+        weight=0.5,
+    ),
+    "waves.capsize_probability": Case(
+        W.capsize_probability,
+        {
+            "result": Arg(st.sampled_from(list(SWEEPS.values())), NOT_SWEEPS),
+            "confidence": _confidence,
+        },
+        check_capsize_probability,
+    ),
+    "waves.capsize_rate": Case(
+        W.capsize_rate,
+        {
+            "result": Arg(st.sampled_from(list(SWEEPS.values())), NOT_SWEEPS),
+            "confidence": _confidence,
+            "warmup": Arg(st.floats(0.0, 10.0), hostile_real),
+        },
+        check_estimate,
+    ),
+    "waves.exceedance": Case(
+        W.exceedance,
+        {
+            "result": Arg(st.sampled_from(list(SWEEPS.values())), NOT_SWEEPS),
+            "thresholds": Arg(
+                st.one_of(sane_array(4, 0.0, 1.5), st.floats(0.0, 1.5)), hostile_array(4)
+            ),
+            "confidence": _confidence,
+        },
+        check_exceedance,
+    ),
+    "waves.clopper_pearson": Case(
+        W.clopper_pearson,
+        {
+            "k": Arg(
+                st.one_of(st.integers(0, 10), hnp.arrays(np.int64, 3, elements=st.integers(0, 10))),
+                st.one_of(hostile_int, hostile_array(3)),
+            ),
+            "n": Arg(
+                st.one_of(
+                    st.integers(10, 100), hnp.arrays(np.int64, 3, elements=st.integers(10, 100))
+                ),
+                st.one_of(hostile_int, hostile_array(3)),
+            ),
+            "confidence": _confidence,
+        },
+        check_interval,
+    ),
+    "waves.garwood": Case(
+        W.garwood,
+        {"k": Arg(st.integers(0, 100), hostile_int), "confidence": _confidence},
+        check_garwood,
+    ),
+    "waves.roll_spectrum": Case(
+        W.roll_spectrum,
+        {
+            "result": Arg(st.sampled_from(list(SWEEPS.values())), NOT_SWEEPS),
+            "warmup": Arg(st.floats(0.0, 5.0), hostile_real),
+            "segment": Arg(optional(st.floats(2.0, 15.0)), hostile_real),
+        },
+        check_roll_spectrum,
+    ),
+    "waves.significant_roll_amplitude": Case(
+        W.significant_roll_amplitude,
+        {
+            "result": Arg(st.sampled_from(list(SWEEPS.values())), NOT_SWEEPS),
+            "method": Arg(st.sampled_from(["rms", "peaks"]), hostile_text),
+            "confidence": _confidence,
+            "warmup": Arg(st.floats(0.0, 5.0), hostile_real),
+        },
+        check_significant,
+    ),
+    "waves.sweep_with_sea": Case(
+        rm.sweep,
+        _sea_sweep_args,
+        check_sea_sweep,
+        (*MODEL_NAMES, "params", "sea", "components"),
+        weight=0.5,
+    ),
+}
 
 
 # -- the registry --------------------------------------------------------------------------------
@@ -830,30 +1652,6 @@ REGISTRY: dict[str, Case] = {
         },
         lambda r, kw: expect(isinstance(r, list), repr(r)),
     ),
-    "waves.spectra": Case(
-        lambda kind, hs, tp, frequency: getattr(rm.waves, kind)(hs, tp, frequency=frequency),
-        {
-            "kind": Arg(st.sampled_from(["jonswap", "pierson_moskowitz"]), st.nothing()),
-            "hs": Arg(st.floats(0.5, 10.0), hostile_real),
-            "tp": Arg(st.floats(4.0, 20.0), hostile_real),
-            "frequency": Arg(optional(sane_array(5, 0.1, 3.0).map(np.sort)), hostile_array(5)),
-        },
-    ),
-    "waves.clopper_pearson": Case(
-        rm.waves.clopper_pearson,
-        {
-            "k": Arg(st.integers(0, 10), st.one_of(hostile_int, hostile_array(3))),
-            "n": Arg(st.integers(10, 100), hostile_int),
-            "confidence": Arg(st.floats(0.5, 0.99), hostile_real),
-        },
-    ),
-    "waves.garwood": Case(
-        rm.waves.garwood,
-        {
-            "k": Arg(st.integers(0, 100), hostile_int),
-            "confidence": Arg(st.floats(0.5, 0.99), hostile_real),
-        },
-    ),
     "stability_chart": Case(
         rm.stability_chart,
         {
@@ -889,6 +1687,7 @@ REGISTRY: dict[str, Case] = {
         names=MODEL_NAMES,
         weight=0.5,
     ),
+    **_WAVES,
 }
 _IKEDA_ARGS = {
     "wave": ("beam_draft", "cb", "cmid", "og_draft", "omega_hat"),
@@ -923,6 +1722,11 @@ EXEMPT = {
     "StabilityChart": "a result of stability_chart (arrays, tables, plot)",
     "ParametricRollMap": "a result of parametric_roll (arrays, tables, plot)",
     "parametric": "a module: stability_chart and parametric_roll are fuzzed",
+    "waves.Estimate": "a record (value, low, high) that the statistics of rm.waves return",
+    "waves.Exceedance": "a result of waves.exceedance (arrays, CSV, plot)",
+    "waves.LinearResponse": "a result of waves.linear_response; its transfer is fuzzed",
+    "waves.EquivalentLinear": "a result of waves.equivalent_linearisation (a LinearResponse)",
+    "waves.Realisation": "a result of waves.realisation; moment and repeat_correlation are fuzzed",
     **{
         name: "an exception or warning class"
         for name in rm.__all__
@@ -933,15 +1737,9 @@ EXEMPT = {
 
 #: Public names of areas that landed after the suite, to be registered by their owners: the
 #: completeness test lists them, and does not fail for them.
-PENDING = {
-    **{
-        f"waves.{name}": "seas"
-        for name in rm.waves.__all__
-        if callable(getattr(rm.waves, name)) and f"waves.{name}" not in REGISTRY
-    },
-    "waves": "seas",
-}
+PENDING: dict[str, str] = {}
 
+_TO_FIX = "stop 18: reported, to fix"
 #: Bugs of other areas not fixed yet: (entry, exception or warning class, message pattern) ->
 #: who fixes it. The suite tolerates exactly these; remove a line with its fix.
 KNOWN: dict[tuple[str, type[BaseException], str], str] = {
@@ -954,9 +1752,116 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
     ("ikeda.components", AssertionError, "nan"): "a nan argument gives nan, ikeda",
     ("ikeda.simplified", OverflowError, "too large"): "10**400, ikeda",
     ("decay.find_release", RuntimeWarning, "empty"): "decay: an empty record",
-    ("waves.spectra", RuntimeWarning, ""): "seas",
     ("ikeda.components", RuntimeWarning, "overflow|invalid|divide"): "B/d 1e16, ω̂ = 0, ikeda",
+    # rm.waves, found when its entries were added (the final report of fx-hostile)
+    ("waves.Spectrum", AssertionError, "sweep store cannot key"): _TO_FIX,
+    ("waves.Excitation", AssertionError, "sweep store cannot key"): _TO_FIX,
+    ("waves.Excitation", AssertionError, "^wave = "): _TO_FIX,
+    ("waves.pierson_moskowitz", RuntimeWarning, "divide by zero|overflow|invalid"): _TO_FIX,
+    ("waves.jonswap", RuntimeWarning, "divide by zero|overflow|invalid"): _TO_FIX,
+    ("waves.pierson_moskowitz", np.exceptions.ComplexWarning, "imaginary"): _TO_FIX,
+    ("waves.jonswap", np.exceptions.ComplexWarning, "imaginary"): _TO_FIX,
+    ("waves.significant_roll_amplitude", AttributeError, "no attribute 'status'"): _TO_FIX,
+    ("waves.pierson_moskowitz", OverflowError, "Numerical result out of range"): _TO_FIX,
+    ("waves.jonswap", OverflowError, "Numerical result out of range"): _TO_FIX,
+    ("waves.pierson_moskowitz", AssertionError, "^(tz|t1) = "): _TO_FIX,
+    ("waves.jonswap", AssertionError, "^(tz|t1) = "): _TO_FIX,
+    ("waves.clopper_pearson", AssertionError, r"^k/n = .* outside \["): _TO_FIX,
+    ("waves.LinearResponse.transfer", OverflowError, ""): _TO_FIX,
+    ("waves.Realisation.moment", RuntimeWarning, "overflow"): _TO_FIX,
+    ("waves.beam_sea", RuntimeWarning, "overflow"): _TO_FIX,
+    ("waves.beam_sea", rm.InvalidArgumentError, r"^moment\[\d+\] = inf"): _TO_FIX,
+    ("waves.excitation", RuntimeWarning, "overflow"): _TO_FIX,
+    ("waves.excitation", ValueError, "inhomogeneous"): _TO_FIX,
+    ("waves.realisation", ValueError, "truth value of an array"): _TO_FIX,
+    ("waves.Seaway.realisation", ValueError, "truth value of an array"): _TO_FIX,
+    ("waves.default_frequencies", IndexError, "out of bounds"): _TO_FIX,
+    ("waves.default_frequencies", ValueError, "array is too big|Maximum allowed size"): _TO_FIX,
+    ("waves.encounter_frequency", RuntimeWarning, "overflow"): _TO_FIX,
+    ("waves.encounter_frequency", ValueError, "truth value of an array"): _TO_FIX,
+    ("waves.equivalent_linearisation", ZeroDivisionError, "division by zero"): _TO_FIX,
+    ("waves.equivalent_linearisation", ValueError, "truth value of an array"): _TO_FIX,
+    ("waves.equivalent_linearisation", RuntimeWarning, "divide by zero|overflow|invalid"): _TO_FIX,
+    ("waves.Spectrum", AssertionError, "not strings"): _TO_FIX,
+    ("waves.Spectrum", OverflowError, "int too large to convert to float"): _TO_FIX,
+    ("waves.Excitation", OverflowError, "int too large to convert to float"): _TO_FIX,
+    ("waves.Spectrum.from_arrays", RuntimeWarning, "overflow"): _TO_FIX,
+    ("waves.Spectrum.moment", RuntimeWarning, "overflow"): _TO_FIX,
+    ("waves.LinearResponse.transfer", RuntimeWarning, ""): _TO_FIX,
+    ("waves.LinearResponse.transfer", ValueError, ""): _TO_FIX,
+    ("waves.LinearResponse.transfer", TypeError, ""): _TO_FIX,
+    ("waves.Seaway.realisation", AssertionError, "accepted check"): _TO_FIX,
+    ("waves.realisation", AssertionError, "accepted check"): _TO_FIX,
+    ("waves.encounter_frequency", AssertionError, "accepted signed"): _TO_FIX,
+    ("waves.equivalent_linearisation", AssertionError, "accepted strict"): _TO_FIX,
+    ("waves.clopper_pearson", ValueError, "inhomogeneous"): _TO_FIX,
+    ("waves.default_frequencies", MemoryError, ""): _TO_FIX,
+    ("waves.linear_response", RuntimeWarning, "divide by zero|overflow|invalid"): _TO_FIX,
+    ("waves.realisations", rm.InvalidArgumentError, "^index = "): _TO_FIX,
+    ("waves.roll_spectrum", IndexError, "too many indices"): _TO_FIX,
+    ("waves.significant_roll_amplitude", IndexError, "too many indices"): _TO_FIX,
 }
+
+
+#: What the suite found in rm.waves (stop 18, in KNOWN until fixed).
+_PM = W.pierson_moskowitz(4.0, 8.0)
+_ARRAYS = {
+    "frequency": GRID[:12],
+    "density": np.ones(12),
+    "quantity": "wave elevation",
+    "unit": "m²·s/rad",
+    "parameters": {},
+}
+_SHIP_SEA = {"model": SHIP, "excitation": _EXC}
+_DRAW = {"excitation": _EXC, "seed": 1, "components": 20, "amplitudes": "equal"}
+_WAVES_FOUND: list[tuple[str, dict[str, Any], str]] = [
+    ("waves.Spectrum", {**_ARRAYS, "parameters": {1: 2.0, "a": 3.0}}, "store TypeError"),
+    ("waves.Spectrum", {**_ARRAYS, "parameters": {"hs": 10**400}}, "repr OverflowError"),
+    ("waves.Spectrum", {**_ARRAYS, "quantity": None}, "a label of None"),
+    ("waves.Excitation", {"frequency": GRID, "density": np.ones(40), "wave": 3,
+                          "parameters": {}}, "a wave of 3"),
+    ("waves.Spectrum.moment", {"spectrum": _PM, "n": -1729}, "RuntimeWarning: overflow"),
+    ("waves.Spectrum.from_arrays", {"frequency": [1.0, 2.9e307], "density": [0.0, 0.0],
+                                    "units": "Hz"}, "RuntimeWarning: overflow"),
+    ("waves.pierson_moskowitz", {"hs": 4.0, "tp": 8.0, "frequency": [1.0, 0.0]},
+     "RuntimeWarning: divide by zero"),
+    ("waves.pierson_moskowitz", {"hs": 1.0, "tp": 1e-200, "frequency": None}, "OverflowError"),
+    ("waves.pierson_moskowitz", {"hs": 1.0, "tp": 4.0,
+                                 "frequency": [2**64, np.complex128(1j)]}, "ComplexWarning"),
+    ("waves.jonswap", {"hs": 1.0, "tp": 1e300, "gamma": 1.0, "frequency": None}, "tz = inf"),
+    ("waves.LinearResponse.transfer", {"frequency": None}, "RuntimeWarning: invalid"),
+    ("waves.realisation", {**_DRAW, "index": 0, "duration": 50.0, "check": "no"},
+     "check = 'no' taken as True"),
+    ("waves.encounter_frequency", {"wave_frequency": 1.0, "speed": 5.0, "heading": 0.0,
+                                   "gravity": 9.81, "signed": "no"}, "signed = 'no'"),
+    ("waves.encounter_frequency", {"wave_frequency": 1.0, "speed": 1.0, "heading": 0.0,
+                                   "gravity": 5e-324, "signed": False}, "RuntimeWarning"),
+    ("waves.equivalent_linearisation", {**_SHIP_SEA, "tol": 1e-6, "max_iter": 50,
+                                        "strict": "no"}, "strict = 'no'"),
+    ("waves.equivalent_linearisation",
+     {"model": rm.RollModel(rm.Damping(0.0, 2.2e-311), rm.Restoring(1.0)), "excitation": _EXC,
+      "tol": 1e-3, "max_iter": 2, "strict": False}, "ZeroDivisionError"),
+    ("waves.equivalent_linearisation",
+     {"model": GZ_SHIP, "excitation": W.Excitation(GRID, np.zeros(40)), "tol": 1e-3,
+      "max_iter": 1, "strict": False}, "ZeroDivisionError (no energy)"),
+    ("waves.clopper_pearson", {"k": [1, 2, 3], "n": [np.array(10.0), np.array([1.0]), 20],
+                               "confidence": 0.9}, "ValueError from np.ndim"),
+    ("waves.clopper_pearson", {"k": 129, "n": 2**63 - 1, "confidence": 0.5},
+     "high < k/n (scipy's beta quantile floors at 2**-56)"),
+    ("waves.default_frequencies", {"tp": 1.0, "points": 2**63}, "IndexError"),
+    ("waves.linear_response", {"model": rm.RollModel(rm.Damping(1e-280), rm.Restoring(0.4)),
+                               "excitation": _EXC}, "RuntimeWarning: divide by zero"),
+    ("waves.realisations", {**_DRAW, "first": -39, "count": 2, "max_bytes": 2**31},
+     "an error naming index"),
+    ("waves.roll_spectrum", {"result": rm.simulate(SHIP, 0.1, 0.0, t_end=20.0, dt=0.1),
+                             "warmup": 0.0, "segment": None}, "IndexError"),
+    ("waves.significant_roll_amplitude", {"result": LINEAR, "method": "rms",
+                                          "confidence": 0.9, "warmup": 0.0}, "AttributeError"),
+    ("waves.beam_sea", {"spectrum": SPECTRA[0], "model": SHIP, "effective_slope": 1e308,
+                        "gravity": 9.81}, "RuntimeWarning: overflow"),
+    ("waves.excitation", {"spectrum": SPECTRA[0], "moment": [math.nan, []]}, "ValueError"),
+    ("waves.Realisation.moment", {"t": [1e308]}, "RuntimeWarning: overflow"),
+]  # fmt: skip
 
 
 #: What the suite found, kept as plain cases so that they run whatever hypothesis draws.
@@ -1001,6 +1906,7 @@ REGRESSIONS: list[tuple[str, dict[str, Any], str]] = [
     ("simulate", {"model": _SOFT, "x0": 0.1, "v0": 0.0, "t_end": 1.0, "dt": 0.1,
                   "keep_every": 99999999999999999999999, "capsize_angle": None,
                   "max_bytes": 2**31}, "OverflowError (issue 8 item 7)"),
+    *_WAVES_FOUND,
 ]  # fmt: skip
 
 
