@@ -574,7 +574,7 @@ def check_interval(result: Any, kw: dict[str, Any]) -> None:
     n = np.asarray(kw["n"], dtype=float)
     shape = np.broadcast_shapes(k.shape, n.shape)
     expect(low.shape == high.shape == shape, (low.shape, high.shape, shape))
-    expect(np.all(np.isfinite(low)) and np.all(np.isfinite(high)), (low, high))
+    expect(np.all(np.isfinite(low)) and np.all(np.isfinite(high)), f"{low}, {high}: not finite")
     with np.errstate(all="ignore"):
         p = k / n
     expect(np.all((low >= 0) & (high <= 1)), f"low {low}, high {high}: not in [0, 1]")
@@ -1759,8 +1759,26 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
     ("waves.Excitation", AssertionError, "^wave = "): _TO_FIX,
     ("waves.pierson_moskowitz", RuntimeWarning, "divide by zero|overflow|invalid"): _TO_FIX,
     ("waves.jonswap", RuntimeWarning, "divide by zero|overflow|invalid"): _TO_FIX,
-    ("waves.pierson_moskowitz", np.exceptions.ComplexWarning, "imaginary"): _TO_FIX,
-    ("waves.jonswap", np.exceptions.ComplexWarning, "imaginary"): _TO_FIX,
+    # _validation._object_array: an object array of a huge int and a numpy complex
+    **{
+        (entry, np.exceptions.ComplexWarning, "imaginary"): _TO_FIX
+        for entry in (
+            "waves.pierson_moskowitz",
+            "waves.jonswap",
+            "waves.Spectrum",
+            "waves.Spectrum.from_arrays",
+            "waves.Excitation",
+            "waves.excitation",
+            "waves.encounter_frequency",
+            "waves.Realisation.moment",
+            "waves.exceedance",
+            "waves.clopper_pearson",
+            "waves.LinearResponse.transfer",
+            "waves.sweep_with_sea",
+        )
+    },
+    ("waves.excitation", rm.InvalidArgumentError, r"^density\[\d+\] = -"): _TO_FIX,
+    ("waves.clopper_pearson", AssertionError, "not finite"): _TO_FIX,
     ("waves.significant_roll_amplitude", AttributeError, "no attribute 'status'"): _TO_FIX,
     ("waves.pierson_moskowitz", OverflowError, "Numerical result out of range"): _TO_FIX,
     ("waves.jonswap", OverflowError, "Numerical result out of range"): _TO_FIX,
@@ -1861,6 +1879,12 @@ _WAVES_FOUND: list[tuple[str, dict[str, Any], str]] = [
                         "gravity": 9.81}, "RuntimeWarning: overflow"),
     ("waves.excitation", {"spectrum": SPECTRA[0], "moment": [math.nan, []]}, "ValueError"),
     ("waves.Realisation.moment", {"t": [1e308]}, "RuntimeWarning: overflow"),
+    ("waves.excitation", {"spectrum": SPECTRA[0], "moment": np.int64(48878834789102)},
+     "|M|² wraps in int64: density < 0 (2**32 gives 0 silently)"),
+    ("waves.clopper_pearson", {"k": 2**63 - 1, "n": np.array([10**30], dtype=object),
+                               "confidence": 0.5}, "nan (n per bin unbounded)"),
+    ("waves.Excitation", {"frequency": GRID[:2], "density": [2**64, np.complex128(1j)],
+                          "wave": None, "parameters": {}}, "ComplexWarning, 1j taken as 0"),
 ]  # fmt: skip
 
 
