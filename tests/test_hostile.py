@@ -424,6 +424,7 @@ def check_moment_spectrum(e: Any, kw: dict[str, Any]) -> None:
     w = kw["spectrum"].frequency
     m = kw["moment"](w) if callable(kw["moment"]) else kw["moment"]
     expect(np.array_equal(e.frequency, w), "grid")
+    m = np.asarray(m, dtype=np.complex128)  # as floats: |M|² of an int64 wraps
     np.testing.assert_allclose(e.density, np.abs(m) ** 2 * kw["spectrum"].density, rtol=1e-12)
 
 
@@ -1777,7 +1778,6 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
             "waves.sweep_with_sea",
         )
     },
-    ("waves.excitation", rm.InvalidArgumentError, r"^density\[\d+\] = -"): _TO_FIX,
     ("waves.clopper_pearson", AssertionError, "not finite"): _TO_FIX,
     ("waves.significant_roll_amplitude", AttributeError, "no attribute 'status'"): _TO_FIX,
     ("waves.pierson_moskowitz", OverflowError, "Numerical result out of range"): _TO_FIX,
@@ -1791,14 +1791,10 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
     ("waves.beam_sea", rm.InvalidArgumentError, r"^moment\[\d+\] = inf"): _TO_FIX,
     ("waves.excitation", RuntimeWarning, "overflow"): _TO_FIX,
     ("waves.excitation", ValueError, "inhomogeneous"): _TO_FIX,
-    ("waves.realisation", ValueError, "truth value of an array"): _TO_FIX,
-    ("waves.Seaway.realisation", ValueError, "truth value of an array"): _TO_FIX,
     ("waves.default_frequencies", IndexError, "out of bounds"): _TO_FIX,
     ("waves.default_frequencies", ValueError, "array is too big|Maximum allowed size"): _TO_FIX,
     ("waves.encounter_frequency", RuntimeWarning, "overflow"): _TO_FIX,
-    ("waves.encounter_frequency", ValueError, "truth value of an array"): _TO_FIX,
     ("waves.equivalent_linearisation", ZeroDivisionError, "division by zero"): _TO_FIX,
-    ("waves.equivalent_linearisation", ValueError, "truth value of an array"): _TO_FIX,
     ("waves.equivalent_linearisation", RuntimeWarning, "divide by zero|overflow|invalid"): _TO_FIX,
     ("waves.Spectrum", AssertionError, "not strings"): _TO_FIX,
     ("waves.Spectrum", OverflowError, "int too large to convert to float"): _TO_FIX,
@@ -1808,8 +1804,6 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
     ("waves.LinearResponse.transfer", RuntimeWarning, ""): _TO_FIX,
     ("waves.LinearResponse.transfer", ValueError, ""): _TO_FIX,
     ("waves.LinearResponse.transfer", TypeError, ""): _TO_FIX,
-    ("waves.Seaway.realisation", AssertionError, "accepted check"): _TO_FIX,
-    ("waves.realisation", AssertionError, "accepted check"): _TO_FIX,
     ("waves.encounter_frequency", AssertionError, "accepted signed"): _TO_FIX,
     ("waves.equivalent_linearisation", AssertionError, "accepted strict"): _TO_FIX,
     ("waves.clopper_pearson", ValueError, "inhomogeneous"): _TO_FIX,

@@ -404,3 +404,26 @@ def test_counts_given_as_integral_floats_are_counts():
         W.clopper_pearson(1, 3.5)
     with pytest.raises(rm.InvalidArgumentError, match=r"k = 2\.5"):
         W.garwood(2.5)
+
+
+def test_an_integer_moment_is_not_squared_in_int64():
+    # the hostile suite's find: |M|² of np.int64(2**32) wrapped to 0, a zero excitation
+    spectrum = W.jonswap(4.0, 10.0)
+    wide = W.excitation(spectrum, np.int64(2**32))
+    exact = W.excitation(spectrum, float(2**32))
+    np.testing.assert_array_equal(wide.density, exact.density)
+    assert wide.m0 > 0
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda v: W.encounter_frequency(1.0, 1.0, 180.0, signed=v), "signed"),
+        (lambda v: W.realisation(EXC, seed=1, index=0, duration=100.0, check=v), "check"),
+        (lambda v: W.equivalent_linearisation(SHIP, EXC, strict=v), "strict"),
+    ],
+)
+@pytest.mark.parametrize("value", ["no", None, np.array([True, False])])
+def test_flags_must_be_true_or_false(call, name, value):
+    with pytest.raises(rm.InvalidArgumentError, match=rf"{name} = .*: must be True or False"):
+        call(value)

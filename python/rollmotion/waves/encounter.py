@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import float_array, real_number
+from .._validation import flag, float_array, real_number
 from ..errors import InvalidArgumentError
 from .excitation import GRAVITY
 
@@ -80,5 +80,5 @@ def encounter_frequency(
             f"wave_frequency {w.shape}, speed {u.shape}, heading {beta.shape}: shapes that do "
             "not broadcast together"
         ) from None
-    out = we if signed else np.abs(we)
+    out = we if flag("signed", signed) else np.abs(we)
     return float(out) if out.ndim == 0 else np.asarray(out)

@@ -97,6 +97,8 @@ def _on_grid(name: str, values: Any, w: FloatArray) -> NDArray[Any]:
     array = np.asarray(values(w) if callable(values) else values)
     if array.dtype.kind not in "iufc":
         raise InvalidArgumentError(f"{name}: must be numbers (real or complex), got {array.dtype}")
+    # in double precision: |M|² of an int64 wraps (2**32 squared is 0), a float32 rounds
+    array = array.astype(np.complex128 if array.dtype.kind == "c" else np.float64)
     array = np.broadcast_to(array, w.shape) if array.ndim == 0 else array
     if array.shape != w.shape:
         raise InvalidArgumentError(

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._validation import finite_float, positive_int, shown
+from .._validation import finite_float, flag, positive_int, shown
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from .excitation import Excitation, restoring_stiffness
 from .spectra import Spectrum
@@ -413,6 +413,7 @@ def equivalent_linearisation(
     if tol <= 0:
         raise InvalidArgumentError(f"tol = {tol}: must be > 0")
     max_iter = positive_int("max_iter", max_iter)
+    strict = flag("strict", strict)
     damping, restoring = model.damping, model.restoring
     if damping.square != 0:
         raise InvalidArgumentError(

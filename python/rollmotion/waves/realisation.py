@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _rollcore
-from .._validation import finite_float, float_array, positive_int
+from .._validation import finite_float, flag, float_array, positive_int
 from ..errors import InvalidArgumentError, OutputTooLargeError, RangeWarning
 from .excitation import Excitation
 
@@ -486,7 +486,7 @@ def realisation(
         excitation, seed=seed, index=index, components=components, amplitudes=amplitudes
     )
     out = Realisation(a, w, p, seed_value(seed), index_value(index), duration)
-    if check:
+    if flag("check", check):
         rho = out.repeat_correlation()
         if rho > REPEAT_LIMIT:
             warnings.warn(
