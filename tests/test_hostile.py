@@ -1779,7 +1779,6 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
         )
     },
     ("waves.clopper_pearson", AssertionError, "not finite"): _TO_FIX,
-    ("waves.significant_roll_amplitude", AttributeError, "no attribute 'status'"): _TO_FIX,
     ("waves.pierson_moskowitz", OverflowError, "Numerical result out of range"): _TO_FIX,
     ("waves.jonswap", OverflowError, "Numerical result out of range"): _TO_FIX,
     ("waves.pierson_moskowitz", AssertionError, "^(tz|t1) = "): _TO_FIX,
@@ -1810,8 +1809,6 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
     ("waves.default_frequencies", MemoryError, ""): _TO_FIX,
     ("waves.linear_response", RuntimeWarning, "divide by zero|overflow|invalid"): _TO_FIX,
     ("waves.realisations", rm.InvalidArgumentError, "^index = "): _TO_FIX,
-    ("waves.roll_spectrum", IndexError, "too many indices"): _TO_FIX,
-    ("waves.significant_roll_amplitude", IndexError, "too many indices"): _TO_FIX,
 }
 
 

@@ -427,3 +427,15 @@ def test_an_integer_moment_is_not_squared_in_int64():
 def test_flags_must_be_true_or_false(call, name, value):
     with pytest.raises(rm.InvalidArgumentError, match=rf"{name} = .*: must be True or False"):
         call(value)
+
+
+def test_the_statistics_of_a_trajectory_or_a_linear_response_are_refused_by_name():
+    # the hostile suite's finds: an IndexError (a Trajectory's x is one row) and an
+    # AttributeError (a LinearResponse has no status)
+    trajectory = rm.simulate(SHIP, 0.1, 0.0, t_end=20.0, dt=0.1)
+    linear = W.linear_response(SHIP, EXC)
+    for call in (W.roll_spectrum, W.significant_roll_amplitude,
+                 lambda r: W.significant_roll_amplitude(r, method="peaks")):  # fmt: skip
+        for result in (trajectory, linear):
+            with pytest.raises(rm.InvalidArgumentError, match="must be a SweepResult"):
+                call(result)

@@ -507,8 +507,21 @@ def exceedance(result: Any, thresholds: ArrayLike, *, confidence: float = 0.95) 
     )
 
 
+def _sweep_result(result: Any) -> None:
+    """Refuses what is not shaped like a SweepResult: a status per trajectory and, when kept,
+    x as (trajectories, times) (a Trajectory's x is one row, a LinearResponse has no status).
+    """
+    status, x = getattr(result, "status", None), getattr(result, "x", None)
+    if status is None or np.ndim(status) != 1 or (x is not None and np.ndim(x) != 2):
+        raise InvalidArgumentError(
+            f"result = {shown(result)}: must be a SweepResult (from rollmotion.sweep, with "
+            "sea=...): a status per trajectory, and x of (trajectories, times) when kept"
+        )
+
+
 def _kept(result: Any, warmup: float) -> tuple[FloatArray, FloatArray, float]:
     """The kept rows of the trajectories that ran to the end, after ``warmup``, and their step."""
+    _sweep_result(result)
     if getattr(result, "x", None) is None:
         raise InvalidArgumentError(
             "result: has no kept trajectories; run the sweep with keep_every"
@@ -648,6 +661,7 @@ def significant_roll_amplitude(
     from scipy.stats import t as student
 
     c = _confidence(confidence)
+    _sweep_result(result)
     if method == "rms":
         rms = getattr(result, "roll_rms", None)
         if rms is None:
