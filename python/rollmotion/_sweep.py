@@ -272,7 +272,7 @@ def sweep(
         _check_sea_bytes(sea, n, output_bytes, kwargs)
     x0_arr, v0_arr, param_arrays = _inputs(x0, v0, params, n)
     if sea is not None:
-        _check_sea_restoring(sea, param_arrays)
+        _check_sea_restoring(sea, model, param_arrays)
         _check_sea_record(sea, kwargs["t_end"])
     steps = max(1, _rollcore.grid_steps(kwargs["t_end"], kwargs["dt"]))
     show = _want_progress(progress, n * steps)
@@ -342,18 +342,6 @@ def _check_sea(sea: Any, model: RollModel, t_end: float) -> None:
             f"model.forcing = {model.forcing!r}: must be None with sea= (the seaway is the "
             "wave moment)"
         )
-    k0 = sea.excitation.parameters.get("k0")
-    if k0 is not None:
-        from .waves import restoring_stiffness
-
-        k = restoring_stiffness(model)
-        if abs(k - k0) > 1e-12 * abs(k0):
-            raise InvalidArgumentError(
-                f"model: its stiffness at upright {shown(k)} 1/s² differs from the k0 = "
-                f"{shown(float(k0))} 1/s² the seaway's excitation F = k0·r·α was built for "
-                "by beam_sea, so the ship would meet the wave moment of another ship (build the "
-                "excitation with beam_sea(spectrum, model))"
-            )
     if sea.duration is not None and t_end > sea.duration:
         raise InvalidArgumentError(
             f"t_end = {t_end}: longer than the seaway's duration ({sea.duration:g} s), the "
@@ -391,14 +379,27 @@ def _check_sea_bytes(sea: Seaway, n: int, output_bytes: int, kwargs: dict[str, A
         )
 
 
-def _check_sea_restoring(sea: Seaway, params: list[tuple[str, FloatArray]]) -> None:
-    """Refuses a c1 per trajectory other than the k0 a beam-sea excitation was built for: the
-    core draws every trajectory's moment from the one S_F = (k0·r·ω²/g)²·S, so it would be the
-    moment of another ship (too weak for a stiffer one, too strong for a softer one).
+def _check_sea_restoring(
+    sea: Seaway, model: RollModel, params: list[tuple[str, FloatArray]]
+) -> None:
+    """Refuses a ship whose stiffness at upright (the model's, or a c1 per trajectory) is not
+    the k0 a beam-sea excitation was built for: the core draws every trajectory's moment from
+    the one S_F = (k0·r·ω²/g)²·S, so it would be the moment of another ship (too weak for a
+    stiffer one, too strong for a softer one).
     """
     k0 = sea.excitation.parameters.get("k0")
-    if k0 is None:  # an excitation M(ω) given directly: it does not follow c1
+    if k0 is None:  # an excitation M(ω) given directly: it does not follow the ship
         return
+    from .waves import restoring_stiffness
+
+    k = restoring_stiffness(model)
+    if abs(k - k0) > 1e-12 * abs(k0):
+        raise InvalidArgumentError(
+            f"model: its stiffness at upright {shown(k)} 1/s² differs from the k0 = "
+            f"{shown(float(k0))} 1/s² the seaway's excitation F = k0·r·α was built for "
+            "by beam_sea, so the ship would meet the wave moment of another ship (build the "
+            "excitation with beam_sea(spectrum, model))"
+        )
     for name, values in params:
         if name != "c1":
             continue

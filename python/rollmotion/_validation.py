@@ -167,6 +167,17 @@ def _numeric(name: str, value: Any) -> NDArray[Any]:
     )
 
 
+def first_bad(bad: NDArray[np.bool_]) -> tuple[int, ...] | None:
+    """The index of the first True element of ``bad`` (C order; () for a 0-d array), or None."""
+    found = np.argwhere(bad)
+    return tuple(int(i) for i in found[0]) if len(found) else None
+
+
+def index_text(index: tuple[int, ...]) -> str:
+    """How an error names an element: "[i, j]", or "" for the one value of a 0-d array."""
+    return f"[{', '.join(map(str, index))}]" if index else ""
+
+
 def _object_array(name: str, array: NDArray[Any]) -> NDArray[np.float64]:
     """An object array (Python ints beyond int64, Fractions, mixtures) element by element."""
     try:
@@ -175,8 +186,7 @@ def _object_array(name: str, array: NDArray[Any]) -> NDArray[np.float64]:
     except (TypeError, ValueError, OverflowError):
         pass
     for index in np.ndindex(array.shape):
-        where = f"[{', '.join(map(str, index))}]" if index else ""
-        real(f"{name}{where}", array[index], finite=False)  # raises, naming the element
+        real(f"{name}{index_text(index)}", array[index], finite=False)  # raises, naming it
     raise InvalidArgumentError(f"{name}: cannot be read as an array of numbers")
 
 
@@ -200,11 +210,11 @@ def float_array(
             if not math.isfinite(float(result)):
                 raise InvalidArgumentError(f"{name} = {shown(array[()])}: must be finite")
             return result
-        bad = np.argwhere(~np.isfinite(result))
-        if bad.size:
-            index = tuple(int(i) for i in bad[0])
-            where = ", ".join(map(str, index))
-            raise InvalidArgumentError(f"{name}[{where}] = {shown(array[index])}: must be finite")
+        index = first_bad(~np.isfinite(result))
+        if index is not None:
+            raise InvalidArgumentError(
+                f"{name}{index_text(index)} = {shown(array[index])}: must be finite"
+            )
     return result
 
 

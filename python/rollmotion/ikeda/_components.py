@@ -37,7 +37,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import float_array, shown
+from .._validation import first_bad, float_array, index_text, shown
 from ..errors import InvalidArgumentError
 
 __all__ = ["bilge_keel", "eddy", "friction", "wave"]
@@ -84,11 +84,11 @@ def _inputs(**named: ArrayLike) -> list[FloatArray]:
         if name not in _DOMAINS:
             continue
         inside, rule = _DOMAINS[name]
-        bad = np.flatnonzero(~inside(array))
-        if bad.size:
-            index = tuple(int(i) for i in np.unravel_index(bad[0], array.shape))
-            where = f"[{', '.join(map(str, index))}]" if index else ""
-            raise InvalidArgumentError(f"{name}{where} = {float(array[index])!r}: {rule}")
+        index = first_bad(~inside(array))
+        if index is not None:
+            raise InvalidArgumentError(
+                f"{name}{index_text(index)} = {float(array[index])!r}: {rule}"
+            )
     try:
         np.broadcast_shapes(*(a.shape for a in arrays))
     except ValueError:

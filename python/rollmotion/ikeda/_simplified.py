@@ -461,12 +461,7 @@ def simplified(
             f"the {err.component} regression gives non-finite values for these particulars "
             f"({described}): they are far outside its range"
         ) from None
-    for name, values in components.items():
-        if not np.all(np.isfinite(values)):
-            raise InvalidArgumentError(
-                f"the {name} regression gives non-finite values for these particulars "
-                f"({described}): they are far outside its range"
-            )
+    for name, values in components.items():  # finite: each component refuses inf and NaN
         if np.any(values < 0.0):
             # The eddy regression's A_E changes sign at Cb = 0.843 (B/d = 2.5) to 0.846 (4.5).
             message = (

@@ -18,7 +18,7 @@ from ._stability import DEFAULT_STEPS, multipliers
 from ._trace import Issues, Limits, follow, natural, start_argument
 from ._trace_parametric import BEYOND, ParametricBranches, follow_parametric
 
-__all__ = ["MAX_HARMONICS", "flag", "frequency_response", "positive_tolerance"]
+__all__ = ["MAX_HARMONICS", "frequency_response", "positive_tolerance"]
 
 FloatArray = NDArray[np.float64]
 

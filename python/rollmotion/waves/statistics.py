@@ -25,7 +25,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _rollcore
-from .._validation import finite_array, finite_float, float_array, integer, shown
+from .._validation import (
+    finite_array,
+    finite_float,
+    first_bad,
+    float_array,
+    index_text,
+    integer,
+    shown,
+)
 from ..errors import InvalidArgumentError, RangeWarning
 from .spectra import Spectrum
 
@@ -115,11 +123,10 @@ def _trials(n: ArrayLike) -> NDArray[np.float64]:
     if np.ndim(n) == 0:
         return np.asarray(float(integer("n", _whole(n), low=1, high=_MAX_COUNT)))
     counts = float_array("n", n, ndim=None, finite=True)
-    bad = np.flatnonzero((counts != np.floor(counts)) | (counts < 1))
-    if bad.size:
-        index = tuple(int(i) for i in np.unravel_index(int(bad[0]), counts.shape))
+    index = first_bad((counts != np.floor(counts)) | (counts < 1))
+    if index is not None:
         raise InvalidArgumentError(
-            f"n[{', '.join(map(str, index))}] = {_count(counts[index])}: must be an integer >= 1"
+            f"n{index_text(index)} = {_count(counts[index])}: must be an integer >= 1"
         )
     return counts
 
@@ -135,10 +142,9 @@ def _successes(k: ArrayLike, n: NDArray[np.float64]) -> NDArray[np.float64]:
         raise InvalidArgumentError(
             f"k has the shape {counts.shape} and n {n.shape}: they must broadcast"
         ) from None
-    bad = np.flatnonzero((counts != np.floor(counts)) | (counts < 0) | (counts > trials))
-    if bad.size:
-        index = tuple(int(i) for i in np.unravel_index(int(bad[0]), counts.shape))
-        where = f"[{', '.join(map(str, index))}]" if index else ""
+    index = first_bad((counts != np.floor(counts)) | (counts < 0) | (counts > trials))
+    if index is not None:
+        where = index_text(index)
         raise InvalidArgumentError(
             f"k{where} = {_count(counts[index])}: must be an integer from 0 to "
             f"n{where if np.ndim(n) else ''} = {_count(trials[index])}"
