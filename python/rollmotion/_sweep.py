@@ -388,8 +388,8 @@ def _check_sea_restoring(
     stiffer one, too strong for a softer one).
     """
     k0 = sea.excitation.parameters.get("k0")
-    if k0 is None:  # an excitation M(ω) given directly: it does not follow the ship
-        return
+    if not isinstance(k0, float):  # an excitation M(ω) given directly: it does not follow the
+        return  # ship (beam_sea records k0 as a float; a parameter of another kind is a label)
     from .waves import restoring_stiffness
 
     k = restoring_stiffness(model)

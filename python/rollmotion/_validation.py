@@ -179,12 +179,19 @@ def index_text(index: tuple[int, ...]) -> str:
 
 
 def _object_array(name: str, array: NDArray[Any]) -> NDArray[np.float64]:
-    """An object array (Python ints beyond int64, Fractions, mixtures) element by element."""
-    try:
-        with np.errstate(over="ignore", invalid="ignore"):
-            return np.asarray(array, dtype=np.float64)
-    except (TypeError, ValueError, OverflowError):
-        pass
+    """An object array (Python ints beyond int64, Fractions, mixtures) element by element; a
+    complex element is refused by name (numpy would drop its imaginary part with a
+    ComplexWarning). An object array is not a fast path: its elements are Python objects.
+    """
+    complex_at = next(
+        (i for i, v in enumerate(array.flat) if isinstance(v, (complex, np.complexfloating))), None
+    )
+    if complex_at is None:
+        try:
+            with np.errstate(over="ignore", invalid="ignore"):
+                return np.asarray(array, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError):
+            pass
     for index in np.ndindex(array.shape):
         real(f"{name}{index_text(index)}", array[index], finite=False)  # raises, naming it
     raise InvalidArgumentError(f"{name}: cannot be read as an array of numbers")

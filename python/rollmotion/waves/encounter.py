@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import flag, float_array, real_number
+from .._validation import first_bad, flag, float_array, index_text, real_number, shown
 from ..errors import InvalidArgumentError
 from .excitation import GRAVITY
 
@@ -53,8 +53,8 @@ def encounter_frequency(
     Raises
     ------
     InvalidArgumentError
-        A value that is not finite, a negative wave frequency, g <= 0, or arguments that do
-        not broadcast together.
+        A value that is not finite, a negative wave frequency, g <= 0, arguments that do not
+        broadcast together, or an ωe beyond the range of a float (g of 1e-320 m/s²).
 
     Examples
     --------
@@ -73,12 +73,26 @@ def encounter_frequency(
         raise InvalidArgumentError(
             f"wave_frequency = {float(w[w < 0].flat[0])!r}: must be >= 0 (rad/s)"
         )
+    signed = flag("signed", signed)
     try:
-        we = w - w * w * u * np.cos(np.radians(beta)) / g
+        w, u, beta = np.broadcast_arrays(w, u, beta)
     except ValueError:
         raise InvalidArgumentError(
             f"wave_frequency {w.shape}, speed {u.shape}, heading {beta.shape}: shapes that do "
             "not broadcast together"
         ) from None
-    out = we if flag("signed", signed) else np.abs(we)
-    return float(out) if out.ndim == 0 else np.asarray(out)
+    along = u * np.cos(np.radians(beta))
+    with np.errstate(over="ignore", invalid="ignore"):
+        we = np.asarray(w - w * w * along / g)
+        bad = ~np.isfinite(we)
+        if bad.any():  # ω² overflowed (ω > 1e154 rad/s): ω·(1 − ω·U·cos β/g), inf only if ωe is
+            we[bad] = w[bad] * (1.0 - w[bad] * along[bad] / g)
+    index = first_bad(~np.isfinite(we))
+    if index is not None:
+        at = index_text(index) if we.ndim else ""
+        raise InvalidArgumentError(
+            f"wave_frequency{at} = {shown(w[index])}, speed{at} = {shown(u[index])}, "
+            f"gravity = {shown(g)}: the Doppler shift ω²·U·cos β/g overflows a float"
+        )
+    out = we if signed else np.abs(we)
+    return float(out) if out.ndim == 0 else out

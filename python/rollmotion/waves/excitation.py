@@ -20,9 +20,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import finite_float
+from .._validation import finite_float, first_bad, float_array, index_text, shown
 from ..errors import InvalidArgumentError
-from .spectra import Spectrum
+from .spectra import Spectrum, variance_overflow
 
 __all__ = ["GRAVITY", "Excitation", "beam_sea", "excitation", "restoring_stiffness"]
 
@@ -46,11 +46,24 @@ class Excitation(Spectrum):
     ----------
     wave : Spectrum or None
         The wave spectrum (m²·s/rad) the moment comes from.
+
+    Raises
+    ------
+    InvalidArgumentError
+        What :class:`Spectrum` refuses, or a ``wave`` that is not a Spectrum (or None).
     """
 
     quantity: str = "roll moment"
     unit: str = MOMENT_UNIT
     wave: Spectrum | None = None
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.wave is not None and not isinstance(self.wave, Spectrum):
+            raise InvalidArgumentError(
+                f"wave = {shown(self.wave)}: must be the rollmotion.waves.Spectrum of the waves "
+                "(or None)"
+            )
 
     @property
     def variance(self) -> float:
@@ -94,21 +107,64 @@ def restoring_stiffness(model: Any) -> float:
 
 
 def _on_grid(name: str, values: Any, w: FloatArray) -> NDArray[Any]:
-    array = np.asarray(values(w) if callable(values) else values)
-    if array.dtype.kind not in "iufc":
-        raise InvalidArgumentError(f"{name}: must be numbers (real or complex), got {array.dtype}")
-    # in double precision: |M|² of an int64 wraps (2**32 squared is 0), a float32 rounds
-    array = array.astype(np.complex128 if array.dtype.kind == "c" else np.float64)
+    array = values(w) if callable(values) else values
+    try:
+        kind = np.asarray(array).dtype.kind
+    except (TypeError, ValueError, OverflowError):  # ragged lists, a value beyond int64
+        kind = "O"
+    if kind == "c":
+        array = np.asarray(array).astype(np.complex128)
+    elif kind == "O" and _has_complex(array):
+        # Python numbers, complex ones among them: as complex (float_array names the element
+        # that is not a number, or is beyond a float)
+        try:
+            with np.errstate(over="ignore", invalid="ignore"):
+                array = np.asarray(array, dtype=np.complex128)
+        except (TypeError, ValueError, OverflowError):
+            array = float_array(name, array, ndim=None, finite=False)
+    elif kind == "O":
+        array = float_array(name, array, ndim=None, finite=False)
+    elif kind in "iuf":
+        # in double precision: |M|² of an int64 wraps (2**32 squared is 0), a float32 rounds
+        array = float_array(name, array, ndim=None, finite=False)
+    else:
+        raise InvalidArgumentError(
+            f"{name}: must be numbers (real or complex), got {shown(np.asarray(array).dtype)}"
+        )
     array = np.broadcast_to(array, w.shape) if array.ndim == 0 else array
     if array.shape != w.shape:
         raise InvalidArgumentError(
             f"{name} has shape {array.shape}: must have one value per frequency ({len(w)})"
         )
-    bad = np.flatnonzero(~np.isfinite(array))
-    if bad.size:
-        i = int(bad[0])
-        raise InvalidArgumentError(f"{name}[{i}] = {array[i]}: must be finite")
+    index = first_bad(~np.isfinite(array))
+    if index is not None:
+        raise InvalidArgumentError(
+            f"{name}{index_text(index)} = {shown(array[index])}: must be finite"
+        )
     return array
+
+
+def _has_complex(values: Any) -> bool:
+    """Whether an object array (or what numpy reads as one) holds a complex number."""
+    try:
+        items = np.asarray(values, dtype=object)
+    except (TypeError, ValueError):
+        return False
+    return any(isinstance(v, (complex, np.complexfloating)) for v in items.flat)
+
+
+def _moment_density(what: str, m: NDArray[Any], spectrum: Spectrum) -> FloatArray:
+    """S_F = |M|²·S, or an error starting with ``what`` where it overflows a float."""
+    w = spectrum.frequency
+    with np.errstate(over="ignore", under="ignore"):
+        density = np.asarray(np.abs(m) ** 2 * spectrum.density, dtype=np.float64)
+    index = first_bad(~np.isfinite(density))
+    if index is not None:
+        raise InvalidArgumentError(
+            f"{what}: the moment spectrum |M|²·S overflows a float at ω = {shown(w[index])} rad/s"
+        )
+    variance_overflow(what, w, density)
+    return density
 
 
 def excitation(
@@ -137,13 +193,14 @@ def excitation(
     Raises
     ------
     InvalidArgumentError
-        Not a Spectrum, or a moment of the wrong shape or not finite.
+        Not a Spectrum, a moment of the wrong shape, not numbers or not finite, or one whose
+        spectrum |M|²·S overflows a float.
     """
     if not isinstance(spectrum, Spectrum):
         raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
     w = spectrum.frequency
     m = _on_grid("moment", moment, w)
-    density = np.abs(m) ** 2 * spectrum.density
+    density = _moment_density("moment", m, spectrum)
     return Excitation(w, density, wave=spectrum, parameters=dict(spectrum.parameters))
 
 
@@ -179,7 +236,8 @@ def beam_sea(
     Raises
     ------
     InvalidArgumentError
-        r or g not finite and > 0, k0 <= 0, not a Spectrum or a model.
+        r or g not finite and > 0, k0 <= 0, not a Spectrum or a model, or r and g that make
+        the moment or its spectrum overflow a float.
     """
     if not isinstance(spectrum, Spectrum):
         raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
@@ -193,7 +251,15 @@ def beam_sea(
     if not (math.isfinite(k0) and k0 > 0):
         raise InvalidArgumentError(f"restoring c1 = {k0}: the beam-sea moment needs k0 > 0")
     w = spectrum.frequency
-    out = excitation(spectrum, k0 * r * w**2 / g)
+    what = f"effective_slope = {shown(r)}, gravity = {shown(g)} (k0 = {shown(k0)} 1/s²)"
+    with np.errstate(over="ignore", under="ignore"):
+        moment = k0 * r * w**2 / g
+    index = first_bad(~np.isfinite(moment))
+    if index is not None:
+        raise InvalidArgumentError(
+            f"{what}: the moment per metre k0·r·ω²/g overflows a float at ω = "
+            f"{shown(w[index])} rad/s"
+        )
+    density = _moment_density(what, moment, spectrum)
     params = {**spectrum.parameters, "k0": k0, "effective_slope": r}
-    object.__setattr__(out, "parameters", params)
-    return out
+    return Excitation(w, density, wave=spectrum, parameters=params)

@@ -31,12 +31,18 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._validation import finite_float, flag, positive_int, shown
+from .._validation import finite_float, flag, float_array, positive_int, shown
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from .excitation import Excitation, restoring_stiffness
 from .spectra import Spectrum
 
-__all__ = ["EquivalentLinear", "LinearResponse", "equivalent_linearisation", "linear_response"]
+__all__ = [
+    "MIN_DAMPING_RATIO",
+    "EquivalentLinear",
+    "LinearResponse",
+    "equivalent_linearisation",
+    "linear_response",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -46,6 +52,8 @@ FloatArray = NDArray[np.float64]
 _WIDTHS = 40
 _PER_WIDTH = 4
 _PLOT_PER_WIDTH = 40
+# beyond them, the distances of the points from the resonance grow by this factor
+_GRADING = 1.25
 # Gauss–Legendre nodes per interval, and the check with fewer
 _NODES, _CHECK_NODES = 6, 4
 # the integrals with 6 and with 4 nodes per interval differ by less than this, or a warning
@@ -105,10 +113,26 @@ class LinearResponse:
         Returns
         -------
         ndarray of complex
-            H(ω) (s²: roll angle per unit moment, rad per rad/s²).
+            H(ω) (s²: roll angle per unit moment, rad per rad/s²), of the shape of
+            ``frequency``; where ω² overflows (|ω| > 1e154 rad/s) it is taken as
+            (1/ω²)/(k/ω² − 1 + i·d/ω), which tends to 0.
+
+        Raises
+        ------
+        InvalidArgumentError
+            ``frequency`` not an array of finite real numbers.
         """
-        w = np.asarray(frequency, dtype=np.float64)
-        return np.asarray(1.0 / (self.stiffness - w * w + 1j * self.damping * w))
+        w = float_array("frequency", frequency, ndim=None, finite=True)
+        with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+            h = np.asarray(
+                1.0 / (self.stiffness - w * w + 1j * self.damping * w), dtype=np.complex128
+            )
+            bad = ~np.isfinite(h)
+            if bad.any():
+                far = w[bad]
+                h[bad] = (1.0 / far / far) / (self.stiffness / far / far - 1.0
+                                              + 1j * self.damping / far)  # fmt: skip
+        return h
 
     def __repr__(self) -> str:
         return (
@@ -137,6 +161,17 @@ class EquivalentLinear(LinearResponse):
     change: float = math.nan
 
 
+#: The lightest damping the response is computed for: d >= this times √k (a damping ratio
+#: ζ = d/(2√k) of 5e-11). Below, the resonance is narrower than double precision resolves k − ω²
+#: near ω = √k, and σx² = π·S_F(√k)/(2·d·k) is lost (no ship is damped so little).
+MIN_DAMPING_RATIO = 1e-10
+
+
+def _light(d: float, k: float) -> bool:
+    """Whether d is below what the quadrature resolves (see MIN_DAMPING_RATIO)."""
+    return d < MIN_DAMPING_RATIO * math.sqrt(k)
+
+
 def _excitation(excitation: Any) -> Excitation:
     if not isinstance(excitation, Excitation):
         raise InvalidArgumentError(
@@ -159,14 +194,22 @@ def _model(model: Any) -> Any:
 
 
 def _grid(excitation: Excitation, d: float, k: float, per_width: int) -> FloatArray:
-    """The excitation's grid with ``per_width`` points per half-power width of the resonance."""
+    """The excitation's grid with ``per_width`` points per half-power width d of the resonance
+    within 40 widths of it, and beyond, points whose distance from it grows by 1.25 from one
+    to the next, so that every interval is at most a quarter of its distance from the
+    resonance (where |H|² is smooth on the scale of the interval) however light the damping.
+    """
     w = excitation.frequency
-    centre, width = math.sqrt(k), max(d, 1e-12 * math.sqrt(k))
-    low = max(w[0], centre - _WIDTHS * width)
-    high = min(w[-1], centre + _WIDTHS * width)
-    if low >= high:
-        return w
-    return np.union1d(w, np.linspace(low, high, 2 * _WIDTHS * per_width + 1))
+    centre, width = math.sqrt(k), d
+    if not math.isfinite(_WIDTHS * _GRADING * width):
+        return w  # |H|² is smooth over any grid
+    near = centre + _WIDTHS * width * np.linspace(-1.0, 1.0, 2 * _WIDTHS * per_width + 1)
+    reach = max(centre - float(w[0]), float(w[-1]) - centre) / (_WIDTHS * width)
+    steps = np.arange(1, max(1, math.ceil(math.log(max(reach, 1.0)) / math.log(_GRADING))) + 1)
+    far = _WIDTHS * width * _GRADING**steps
+    points = np.concatenate((near, centre - far, centre + far))
+    points = points[(points > w[0]) & (points < w[-1])]
+    return np.union1d(w, points)
 
 
 def _integrals(
@@ -232,7 +275,8 @@ def linear_response(model: Any, excitation: Excitation) -> LinearResponse:
     Raises
     ------
     InvalidArgumentError
-        d1 <= 0 or k0 <= 0 (no stationary response), not a RollModel, not an Excitation.
+        d1 <= 0 or k0 <= 0 (no stationary response), d1 < 1e-10·√k0 (a resonance too narrow
+        for double precision: :data:`MIN_DAMPING_RATIO`), not a RollModel, not an Excitation.
     """
     model = _model(model)
     excitation = _excitation(excitation)
@@ -245,6 +289,13 @@ def linear_response(model: Any, excitation: Excitation) -> LinearResponse:
         )
     if not k > 0:
         raise InvalidArgumentError(f"restoring c1 = {k}: the linear response needs k0 > 0")
+    if _light(d, k):
+        raise InvalidArgumentError(
+            f"damping.linear = {shown(d)}: below {MIN_DAMPING_RATIO:g}·√k0 = "
+            f"{MIN_DAMPING_RATIO * math.sqrt(k):.3g} 1/s (a damping ratio under "
+            f"{MIN_DAMPING_RATIO / 2:g}), whose resonance double precision does not resolve "
+            "(for a ship with nonlinear damping use rm.waves.equivalent_linearisation)"
+        )
     var_x, var_v, error = _response(excitation, d, k)
     _warn_integration(error)
     return LinearResponse(
@@ -263,15 +314,18 @@ def _equivalent_damping(damping: Any, sigma_v: float) -> float:
     return float(
         damping.linear
         + math.sqrt(8.0 / math.pi) * damping.quadratic * sigma_v
-        + 3.0 * damping.cubic * sigma_v**2
-    )
+        + 3.0 * damping.cubic * (sigma_v * sigma_v)
+    )  # products, not **, which raises OverflowError: an overflow is inf, refused by the caller
 
 
-def _equivalent_stiffness(restoring: Any, sigma_x: float) -> float:
+def _equivalent_stiffness(restoring: Any, sigma_x: float, k0: float) -> float:
     # E[x·R(x)]/σx² for Gaussian x: E[x⁴] = 3σ⁴, E[x⁶] = 15σ⁶
     if all(hasattr(restoring, c) for c in ("c1", "c3", "c5")):
-        return float(restoring.c1 + 3.0 * restoring.c3 * sigma_x**2
-                     + 15.0 * restoring.c5 * sigma_x**4)  # fmt: skip
+        square = sigma_x * sigma_x
+        return float(restoring.c1 + 3.0 * restoring.c3 * square
+                     + 15.0 * restoring.c5 * (square * square))  # fmt: skip
+    if sigma_x < _SMALL_ROLL:
+        return k0  # E[x·R(x)]/σx² → R'(0) as σx → 0 (no excitation: no roll)
     # any other restoring (a GZ table): probabilists' Gauss–Hermite quadrature of E[x·R(x)]
     nodes, weights = np.polynomial.hermite_e.hermegauss(160)
     x = sigma_x * nodes
@@ -289,9 +343,15 @@ def _equivalent_stiffness(restoring: Any, sigma_x: float) -> float:
 _TABLE_TAIL = 1e-6
 
 
+# a roll below this (rad) is no roll: a table's E[x·R(x)]/σx² is its slope at 0 (to 1e-200)
+_SMALL_ROLL = 1e-100
+
+
 def _table_tail(restoring: Any, sigma_x: float) -> float:
     """P(|x| > aₙ) for a Gaussian roll of σx, aₙ a GZ table's last angle (0 without one)."""
     last = getattr(restoring, "max_angle", math.inf)
+    if sigma_x < _SMALL_ROLL:
+        return 0.0
     return math.erfc(last / (sigma_x * math.sqrt(2.0)))
 
 
@@ -326,7 +386,8 @@ def _fixed_point(
         d_new = _equivalent_damping(damping, math.sqrt(var_v))
         tail = _table_tail(restoring, math.sqrt(var_x))
         # beyond a table R is not known: hold k while the damping brings σx back inside
-        k_new = k if tail > _TABLE_TAIL else _equivalent_stiffness(restoring, math.sqrt(var_x))
+        k_new = (k if tail > _TABLE_TAIL
+                 else _equivalent_stiffness(restoring, math.sqrt(var_x), k_first))  # fmt: skip
         if not (d_new > 0 and math.isfinite(d_new) and math.isfinite(k_new)):
             raise ConvergenceError(
                 f"equivalent linearisation: d_eq = {d_new:.4g}, k_eq = {k_new:.4g} at σx = "
@@ -346,6 +407,13 @@ def _fixed_point(
                 f"equivalent linearisation: k_eq = {k_new:.4g} <= 0 at σx = "
                 f"{math.sqrt(var_x):.4g} rad: no stationary Gaussian roll (the softening "
                 "restoring gives way: the ship capsizes in this sea; use rm.sweep)"
+            )
+        if _light(d, k):
+            raise ConvergenceError(
+                f"equivalent linearisation: d_eq = {d_new:.4g} 1/s at σv = "
+                f"{math.sqrt(var_v):.4g} rad/s, below {MIN_DAMPING_RATIO:g}·√k_eq: a resonance "
+                "too narrow for double precision (a ship almost without damping: give d1, or "
+                "d2 and d3 of a ship)"
             )
         if change < tol:
             break
@@ -401,9 +469,9 @@ def equivalent_linearisation(
     ------
     ConvergenceError
         k_eq <= 0 (the softening restoring has no stationary Gaussian response: the ship
-        capsizes in this sea), d_eq <= 0, a Gaussian roll that passes a GZ table's last angle
-        with a probability above 1e-6 (R is not known there), or (with ``strict``) no
-        convergence.
+        capsizes in this sea), d_eq <= 0 or below 1e-10·√k_eq (:data:`MIN_DAMPING_RATIO`), a
+        Gaussian roll that passes a GZ table's last angle with a probability above 1e-6 (R is
+        not known there), or (with ``strict``) no convergence.
     InvalidArgumentError
         s2 != 0, a bad ``tol`` or ``max_iter``, not a RollModel, not an Excitation.
     """
@@ -424,7 +492,7 @@ def equivalent_linearisation(
     k = restoring_stiffness(model)
     if not k > 0:
         raise InvalidArgumentError(f"restoring c1 = {k}: needs k0 > 0")
-    if not d > 0:
+    if _light(d, k):
         # a first guess for a ship with nonlinear damping only: ζ = 5 %
         d = 0.1 * math.sqrt(k)
     d, k, iterations, change = _fixed_point(excitation, damping, restoring, d, k, tol, max_iter)

@@ -38,7 +38,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _rollcore
-from .._validation import finite_float, flag, float_array, positive_int
+from .._validation import (
+    finite_float,
+    first_bad,
+    flag,
+    float_array,
+    index_text,
+    positive_int,
+    shown,
+)
 from ..errors import InvalidArgumentError, OutputTooLargeError, RangeWarning
 from .excitation import Excitation
 
@@ -65,6 +73,9 @@ DEFAULT_COMPONENTS = 100
 SEAWAY_KEY: int = _rollcore.SEAWAY_KEY
 #: The most components a :class:`Seaway` takes (a sweep tile holds about 6 kB per component).
 MAX_COMPONENTS = 1_000_000
+#: The largest phase ω·t (rad) at which :meth:`Realisation.moment` sums the components: its
+#: rounding is 2.4e-4 rad there.
+MAX_PHASE = 2.0**40
 #: A record whose autocorrelation comes back above this within its duration is flagged.
 REPEAT_LIMIT = 0.5
 #: The most (lag, component) pairs :meth:`Realisation.repeat_correlation` evaluates (a few
@@ -93,13 +104,13 @@ def seed_value(seed: Any) -> int:
     return value
 
 
-def index_value(index: Any) -> int:
-    """``index`` as an integer in [0, 2⁶⁴), or an error naming it."""
+def index_value(index: Any, name: str = "index") -> int:
+    """``index`` as an integer in [0, 2⁶⁴), or an error naming it (as ``name``)."""
     if isinstance(index, bool) or not isinstance(index, numbers.Integral):
-        raise InvalidArgumentError(f"index = {index!r}: must be an integer >= 0")
+        raise InvalidArgumentError(f"{name} = {shown(index)}: must be an integer >= 0")
     value = int(index)
     if not 0 <= value < 2**64:
-        raise InvalidArgumentError(f"index = {value}: must be an integer in [0, 2**64)")
+        raise InvalidArgumentError(f"{name} = {shown(value)}: must be an integer in [0, 2**64)")
     return value
 
 
@@ -195,7 +206,7 @@ def realisations(
     excitation = _check_excitation(excitation)
     n = DEFAULT_COMPONENTS if components is None else positive_int("components", components)
     count = positive_int("count", count)
-    first = index_value(first)
+    first = index_value(first, "first")
     if first + count > 2**64:
         raise InvalidArgumentError(f"first + count = {first + count}: must be <= 2**64")
     _check_size(count, n, positive_int("max_bytes", max_bytes))
@@ -244,8 +255,9 @@ def draw_components(
         Arrays beyond ``max_bytes`` (N above 89 million by default), refused before anything is
         allocated.
     """
-    a, w, p = realisations(excitation, seed=seed, first=index, count=1, components=components,
-                           amplitudes=amplitudes, max_bytes=max_bytes)  # fmt: skip
+    a, w, p = realisations(excitation, seed=seed, first=index_value(index), count=1,
+                           components=components, amplitudes=amplitudes,
+                           max_bytes=max_bytes)  # fmt: skip
     return a[0], w[0], p[0]
 
 
@@ -289,9 +301,20 @@ class Realisation:
         Raises
         ------
         InvalidArgumentError
-            ``t`` not an array of finite real numbers.
+            ``t`` not an array of finite real numbers, or a time at which the phase ω·t of a
+            component is beyond 2⁴⁰ rad (|t| > 4e11 s at 2.5 rad/s), where its rounding
+            (2.4e-4 rad) no longer leaves the sum its meaning.
         """
         t = float_array("t", t, ndim=None, finite=True)
+        top = float(np.max(np.abs(self.frequency))) if len(self) else 0.0
+        with np.errstate(over="ignore"):
+            index = first_bad(np.abs(t) * top > MAX_PHASE)
+        if index is not None:
+            raise InvalidArgumentError(
+                f"t{index_text(index)} = {shown(t[index])}: the phase ω·t of the component at "
+                f"{top:.4g} rad/s is beyond 2**40 rad, where it is not resolved (|t| <= "
+                f"{MAX_PHASE / top:.4g} s)"
+            )
         flat = t.ravel()
         out = np.empty_like(flat)
         step = max(1, 2_000_000 // max(1, len(self)))

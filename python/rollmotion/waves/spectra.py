@@ -25,15 +25,22 @@ from typing import TYPE_CHECKING, Any, ClassVar, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import finite_array, finite_float, integer, shown
-from ..errors import InvalidArgumentError, RangeWarning
+from .._validation import finite_array, finite_float, first_bad, index_text, integer, real, shown
+from ..errors import InvalidArgumentError, OutputTooLargeError, RangeWarning
 
 if TYPE_CHECKING:
     import pandas
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["DEFAULT_POINTS", "Spectrum", "default_frequencies", "jonswap", "pierson_moskowitz"]
+__all__ = [
+    "DEFAULT_POINTS",
+    "MAX_POINTS",
+    "Spectrum",
+    "default_frequencies",
+    "jonswap",
+    "pierson_moskowitz",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -49,6 +56,11 @@ _HS_TOLERANCE = 0.01
 _PEAK_FACTOR_ONE = 1e-15
 # DNV's normalising factor A_γ = 1 − 0.287·ln γ is > 0 for γ below this (e^(1/0.287) ≈ 32.6)
 _GAMMA_MAX = math.exp(1.0 / 0.287)
+#: The most points :func:`default_frequencies` makes (80 MB of float64; the default is 2000).
+MAX_POINTS = 10_000_000
+# the smallest normal float and the log of the largest: a moment outside is computed in logs
+_TINY = float(np.finfo(np.float64).tiny)
+_LOG_MAX = math.log(float(np.finfo(np.float64).max))
 
 
 def default_frequencies(tp: float, points: int = DEFAULT_POINTS) -> FloatArray:
@@ -60,7 +72,7 @@ def default_frequencies(tp: float, points: int = DEFAULT_POINTS) -> FloatArray:
     tp : float
         The peak period Tp (s), > 0.
     points : int
-        The number of frequencies.
+        The number of frequencies, from 2 to :data:`MAX_POINTS` (10⁷).
 
     Returns
     -------
@@ -72,11 +84,21 @@ def default_frequencies(tp: float, points: int = DEFAULT_POINTS) -> FloatArray:
     InvalidArgumentError
         ``tp`` not a finite number > 0 (or so small that 2π/tp overflows), ``points`` not an
         integer >= 2.
+    OutputTooLargeError
+        ``points`` above :data:`MAX_POINTS`, refused before anything is allocated.
     """
     period = finite_float("tp", tp)
     count = integer("points", points, low=2)
-    if period <= 0 or not math.isfinite(2.0 * math.pi / period):
-        raise InvalidArgumentError(f"tp = {shown(period)}: must be a finite period > 0 (s)")
+    if count > MAX_POINTS:
+        raise OutputTooLargeError(
+            f"points = {shown(count)}: a grid of {shown(8 * count)} bytes; at most "
+            f"{MAX_POINTS} points (a spectrum needs a few thousand)"
+        )
+    if period <= 0 or not math.isfinite(_GRID[1] * 2.0 * math.pi / period):
+        raise InvalidArgumentError(
+            f"tp = {shown(period)}: must be a finite period > 0 (s), with 6·2π/tp within the "
+            "range of a float"
+        )
     wp = 2.0 * math.pi / period
     return np.linspace(_GRID[0] * wp, _GRID[1] * wp, count)
 
@@ -94,13 +116,17 @@ class Spectrum:
     quantity, unit : str
         What the density is of and its unit, for labels ("wave elevation", "m²·s/rad").
     parameters : dict
-        How it was built (Hs, Tp, γ), for reference; not used in any computation.
+        How it was built (Hs, Tp, γ), for reference; not used in any computation. Names (str)
+        to finite numbers (kept as float), strings or bools, so that a sweep store can key on
+        them.
 
     Raises
     ------
     InvalidArgumentError
         Arrays of different lengths, fewer than 2 points, a non-finite or negative value,
-        frequencies not strictly increasing, ``parameters`` not a mapping.
+        frequencies not strictly increasing, a variance ∫S dω beyond the range of a float,
+        ``quantity`` or ``unit`` not a string, ``parameters`` not a mapping of names to
+        finite numbers, strings or bools.
 
     Notes
     -----
@@ -114,10 +140,11 @@ class Spectrum:
     density: FloatArray
     quantity: str = "wave elevation"
     unit: str = "m²·s/rad"
-    parameters: dict[str, float] = field(default_factory=dict)
-    # (C, B) of the density C·ω⁻⁵·exp(−B·ω⁻⁴) beyond the grid, whose integral the moments add;
-    # set by the parametric constructors. Not a field: a sweep store's identity (the fields)
-    # stays that of the arrays, which alone decide what is realised.
+    parameters: dict[str, float | str | bool] = field(default_factory=dict)
+    # (K, ωp) of the density K·ωp⁴·ω⁻⁵·exp(−5/4·(ωp/ω)⁴) beyond the grid (K = A_γ·5/16·Hs²),
+    # whose integral the moments add; set by the parametric constructors. Not a field: a sweep
+    # store's identity (the fields) stays that of the arrays, which alone decide what is
+    # realised.
     _tail: ClassVar[tuple[float, float] | None] = None
 
     def __post_init__(self) -> None:
@@ -142,17 +169,20 @@ class Spectrum:
         if negative.size:
             i = int(negative[0])
             raise InvalidArgumentError(f"density[{i}] = {s[i]}: must be >= 0")
-        if not isinstance(self.parameters, Mapping):
-            raise InvalidArgumentError(
-                f"parameters = {shown(self.parameters)}: must be a dict (name to value)"
-            )
+        for name in ("quantity", "unit"):
+            if not isinstance(getattr(self, name), str):
+                raise InvalidArgumentError(
+                    f"{name} = {shown(getattr(self, name))}: must be a string (a label)"
+                )
+        variance_overflow("density", w, s)
+        parameters = _parameters(self.parameters)
         # copies: freezing the caller's arrays, or a view whose base can still change, would not
         w, s = w.copy(), s.copy()
         w.setflags(write=False)
         s.setflags(write=False)
         object.__setattr__(self, "frequency", w)
         object.__setattr__(self, "density", s)
-        object.__setattr__(self, "parameters", dict(self.parameters))
+        object.__setattr__(self, "parameters", parameters)
 
     # -- constructors --------------------------------------------------------------------------
     @classmethod
@@ -187,9 +217,16 @@ class Spectrum:
         w = finite_array("frequency", frequency)
         s = finite_array("density", density)
         if units == "Hz":
-            w, s = 2.0 * math.pi * w, s / (2.0 * math.pi)
+            with np.errstate(over="ignore"):
+                w, s = 2.0 * math.pi * w, s / (2.0 * math.pi)
+            index = first_bad(~np.isfinite(w))
+            if index is not None:
+                raise InvalidArgumentError(
+                    f"frequency{index_text(index)} = {shown(float(w[index]) / (2.0 * math.pi))} "
+                    "Hz: ω = 2π·f overflows a float"
+                )
         elif units != "rad/s":
-            raise InvalidArgumentError(f"units = {units!r}: must be 'rad/s' or 'Hz'")
+            raise InvalidArgumentError(f"units = {shown(units)}: must be 'rad/s' or 'Hz'")
         return cls(w, s)
 
     def to_arrays(self, units: Literal["rad/s", "Hz"] = "rad/s") -> tuple[FloatArray, FloatArray]:
@@ -211,9 +248,16 @@ class Spectrum:
             ``units`` is neither "rad/s" nor "Hz".
         """
         if units == "Hz":
-            return self.frequency / (2.0 * math.pi), self.density * (2.0 * math.pi)
+            with np.errstate(over="ignore"):
+                density = self.density * (2.0 * math.pi)
+            if not np.all(np.isfinite(density)):
+                raise InvalidArgumentError(
+                    f"units = 'Hz': S(f) = 2π·S(ω) overflows a float (max S(ω) = "
+                    f"{shown(float(self.density.max()))})"
+                )
+            return self.frequency / (2.0 * math.pi), density
         if units != "rad/s":
-            raise InvalidArgumentError(f"units = {units!r}: must be 'rad/s' or 'Hz'")
+            raise InvalidArgumentError(f"units = {shown(units)}: must be 'rad/s' or 'Hz'")
         return self.frequency.copy(), self.density.copy()
 
     # -- moments and periods -------------------------------------------------------------------
@@ -236,6 +280,11 @@ class Spectrum:
         as inf. What a seaway realises is the grid alone: an :class:`Excitation` built on the
         grid, whose moments have no tail.
 
+        A moment whose terms overflow or fall below the normal range of a float (a grid at
+        1e200 rad/s, a Tp of 1e300 s) is summed in logarithms (to about 1e-13, relative), and
+        the periods :attr:`tz` and :attr:`t1` are ratios of such sums: they are finite whenever
+        the period is.
+
         Parameters
         ----------
         n : float
@@ -244,32 +293,77 @@ class Spectrum:
         Returns
         -------
         float
+            m_n; 0 when it is below the smallest float.
 
         Raises
         ------
         InvalidArgumentError
-            A non-finite ``n``, or n < 0 on a grid that starts at ω = 0.
+            A non-finite ``n``, n < 0 on a grid that starts at ω = 0, or an m_n beyond the
+            range of a float (n = -1000 on a grid below 1 rad/s).
         """
         n = finite_float("n", n)
         w = self.frequency
         if n < 0 and w[0] == 0.0:
             raise InvalidArgumentError(f"n = {n}: a negative moment needs a grid above ω = 0")
-        return float(np.trapezoid(w**n * self.density, w)) + self._tail_moment(n)
+        value = self._plain_moment(n)
+        if not math.isnan(value):
+            return value
+        log_value = self._log_moment(n)
+        with np.errstate(over="ignore"):
+            value = float(np.exp(log_value))
+        if not math.isfinite(value):
+            raise InvalidArgumentError(
+                f"n = {shown(n)}: m_n = ∫ωⁿ·S dω is about e^{log_value:.6g}, beyond the range of "
+                "a float (|x| < 1.8e308)"
+            )
+        return value
 
-    def _tail_moment(self, n: float) -> float:
-        """∫ ωⁿ·C·ω⁻⁵·exp(−B·ω⁻⁴) dω beyond the grid (0 without a tail), in closed form."""
+    def _plain_moment(self, n: float) -> float:
+        """m_n in plain floats (the grid's trapezoidal sum and the tail), or nan where that is
+        not to be trusted: an overflow, or a value below the normal range (then in logs).
+        """
+        tail = self._log_tail_moment(n)
+        if tail == math.inf:
+            return math.inf
+        grid = _grid_moment(self.frequency, self.density, n)
+        if math.isnan(grid) or tail >= _LOG_MAX:
+            return math.nan
+        total = grid + math.exp(tail)
+        return total if total < math.inf else math.nan
+
+    def _log_moment(self, n: float) -> float:
+        """The logarithm of m_n (−inf for 0), from those of its terms: any n and grid."""
+        tail = self._log_tail_moment(n)
+        if tail == math.inf:
+            return math.inf
+        return float(np.logaddexp(_log_grid_moment(self.frequency, self.density, n), tail))
+
+    def _log_tail_moment(self, n: float) -> float:
+        """The logarithm of the tail's m_n (−inf without a tail), in closed form.
+
+        .. math:: \\ln\\int_{\\omega_c}^\\infty \\omega^n K\\omega_p^4\\omega^{-5}
+                  e^{-\\frac54(\\omega_p/\\omega)^4} d\\omega
+                  = \\ln\\left[\\tfrac{K}{4}\\,(5/4)^{-a}\\,\\omega_p^{\\,n}\\,
+                  \\gamma\\left(a, \\tfrac54(\\omega_p/\\omega_c)^4\\right)\\right],
+                  \\qquad a = 1 - n/4
+
+        summed in logarithms, so that no Tp or grid overflows it.
+        """
         if self._tail is None:
-            return 0.0
-        c, b = self._tail
-        if c == 0.0:
-            return 0.0
+            return -math.inf
+        k, wp = self._tail
         if n >= 4.0:
             return math.inf
-        from scipy.special import gamma, gammainc
+        from scipy.special import gammainc, gammaln
 
         a = 1.0 - n / 4.0
-        u = b / float(self.frequency[-1]) ** 4
-        return float(0.25 * c * b ** (-a) * gamma(a) * gammainc(a, u))
+        with np.errstate(over="ignore", under="ignore"):
+            u = 1.25 * (np.float64(wp) / self.frequency[-1]) ** 4
+        fraction = float(gammainc(a, u))  # the regularised P(a, u) = γ(a, u)/Γ(a)
+        if fraction == 0.0:
+            return -math.inf
+        return (math.log(0.25 * k) - a * math.log(1.25) + n * math.log(wp) + float(gammaln(a))
+                + math.log(fraction))  # fmt: skip
 
     @property
     def m0(self) -> float:
@@ -293,20 +387,25 @@ class Spectrum:
         """
         w, s = self.frequency, self.density
         i = int(np.argmax(s))
-        if 0 < i < len(w) - 1:
-            # the vertex of the parabola through three points (any spacing)
-            x0, x1, x2 = w[i - 1 : i + 2]
-            y0, y1, y2 = s[i - 1 : i + 2]
-            num = (x1 - x0) ** 2 * (y1 - y2) - (x1 - x2) ** 2 * (y1 - y0)
-            den = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0)
+        if 0 < i < len(w) - 1 and s[i] > 0:
+            # the vertex of the parabola through three points (any spacing), in steps scaled by
+            # the larger and densities by the peak's, so that no grid or density overflows it
+            h0, h2 = float(w[i] - w[i - 1]), float(w[i + 1] - w[i])
+            scale = max(h0, h2)
+            u0, u2 = h0 / scale, h2 / scale
+            fall0, fall2 = 1.0 - float(s[i - 1] / s[i]), 1.0 - float(s[i + 1] / s[i])
+            den = u0 * fall2 + u2 * fall0
             if den != 0.0:
-                return float(x1 - 0.5 * num / den)
+                num = u0 * u0 * fall2 - u2 * u2 * fall0
+                return float(w[i]) - 0.5 * scale * (num / den)
         return float(w[i])
 
     def _energy(self) -> float:
-        """m0, or an error for a spectrum without energy (which has no period)."""
+        """m0, or an error for a spectrum without energy (which has no period); an m0 below the
+        smallest float (0.0) is energy still, whose periods are taken in logarithms.
+        """
         m0 = self.m0
-        if not m0 > 0:
+        if not m0 > 0 and self._log_moment(0) == -math.inf:
             raise InvalidArgumentError(
                 f"{self.quantity} spectrum: has no energy (m0 = {m0:g}), so it has no period"
             )
@@ -335,8 +434,7 @@ class Spectrum:
         InvalidArgumentError
             The spectrum has no energy (S = 0 everywhere).
         """
-        m0, m2 = self._energy(), self.moment(2)
-        return 2.0 * math.pi * math.sqrt(m0 / m2) if m2 > 0 else math.inf
+        return self._period(2)
 
     @property
     def t1(self) -> float:
@@ -347,8 +445,24 @@ class Spectrum:
         InvalidArgumentError
             The spectrum has no energy (S = 0 everywhere).
         """
-        m0, m1 = self._energy(), self.moment(1)
-        return 2.0 * math.pi * m0 / m1 if m1 > 0 else math.inf
+        return self._period(1)
+
+    def _period(self, order: int) -> float:
+        """2π·(m0/m_order)^(1/order): Tz (order 2) or T1 (order 1); in logarithms when the
+        moments or their ratio leave the normal range of a float; inf when m_order = 0.
+        """
+        m0 = self._energy()
+        mk = self._plain_moment(order)
+        if m0 >= _TINY and not math.isnan(mk):
+            period = (2.0 * math.pi * math.sqrt(m0 / mk) if order == 2
+                      else 2.0 * math.pi * m0 / mk)  # fmt: skip
+            if _TINY <= period < math.inf:
+                return period
+        log_mk = self._log_moment(order)
+        if log_mk == -math.inf:
+            return math.inf
+        with np.errstate(over="ignore", under="ignore"):
+            return float(2.0 * math.pi * np.exp((self._log_moment(0) - log_mk) / order))
 
     def __len__(self) -> int:
         return len(self.frequency)
@@ -433,6 +547,63 @@ def _brief(value: Any) -> str:
     return shown(value)
 
 
+def _parameters(value: Any) -> dict[str, float | str | bool]:
+    """``parameters`` as a dict of names to finite floats, strings or bools (what a sweep store
+    keys on and a repr shows), or an error naming the first entry that is not.
+    """
+    if not isinstance(value, Mapping):
+        raise InvalidArgumentError(f"parameters = {shown(value)}: must be a dict (name to value)")
+    out: dict[str, float | str | bool] = {}
+    for key, item in value.items():
+        if not isinstance(key, str):
+            raise InvalidArgumentError(
+                f"parameters: the key {shown(key)} must be a string (a name)"
+            )
+        if isinstance(item, (bool, np.bool_)):
+            out[key] = bool(item)
+        elif isinstance(item, str):
+            out[key] = item
+        else:
+            out[key] = real(f"parameters[{key!r}]", item)
+    return out
+
+
+def _grid_moment(w: FloatArray, s: FloatArray, n: float) -> float:
+    """The trapezoidal ∫ωⁿ·S dω over the grid in plain floats; nan when it is not to be trusted
+    (an overflow, or a value below the normal range: then :func:`_log_grid_moment`).
+    """
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        value = float(np.trapezoid(w**n * s, w))
+    return value if _TINY <= value < math.inf else math.nan
+
+
+def _log_grid_moment(w: FloatArray, s: FloatArray, n: float) -> float:
+    """The logarithm of the trapezoidal ∫ωⁿ·S dω (−inf for 0), summed from those of its terms
+    (log-sum-exp): finite for every grid and density a Spectrum takes.
+    """
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        log_f = np.log(s) + (n * np.log(w) if n != 0 else 0.0)  # S = 0 or ω = 0 (n > 0): −inf
+        terms = np.log(np.diff(w)) + np.logaddexp(log_f[:-1], log_f[1:]) - math.log(2.0)
+    top = float(np.max(terms))
+    if not math.isfinite(top):
+        return top
+    with np.errstate(over="ignore", under="ignore"):  # terms far below the top: exp(−inf) = 0
+        return top + math.log(float(np.sum(np.exp(terms - top))))
+
+
+def variance_overflow(what: str, w: FloatArray, s: FloatArray) -> None:
+    """Refuses a density whose variance ∫S dω over the grid is beyond the range of a float; the
+    message starts with ``what`` (the argument and value that made it).
+    """
+    if math.isnan(_grid_moment(w, s, 0)):
+        log_m0 = _log_grid_moment(w, s, 0)
+        if log_m0 > _LOG_MAX:
+            raise InvalidArgumentError(
+                f"{what}: the variance ∫S dω over the grid is about e^{log_m0:.6g}, beyond the "
+                "range of a float (|x| < 1.8e308)"
+            )
+
+
 def _check_sea_state(hs: Any, tp: Any) -> tuple[float, float]:
     hs = finite_float("hs", hs)
     tp = finite_float("tp", tp)
@@ -440,6 +611,8 @@ def _check_sea_state(hs: Any, tp: Any) -> tuple[float, float]:
         raise InvalidArgumentError(f"hs = {hs}: must be > 0 (m)")
     if tp <= 0:
         raise InvalidArgumentError(f"tp = {tp}: must be > 0 (s)")
+    if not math.isfinite(2.0 * math.pi / tp):
+        raise InvalidArgumentError(f"tp = {shown(tp)}: so small that ωp = 2π/tp overflows (s)")
     return hs, tp
 
 
@@ -447,17 +620,28 @@ def _grid(frequency: ArrayLike | None, tp: float) -> FloatArray:
     if frequency is None:
         return default_frequencies(tp)
     w = finite_array("frequency", frequency)
-    if w.size and w[0] <= 0:
-        raise InvalidArgumentError(f"frequency[0] = {w[0]}: must be > 0 (rad/s)")
+    index = first_bad(w <= 0)
+    if index is not None:
+        raise InvalidArgumentError(
+            f"frequency{index_text(index)} = {shown(w[index])}: must be > 0 (rad/s)"
+        )
     return w
 
 
 def _pm_shape(w: FloatArray, hs: float, wp: float) -> FloatArray:
     # 5/16·Hs²·ωp⁴·ω⁻⁵·exp(-5/4·(ω/ωp)⁻⁴), written in r = ωp/ω to keep the powers small;
     # hs·hs, not hs**2, which raises OverflowError (an overflow is named by _checked_density)
-    r = wp / w
-    with np.errstate(over="ignore", invalid="ignore"):
-        return np.asarray(5.0 / 16.0 * (hs * hs) / wp * r**5 * np.exp(-1.25 * r**4))
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        r = wp / w
+        density = np.asarray(5.0 / 16.0 * (hs * hs) / wp * r**5 * np.exp(-1.25 * r**4))
+        bad = ~np.isfinite(density)
+        if bad.any():
+            # an intermediate overflowed (r⁵ while the exponential is 0, or Hs²/ωp): the same
+            # in logarithms, which is inf only where the density itself overflows
+            log_r = math.log(wp) - np.log(w[bad])
+            density[bad] = np.exp(math.log(5.0 / 16.0) + 2.0 * math.log(hs) - math.log(wp)
+                                  + 5.0 * log_r - 1.25 * np.exp(4.0 * log_r))  # fmt: skip
+    return density
 
 
 def _checked_density(density: FloatArray, hs: float, tp: float) -> FloatArray:
@@ -476,15 +660,14 @@ def _checked_density(density: FloatArray, hs: float, tp: float) -> FloatArray:
 
 
 def _with_tail(spectrum: Spectrum, scale: float, wp: float, *, pm_beyond: bool) -> Spectrum:
-    """``spectrum`` with the tail C·ω⁻⁵·exp(−B·ω⁻⁴) beyond its grid, C = scale·5/16·Hs²·ωp⁴ and
-    B = 5/4·ωp⁴, when the density beyond the grid is that form (``pm_beyond``).
+    """``spectrum`` with the tail K·ωp⁴·ω⁻⁵·exp(−5/4·(ωp/ω)⁴) beyond its grid, K =
+    scale·5/16·Hs², when the density beyond the grid is that form (``pm_beyond``).
     """
     if pm_beyond:
-        hs = spectrum.parameters["hs"]
-        c = scale * 5.0 / 16.0 * (hs * hs) * wp**4
-        b = 1.25 * wp**4
-        if math.isfinite(c) and math.isfinite(b):
-            object.__setattr__(spectrum, "_tail", (c, b))
+        hs = float(spectrum.parameters["hs"])
+        k = scale * 5.0 / 16.0 * (hs * hs)
+        if 0.0 < k < math.inf:
+            object.__setattr__(spectrum, "_tail", (k, wp))
     return spectrum
 
 
@@ -613,8 +796,10 @@ def jonswap(
     w = _grid(frequency, tp)
     wp = 2.0 * math.pi / tp
     sigma = np.where(w <= wp, 0.07, 0.09)
-    peak = gamma ** np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
-    density = _checked_density(scale * _pm_shape(w, hs, wp) * peak, hs, tp)
+    with np.errstate(over="ignore", under="ignore"):  # far from ωp the exponent is −inf: γ⁰ = 1
+        peak = gamma ** np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
+    with np.errstate(over="ignore"):  # an overflow is named by _checked_density
+        density = _checked_density(scale * _pm_shape(w, hs, wp) * peak, hs, tp)
     s = Spectrum(w, density, parameters={"hs": hs, "tp": tp, "gamma": gamma})
     # beyond a grid ending above ωp the peak factor only falls: the density is A_γ·S_PM there
     # when it is 1 at the end

@@ -56,8 +56,14 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-# the largest count (trials, events) taken: 2⁶³, far beyond any sweep, within a float's range
+# the largest count of events garwood takes: 2⁶³, far beyond any sweep, within a float's range
 _MAX_COUNT = 2**63
+# the most trials clopper_pearson takes: 2⁵³, beyond which neither the counts nor k/n and the
+# interval's ends next to it are distinct floats (the ends of (n − 1)/n round to 1)
+_MAX_TRIALS = 2**53
+# a beta quantile whose CDF is off the level asked by more than this (relative to the smaller
+# tail, q or 1 − q) is found again by bisection
+_QUANTILE_TOLERANCE = 1e-10
 # a Welch segment of fewer kept points than this is refused
 _MIN_SEGMENT_POINTS = 8
 # a Welch spectrum that peaks below its frequency of this index (fewer periods of the peak per
@@ -119,14 +125,20 @@ def _whole(value: Any) -> Any:
 
 
 def _trials(n: ArrayLike) -> NDArray[np.float64]:
-    """``n`` as an array of integers >= 1, or an error naming the first that is not."""
-    if np.ndim(n) == 0:
-        return np.asarray(float(integer("n", _whole(n), low=1, high=_MAX_COUNT)))
+    """``n`` as an array of integers from 1 to 2⁵³, or an error naming the first that is not."""
+    try:
+        scalar = np.ndim(n) == 0
+    except ValueError:  # a ragged sequence: float_array names it
+        scalar = False
+    if scalar:
+        return np.asarray(float(integer("n", _whole(n), low=1, high=_MAX_TRIALS)))
     counts = float_array("n", n, ndim=None, finite=True)
-    index = first_bad((counts != np.floor(counts)) | (counts < 1))
+    index = first_bad((counts != np.floor(counts)) | (counts < 1) | (counts > _MAX_TRIALS))
     if index is not None:
+        value = counts[index]
+        limit = f" <= 2**53 = {_MAX_TRIALS}" if value > _MAX_TRIALS else " >= 1"
         raise InvalidArgumentError(
-            f"n{index_text(index)} = {_count(counts[index])}: must be an integer >= 1"
+            f"n{index_text(index)} = {_count(value)}: must be an integer{limit}"
         )
     return counts
 
@@ -171,7 +183,7 @@ def clopper_pearson(k: ArrayLike, n: ArrayLike, confidence: float = 0.95) -> tup
     k : array_like of int
         Successes (capsizes, exceedances), 0 <= k <= n.
     n : int or array_like of int
-        Trials (realisations), >= 1; broadcast with ``k`` (one count per bin, say).
+        Trials (realisations), from 1 to 2⁵³; broadcast with ``k`` (one count per bin, say).
     confidence : float
         The interval's confidence level, in (0, 1).
 
@@ -183,19 +195,62 @@ def clopper_pearson(k: ArrayLike, n: ArrayLike, confidence: float = 0.95) -> tup
     Raises
     ------
     InvalidArgumentError
-        ``n`` not integers >= 1, ``k`` not integers from 0 to n, shapes that do not
+        ``n`` not integers from 1 to 2⁵³, ``k`` not integers from 0 to n, shapes that do not
         broadcast, ``confidence`` not in (0, 1).
-    """
-    from scipy.stats import beta
 
+    Notes
+    -----
+    The beta quantiles are scipy's, checked against the beta CDF and found again by bisection
+    where scipy's inverse is off (it floors at 2⁻⁵⁶ and fails for k of hundreds against n of
+    1e9 and more); the ends are then within an ulp of the exact interval (and for k = 0 equal
+    the closed form 1 − (α/2)^(1/n)).
+    """
     alpha = 1.0 - _confidence(confidence)
     trials = _trials(n)
     k_arr = _successes(k, trials)
     trials = np.broadcast_to(trials, k_arr.shape)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        low = np.where(k_arr > 0, beta.ppf(alpha / 2, k_arr, trials - k_arr + 1), 0.0)
-        high = np.where(k_arr < trials, beta.ppf(1 - alpha / 2, k_arr + 1, trials - k_arr), 1.0)
-    return low, high
+    some, short = k_arr > 0, k_arr < trials
+    low, high = np.zeros(k_arr.shape), np.ones(k_arr.shape)
+    low[some] = _beta_quantile(alpha / 2, k_arr[some], trials[some] - k_arr[some] + 1)
+    high[short] = _beta_quantile(1 - alpha / 2, k_arr[short] + 1, trials[short] - k_arr[short])
+    # within an ulp of k/n (n near 2⁵³) the rounded ends keep their order and stay off 0 and 1
+    p = k_arr / trials
+    low[some] = np.minimum(low[some], p[some])
+    high[short] = np.minimum(np.maximum(high[short], p[short]), np.nextafter(1.0, 0.0))
+    return (low[()], high[()]) if low.ndim == 0 else (low, high)
+
+
+def _beta_quantile(q: float, a: FloatArray, b: FloatArray) -> FloatArray:
+    """The q-quantile x of Beta(a, b), I_x(a, b) = q, elementwise.
+
+    scipy's inverse (``betaincinv``, boost's ``ibeta_inv``) is checked against the CDF, which
+    is accurate; where it is off (for b far above a it floors at 2⁻⁵⁶, or lands where the CDF
+    is 1: I_x(1000, 1e10) = q at x = 9.39e-8, not its 2.38e-7), x is found again by bisection
+    on the floats' bits (at most 64 CDFs of the elements concerned): the smallest float whose
+    CDF reaches q. Above q = 1/2 the upper tail 1 − I is compared, as it is more accurate.
+    """
+    from scipy.special import betainc, betaincc, betaincinv
+
+    upper = q > 0.5
+    level = 1.0 - q if upper else q
+    with np.errstate(all="ignore"):
+        x = np.asarray(betaincinv(a, b, q), dtype=np.float64)
+        tail = betaincc(a, b, x) if upper else betainc(a, b, x)
+    off = ~(np.abs(tail - level) <= _QUANTILE_TOLERANCE * level)
+    if not off.any():
+        return x
+    a_off, b_off = a[off], b[off]
+    lo = np.zeros(a_off.shape, dtype=np.int64)  # the bits of 0.0: its CDF is 0 < q
+    hi = np.full(a_off.shape, np.float64(1.0).view(np.int64))  # of 1.0: its CDF is 1 >= q
+    while np.any(hi - lo > 1):
+        mid = lo + (hi - lo) // 2
+        at = mid.view(np.float64)
+        with np.errstate(all="ignore"):
+            below = betaincc(a_off, b_off, at) > level if upper else betainc(a_off, b_off, at) < q
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    x[off] = hi.view(np.float64)
+    return x
 
 
 def garwood(k: int, confidence: float = 0.95) -> tuple[float, float]:
