@@ -5,6 +5,7 @@ from __future__ import annotations
 import decimal
 import fractions
 import math
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -151,6 +152,10 @@ def test_float_array_makes_a_scalar_one_element_and_keeps_2d_when_asked():
         (["1", "2"], r"^x0: must be an array of real numbers, not strings$"),
         ([True, False], r"not booleans"),
         ([1j], r"not complex"),
+        # an object array with a complex number: numpy dropped its imaginary part with a
+        # ComplexWarning (the hostile suite's find)
+        ([2**64, np.complex128(1j)], r"^x0\[1\] = np.complex128\(1j\): must be a real .*complex"),
+        (np.array([0.5, 2 + 0j], dtype=object), r"^x0\[1\] = \(2\+0j\): must be a real number"),
         ([[1.0], [2.0, 3.0]], r"^x0: cannot be read as an array of numbers$"),
         (np.array([object()]), r"^x0\[0\] = <object object at .*>: must be a real number"),
         (None, r"^x0 = None: must be an array of numbers$"),
@@ -159,8 +164,10 @@ def test_float_array_makes_a_scalar_one_element_and_keeps_2d_when_asked():
     ],
 )
 def test_float_array_refuses_with_the_element(value, message):
-    with pytest.raises(rm.InvalidArgumentError, match=message):
-        float_array("x0", value)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", np.exceptions.ComplexWarning)
+        with pytest.raises(rm.InvalidArgumentError, match=message):
+            float_array("x0", value)
 
 
 def test_float_array_of_any_shape_keeps_a_scalar_0d_and_checks_it():

@@ -439,3 +439,212 @@ def test_the_statistics_of_a_trajectory_or_a_linear_response_are_refused_by_name
         for result in (trajectory, linear):
             with pytest.raises(rm.InvalidArgumentError, match="must be a SweepResult"):
                 call(result)
+
+
+# -- stop 18: the hostile suite's finds (tests/test_hostile.py, _WAVES_FOUND) ------------------
+GRID = np.linspace(0.2, 2.5, 40)
+GZ_SHIP = rm.RollModel(
+    rm.Damping(0.05),
+    rm.Restoring.from_gz([0.0, 0.3, 0.6, 0.9], [0.0, 0.2, 0.3, 0.25], natural_frequency=0.6),
+)
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        # Spectrum: labels and parameters a sweep store keys on and a repr shows
+        (lambda: W.Spectrum(GRID, np.ones(40), quantity=None), r"^quantity = None: must be a str"),
+        (lambda: W.Spectrum(GRID, np.ones(40), unit=["rad"]), r"^unit = \['rad'\]: must be a str"),
+        (lambda: W.Spectrum(GRID, np.ones(40), parameters={1: 2.0, "a": 3.0}),
+         r"^parameters: the key 1 must be a string"),
+        (lambda: W.Spectrum(GRID, np.ones(40), parameters={"hs": 10**400}),
+         r"^parameters\['hs'\] = 1\.000000e\+400: beyond the range of a float"),
+        (lambda: W.Spectrum(GRID, np.ones(40), parameters={"hs": math.nan}),
+         r"^parameters\['hs'\] = nan: must be finite"),
+        (lambda: W.Spectrum(GRID, np.ones(40), parameters={"source": object()}),
+         r"^parameters\['source'\] = <object"),
+        (lambda: W.Spectrum([0.0, 2.0], [1e308, 1e308]), r"^density: the variance ∫S dω over"),
+        (lambda: W.Excitation(GRID, np.ones(40), wave=3), r"^wave = 3: must be the .*Spectrum"),
+        # an object array with a complex number: its imaginary part was dropped with a warning
+        (lambda: W.Excitation(GRID[:2], [2**64, np.complex128(1j)]),
+         r"^density\[1\] = .*1j\)?: must be a real number, not complex"),
+        (lambda: W.pierson_moskowitz(1.0, 4.0, frequency=[2**64, np.complex128(1j)]),
+         r"^frequency\[1\] = .*not complex"),
+        # moments and grids
+        (lambda: W.pierson_moskowitz(4.0, 8.0).moment(-1729), r"^n = -1729\.0: m_n = .*beyond"),
+        (lambda: W.Spectrum.from_arrays([1.0, 2.9e307], [0.0, 0.0], units="Hz"),
+         r"^frequency\[1\] = 2\.9e\+307 Hz: ω = 2π·f overflows"),
+        (lambda: W.pierson_moskowitz(4.0, 8.0, frequency=[1.0, 0.0]),
+         r"^frequency\[1\] = 0\.0: must be > 0"),
+        (lambda: W.pierson_moskowitz(4.0, 1e-308, frequency=[1.0, 2.0]), r"^tp = 1e-308: so small"),
+        (lambda: W.default_frequencies(1e-307), r"^tp = 1e-307: must be a finite period"),
+        # the moment of a sea, and the ship in it
+        (lambda: W.excitation(EXC.wave, [math.nan, []]), r"^moment: cannot be read as an array"),
+        (lambda: W.excitation(EXC.wave, lambda w: None), r"^moment = None: must be an array"),
+        (lambda: W.excitation(EXC.wave, lambda w: 1e300 * w),
+         r"^moment: the moment spectrum \|M\|²·S overflows a float"),
+        (lambda: W.beam_sea(EXC.wave, SHIP, effective_slope=1e308),
+         r"^effective_slope = 1e\+308, gravity = 9\.80665 .*overflows a float"),
+        (lambda: W.beam_sea(EXC.wave, SHIP, gravity=5e-324), r"gravity = 5e-324 .*overflows"),
+        (lambda: W.encounter_frequency(1.0, 1.0, 0.0, gravity=5e-324),
+         r"^wave_frequency = 1\.0, speed = 1\.0, gravity = 5e-324: the Doppler shift"),
+        (lambda: W.linear_response(rm.RollModel(rm.Damping(1e-280), rm.Restoring(0.4)), EXC),
+         r"^damping\.linear = 1e-280: below 1e-10·√k0"),
+        (lambda: W.linear_response(SHIP, EXC).transfer(None), r"^frequency = None: must be"),
+        (lambda: W.linear_response(SHIP, EXC).transfer([0.5, 10**400]),
+         r"^frequency\[1\] = 1\.000000e\+400: beyond the range of a float"),
+        # the statistics' counts
+        (lambda: W.clopper_pearson([1, 2, 3], [np.array(10.0), np.array([1.0]), 20], 0.9),
+         r"^n: cannot be read as an array of numbers"),
+        (lambda: W.clopper_pearson(129, 2**63 - 1, 0.5),
+         r"^n = 9223372036854775807: must be an integer <= 9007199254740992"),
+        (lambda: W.clopper_pearson(2**63 - 1, np.array([10**30], dtype=object), 0.5),
+         r"^n\[0\] = 1000000000000000019884624838656: must be an integer <= 2\*\*53"),
+        # realisations
+        (lambda: W.realisations(EXC, seed=1, first=-39, count=2), r"^first = -39: must be"),
+        (lambda: W.draw_components(EXC, seed=1, index=-1), r"^index = -1: must be"),
+        (lambda: W.realisation(EXC, seed=1, index=0, duration=9.0).moment([0.0, 1e308]),
+         r"^t\[1\] = 1e\+308: the phase ω·t .* beyond 2\*\*40 rad"),
+    ],
+)  # fmt: skip
+def test_what_the_hostile_suite_found_is_refused_by_name(call, match):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # and no RuntimeWarning or ComplexWarning on the way
+        with pytest.raises(rm.InvalidArgumentError, match=match):
+            call()
+
+
+def test_default_frequencies_refuses_a_grid_no_memory_holds():
+    # points = 2**63 was an IndexError from numpy, 10**12 a MemoryError
+    for points in (2**63, 10**12, 10**7 + 1):
+        with pytest.raises(rm.OutputTooLargeError, match=rf"^points = {points}: a grid of"):
+            W.default_frequencies(1.0, points=points)
+    assert len(W.default_frequencies(1.0, points=10**5)) == 10**5
+
+
+def test_spectrum_parameters_are_what_a_sweep_store_keys_on():
+    from rollmotion._store import canonical
+
+    s = W.Spectrum(GRID, np.ones(40), parameters={"hs": np.float32(2.0), "n": 3, "buoy": "B1",
+                                                  "calibrated": np.bool_(True)})  # fmt: skip
+    assert s.parameters == {"hs": 2.0, "n": 3.0, "buoy": "B1", "calibrated": True}
+    assert [type(v) for v in s.parameters.values()] == [float, float, str, bool]
+    assert canonical(s)["fields"]["parameters"]["hs"] == 2.0  # a TypeError for the key 1
+    assert "hs=2, n=3, buoy='B1', calibrated=True" in repr(s)  # an OverflowError for 10**400
+
+
+def test_periods_of_seas_whose_moments_leave_the_range_of_a_float():
+    # Tp = 1e300 s: m2 = 1e-600 underflowed and Tz was inf; Tp = 1e-200 s: ωp⁴ raised
+    # OverflowError. The PM's Tz/Tp = 2π·√(m0/m2)/Tp = √(4/5·√(5/4)/√π) = 0.71037 (DNV,
+    # from m_n = 5/64·Hs²·ωp⁴·B^((n-4)/4)·Γ(1 − n/4), B = 5/4·ωp⁴), and the periods scale with
+    # Tp exactly on the default grid, which is proportional to 1/Tp
+    closed = math.sqrt(0.8 * math.sqrt(1.25) / math.sqrt(math.pi))
+    reference = W.pierson_moskowitz(1.0, 10.0)
+    for tp in (1e300, 1e-200, 1e-300):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            s = W.pierson_moskowitz(1.0, tp)
+            tz, t1, hs = s.tz, s.t1, s.hs
+        assert tz / tp == pytest.approx(closed, rel=2e-5)
+        assert tz / tp == pytest.approx(reference.tz / 10.0, rel=1e-12)
+        assert t1 / tp == pytest.approx(reference.t1 / 10.0, rel=1e-12)
+        assert hs == pytest.approx(reference.hs, rel=1e-12)
+        if tp < 1:  # m2 ~ 1e400 itself is beyond a float: refused by name
+            with pytest.raises(rm.InvalidArgumentError, match=r"^n = 2\.0: m_n = "):
+                s.moment(2)
+    # a grid at 1e-200 rad/s: m0 = 1e-400 underflows, and still has periods (the trapezoid of
+    # a constant S over [w, 2w]: m1/m0 = 3w/2, m2/m0 = 5w²/2)
+    tiny = W.Spectrum([1e-200, 2e-200], [1e-200, 1e-200])
+    assert tiny.m0 == 0.0
+    assert tiny.t1 == pytest.approx(2 * math.pi / 1.5e-200, rel=1e-13)
+    assert tiny.tz == pytest.approx(2 * math.pi / (math.sqrt(2.5) * 1e-200), rel=1e-13)
+
+
+def test_the_peak_of_a_grid_near_the_largest_float():
+    # (x1 − x0)² overflowed: nan with a RuntimeWarning; the vertex of the parabola through
+    # the three points, by exact rational arithmetic
+    from fractions import Fraction as F
+
+    x, y = (1e307, 5e307, 1.2e308), (0.5, 1.0, 0.25)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        peak = W.Spectrum(list(x), list(y)).peak_frequency
+    (x0, x1, x2), (y0, y1, y2) = map(F, x), map(F, y)
+    num = (x1 - x0) ** 2 * (y1 - y2) - (x1 - x2) ** 2 * (y1 - y0)
+    den = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0)
+    assert peak == pytest.approx(float(x1 - num / (2 * den)), rel=1e-14)
+
+
+def test_encounter_frequency_of_frequencies_whose_square_overflows():
+    # ω = 1e200 at zero speed: ω² = inf times 0 was nan; ωe = ω exactly, and at a small speed
+    # ω·(1 − ω·U/g)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert W.encounter_frequency(1e200, 0.0, 0.0) == 1e200
+        slow = W.encounter_frequency(1e200, 1e-300, 0.0, gravity=9.81)
+    assert slow == pytest.approx(1e200 * (1 - 1e200 * 1e-300 / 9.81), rel=1e-15)
+
+
+def test_transfer_far_above_the_resonance_is_finite():
+    # ω = 1e155: ω² overflows, and 1/(k − inf + i·inf) was nan; H by exact rationals
+    from fractions import Fraction as F
+
+    linear = W.linear_response(SHIP, EXC)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        h = linear.transfer([1e155, -1e155, 0.5])
+    k, d = F(linear.stiffness), F(linear.damping)
+    for value, w in zip(h, (F(1e155), F(-1e155), F(0.5))):
+        denominator = (k - w * w) ** 2 + (d * w) ** 2
+        expected = complex(float((k - w * w) / denominator), float(-d * w / denominator))
+        assert value == pytest.approx(expected, rel=1e-9, abs=0)
+
+
+def test_equivalent_linearisation_without_damping_or_excitation():
+    # d2 = 2.2e-311 and no d1: the fixed point's d_eq is below what double precision resolves
+    # (a ZeroDivisionError); an excitation without energy: no roll, and the linearisation is the
+    # linear part at upright, d1 and k0 = ωn² (a ZeroDivisionError in the GZ table's E[x·R(x)])
+    faint = rm.RollModel(rm.Damping(0.0, 2.2e-311), rm.Restoring(1.0))
+    with pytest.raises(rm.ConvergenceError, match=r"d_eq = .* below 1e-10·√k_eq"):
+        W.equivalent_linearisation(faint, EXC, tol=1e-3, max_iter=2)
+    calm = W.Excitation(GRID, np.zeros(40))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = W.equivalent_linearisation(GZ_SHIP, calm, tol=1e-3, max_iter=1)
+    assert (r.roll_rms, r.velocity_rms, r.damping) == (0.0, 0.0, 0.05)
+    assert r.stiffness == pytest.approx(0.6**2, rel=1e-12) and r.converged
+
+
+def test_clopper_pearson_where_scipys_beta_quantile_is_off():
+    """The ends solve their defining equations, P(X >= k | low) = α/2 = P(X <= k | high) with
+    X ~ Binomial(n, ·) (scipy's binomial tails, the forward function); for k = 0 and k = n the
+    closed forms 1 − (α/2)^(1/n) and (α/2)^(1/n); for n far above k the Poisson limit
+    (the gamma quantile over n, exact to k/n)."""
+    from scipy.special import gammaincinv
+    from scipy.stats import binom
+
+    # scipy's beta.ppf: 2.38e-7 for 9.39e-8 (k = 999, n = 1e10), and its floor 2**-56
+    for k, n in ((999, 10**10), (999, 10**9), (1000, 10**7), (2, 2**53)):
+        low, high = W.clopper_pearson(k, n, 0.95)
+        assert binom.sf(k - 1, n, low) == pytest.approx(0.025, rel=1e-9)
+        assert binom.cdf(k, n, high) == pytest.approx(0.025, rel=1e-9)
+    low, high = W.clopper_pearson(2, 2**53, 0.95)
+    assert low == pytest.approx(gammaincinv(2, 0.025) / 2**53, rel=1e-12)
+    assert high == pytest.approx(gammaincinv(3, 0.975) / 2**53, rel=1e-12)
+    for n in (10, 10**6, 10**15, 2**53):
+        _, high = W.clopper_pearson(0, n, 0.95)
+        assert high == pytest.approx(-math.expm1(math.log(0.025) / n), rel=1e-12)
+        low, _ = W.clopper_pearson(n, n, 0.95)
+        assert low == pytest.approx(math.exp(math.log(0.025) / n), rel=1e-15)
+    # at n = 2**53 the ends next to k/n stay off 1 and in order
+    low, high = W.clopper_pearson(2**53 - 1, 2**53, 0.95)
+    p = (2**53 - 1) / 2**53
+    assert low <= p <= high < 1.0
+
+
+def test_a_realisation_is_summed_at_any_time_whose_phase_is_resolved():
+    real = W.realisation(EXC, seed=1, index=0, duration=9.0, check=False)
+    t = 1e9  # ω·t up to 4e9 rad: resolved to 5e-7 rad
+    direct = math.fsum(a * math.cos(w * t + p)
+                       for a, w, p in zip(real.amplitude, real.frequency, real.phase))  # fmt: skip
+    assert float(real.moment(t)) == pytest.approx(direct, abs=1e-12 * np.sum(real.amplitude))

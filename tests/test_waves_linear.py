@@ -47,6 +47,20 @@ def test_linear_response_against_quadrature(gamma, d1):
     assert lr.significant_amplitude == 2 * lr.roll_rms
 
 
+@pytest.mark.parametrize("d", [1e-3, 1e-6, 1e-9])
+def test_a_lightly_damped_ship_against_the_closed_form_of_white_noise(d):
+    """∫ S0/((k − ω²)² + d²ω²) dω = π·S0/(2dk): the grid is graded beyond the resonance's 40
+    half-power widths (before, the coarse grid's interval next to them lost 0.4 % of σx² at
+    d = 1e-6 with a warning, and 0.8 % at 1e-9 and 1e-11 without one)."""
+    ship = rm.RollModel(rm.Damping(linear=d), rm.Restoring(c1=0.4))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lr = linear_response(ship, white(points=3001))
+    tail = 1e-3 / (3 * 60.0**3)  # ∫60^∞ S0·ω⁻⁴
+    assert lr.roll_rms**2 == pytest.approx(math.pi * 1e-3 / (2 * d * 0.4) - tail, rel=1e-7)
+    assert lr.integration_error < 1e-7
+
+
 def test_white_noise_closed_form():
     """∫0^∞ S0/((k − ω²)² + d²ω²) dω = π·S0/(2dk) and ∫ω²·... = π·S0/(2d)."""
     for d, k in ((0.05, 0.4), (0.3, 1.5), (0.01, 0.25)):

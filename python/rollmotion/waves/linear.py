@@ -52,6 +52,8 @@ FloatArray = NDArray[np.float64]
 _WIDTHS = 40
 _PER_WIDTH = 4
 _PLOT_PER_WIDTH = 40
+# beyond 1e100 rad/s, H is taken over ω² (which overflows beyond 1e154)
+_FAR = 1e100
 # beyond them, the distances of the points from the resonance grow by this factor
 _GRADING = 1.25
 # Gauss–Legendre nodes per interval, and the check with fewer
@@ -115,7 +117,7 @@ class LinearResponse:
         ndarray of complex
             H(ω) (s²: roll angle per unit moment, rad per rad/s²), of the shape of
             ``frequency``; where ω² overflows (|ω| > 1e154 rad/s) it is taken as
-            (1/ω²)/(k/ω² − 1 + i·d/ω), which tends to 0.
+            (1/ω²)/(k/ω² − 1 + i·d/ω) (above 1e100 rad/s), which tends to 0.
 
         Raises
         ------
@@ -123,15 +125,14 @@ class LinearResponse:
             ``frequency`` not an array of finite real numbers.
         """
         w = float_array("frequency", frequency, ndim=None, finite=True)
-        with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        far = np.abs(w) > _FAR
+        with np.errstate(over="ignore", under="ignore", invalid="ignore"):  # far: replaced
             h = np.asarray(
                 1.0 / (self.stiffness - w * w + 1j * self.damping * w), dtype=np.complex128
             )
-            bad = ~np.isfinite(h)
-            if bad.any():
-                far = w[bad]
-                h[bad] = (1.0 / far / far) / (self.stiffness / far / far - 1.0
-                                              + 1j * self.damping / far)  # fmt: skip
+            if far.any():  # ω² overflows or nearly: over ω², which tends to 0
+                u = w[far]
+                h[far] = (1.0 / u / u) / (self.stiffness / u / u - 1.0 + 1j * self.damping / u)
         return h
 
     def __repr__(self) -> str:

@@ -218,13 +218,14 @@ class Spectrum:
         s = finite_array("density", density)
         if units == "Hz":
             with np.errstate(over="ignore"):
-                w, s = 2.0 * math.pi * w, s / (2.0 * math.pi)
-            index = first_bad(~np.isfinite(w))
+                omega = 2.0 * math.pi * w
+            index = first_bad(~np.isfinite(omega))
             if index is not None:
                 raise InvalidArgumentError(
-                    f"frequency{index_text(index)} = {shown(float(w[index]) / (2.0 * math.pi))} "
-                    "Hz: ω = 2π·f overflows a float"
+                    f"frequency{index_text(index)} = {shown(w[index])} Hz: ω = 2π·f overflows "
+                    "a float"
                 )
+            w, s = omega, s / (2.0 * math.pi)
         elif units != "rad/s":
             raise InvalidArgumentError(f"units = {shown(units)}: must be 'rad/s' or 'Hz'")
         return cls(w, s)
