@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import finite_float, shown
+from .._validation import finite_float, float_array, shown
 from ..errors import InvalidArgumentError, RangeWarning
 from ._components import NonFiniteComponent, bilge_keel, eddy, friction, wave
 
@@ -573,23 +573,22 @@ def _amplitude_and_frequency(
         ("amplitude", amplitude, 0.0, 0.5 * math.pi),
         ("natural_frequency", frequency, 0.0, math.inf),
     ):
-        try:
-            array = np.array(value, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise InvalidArgumentError(f"{name} = {value!r}: must be numbers") from None
+        # the package's reading of numbers: a string, a bool or a complex is refused, an
+        # integer beyond a float (10**400) named instead of an OverflowError
+        array = float_array(name, value, ndim=None, finite=False)
         if array.size == 0:
             raise InvalidArgumentError(
-                f"{name} = {value!r}: empty (shape {array.shape}): give at least one value"
+                f"{name} = {shown(value)}: empty (shape {array.shape}): give at least one value"
             )
         bad = np.flatnonzero(~(np.isfinite(array) & (array > low)).ravel())
         if bad.size:
-            shown = array.ravel()[bad[0]]
-            raise InvalidArgumentError(f"{name} = {shown}: must be finite and > 0")
+            number = array.ravel()[bad[0]]
+            raise InvalidArgumentError(f"{name} = {number}: must be finite and > 0")
         over = np.flatnonzero((array > high).ravel())
         if over.size:
-            shown = array.ravel()[over[0]]
+            number = array.ravel()[over[0]]
             raise InvalidArgumentError(
-                f"{name} = {shown} rad ({math.degrees(shown):.4g} deg): must be <= pi/2 "
+                f"{name} = {number} rad ({math.degrees(number):.4g} deg): must be <= pi/2 "
                 "(amplitudes are in radians)"
             )
         arrays.append(array)

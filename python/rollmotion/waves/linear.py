@@ -222,24 +222,44 @@ def _integrals(
     x, weights = np.polynomial.legendre.leggauss(nodes)
     mid, half = 0.5 * (grid[1:] + grid[:-1]), 0.5 * np.diff(grid)
     w = (mid[:, None] + half[:, None] * x[None, :]).ravel()
-    s_x = np.interp(w, excitation.frequency, excitation.density) / ((k - w * w) ** 2 + (d * w) ** 2)
     scale = (half[:, None] * weights[None, :]).ravel()
-    return float(np.sum(scale * s_x)), float(np.sum(scale * w * w * s_x))
+    s_f = np.interp(w, excitation.frequency, excitation.density)
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):  # |H|² = 1/inf far out
+        s_x = s_f / _denominator(w, d, k)
+        s_v = w * w * s_x
+        far = ~np.isfinite(s_v)  # ω² overflowed: ω²·|H|² = 1/((k/ω − ω)² + d²), 0 out there
+        if far.any():
+            u = w[far]
+            s_v[far] = s_f[far] / ((k / u - u) ** 2 + d * d)
+    return float(np.sum(scale * s_x)), float(np.sum(scale * s_v))
+
+
+def _denominator(w: FloatArray, d: float, k: float) -> FloatArray:
+    """1/|H(ω)|² = (k − ω²)² + (d·ω)²."""
+    return np.asarray((k - w * w) ** 2 + (d * w) ** 2)
 
 
 def _response(excitation: Excitation, d: float, k: float) -> tuple[float, float, float]:
     """σx², σv² and the relative change of either with fewer nodes (the quadrature error)."""
     grid = _grid(excitation, d, k, _PER_WIDTH)
     var_x, var_v = _integrals(excitation, grid, d, k, _NODES)
+    if not (math.isfinite(var_x) and math.isfinite(var_v)):
+        raise InvalidArgumentError(
+            f"excitation: the roll variance σx² = {var_x:.3g} rad² or σv² = {var_v:.3g} "
+            f"(rad/s)² of d = {d:.4g} 1/s, k = {k:.4g} 1/s² is beyond the range of a float (a "
+            "moment spectrum in other units than (rad/s²)²·s/rad?)"
+        )
     check_x, check_v = _integrals(excitation, grid, d, k, _CHECK_NODES)
-    error = max(abs(check_x - var_x) / var_x, abs(check_v - var_v) / var_v) if var_x > 0 else 0.0
+    error = max(abs(check_x - var_x) / var_x if var_x > 0 else 0.0,
+                abs(check_v - var_v) / var_v if var_v > 0 else 0.0)  # fmt: skip
     return var_x, var_v, error
 
 
 def _spectrum(excitation: Excitation, d: float, k: float, what: str) -> Spectrum:
     grid = _grid(excitation, d, k, _PLOT_PER_WIDTH)
     s_f = np.interp(grid, excitation.frequency, excitation.density)
-    s_x = s_f / ((k - grid * grid) ** 2 + (d * grid) ** 2)
+    with np.errstate(over="ignore", under="ignore"):
+        s_x = s_f / _denominator(grid, d, k)
     return Spectrum(grid, s_x, quantity=f"roll angle ({what})", unit="rad²·s/rad")
 
 
@@ -277,7 +297,8 @@ def linear_response(model: Any, excitation: Excitation) -> LinearResponse:
     ------
     InvalidArgumentError
         d1 <= 0 or k0 <= 0 (no stationary response), d1 < 1e-10·√k0 (a resonance too narrow
-        for double precision: :data:`MIN_DAMPING_RATIO`), not a RollModel, not an Excitation.
+        for double precision: :data:`MIN_DAMPING_RATIO`), not a RollModel, not an Excitation,
+        or a roll variance beyond the range of a float.
     """
     model = _model(model)
     excitation = _excitation(excitation)
@@ -322,9 +343,9 @@ def _equivalent_damping(damping: Any, sigma_v: float) -> float:
 def _equivalent_stiffness(restoring: Any, sigma_x: float, k0: float) -> float:
     # E[x·R(x)]/σx² for Gaussian x: E[x⁴] = 3σ⁴, E[x⁶] = 15σ⁶
     if all(hasattr(restoring, c) for c in ("c1", "c3", "c5")):
-        square = sigma_x * sigma_x
-        return float(restoring.c1 + 3.0 * restoring.c3 * square
-                     + 15.0 * restoring.c5 * (square * square))  # fmt: skip
+        square = sigma_x * sigma_x  # and no c5·σx⁴ of c5 = 0 (0·inf where σx⁴ overflows)
+        quartic = 15.0 * restoring.c5 * (square * square) if restoring.c5 else 0.0
+        return float(restoring.c1 + 3.0 * restoring.c3 * square + quartic)
     if sigma_x < _SMALL_ROLL:
         return k0  # E[x·R(x)]/σx² → R'(0) as σx → 0 (no excitation: no roll)
     # any other restoring (a GZ table): probabilists' Gauss–Hermite quadrature of E[x·R(x)]
