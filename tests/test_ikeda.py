@@ -362,6 +362,13 @@ def test_negative_eddy_term_inside_the_range_is_called_out():
         ({"amplitude": 10.0}, "amplitude = 10.0 rad .*573"),
         ({"amplitude": [0.1, -0.1]}, "amplitude = -0.1: must be finite and > 0"),
         ({"amplitude": [0.1, float("nan")]}, "amplitude = nan"),
+        # the hostile suite's find: an object array of 10**400 was an OverflowError from numpy
+        (
+            {"natural_frequency": np.array([10**400], dtype=object)},
+            r"^natural_frequency\[0\] = 1\.000000e\+400: beyond the range of a float",
+        ),
+        ({"amplitude": [0.1, np.complex128(1j)]}, r"^amplitude: .* not complex"),
+        ({"amplitude": True}, r"^amplitude: .* not booleans"),
         ({"natural_frequency": 0.0}, "natural_frequency = 0.0: must be finite and > 0"),
         ({"amplitude": [0.1, 0.2], "natural_frequency": [0.3, 0.4, 0.5]}, "do not broadcast"),
         ({"bilge_keel_breadth": 0.0}, "give both"),

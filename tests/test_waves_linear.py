@@ -61,6 +61,19 @@ def test_a_lightly_damped_ship_against_the_closed_form_of_white_noise(d):
     assert lr.integration_error < 1e-7
 
 
+def test_a_grid_far_above_the_resonance():
+    """White noise S0 = 1 from 0.1 to 1e200 rad/s: ω² overflows there (inf·0 was nan, with a
+    RuntimeWarning), and the integrals are the closed forms π/(2dk) − ∫0^0.1 dω/k² (the
+    low end, to 2e-3 of it) and π/(2d)."""
+    w = np.linspace(0.1, 1e200, 50)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lr = linear_response(SHIP, rm.waves.Excitation(w, np.ones(50)))
+    low = quad(lambda x: 1 / ((0.4 - x * x) ** 2 + (0.05 * x) ** 2), 0.0, 0.1)[0]
+    assert lr.roll_rms**2 == pytest.approx(math.pi / (2 * 0.05 * 0.4) - low, rel=1e-6)
+    assert lr.velocity_rms**2 == pytest.approx(math.pi / (2 * 0.05), rel=1e-4)
+
+
 def test_white_noise_closed_form():
     """∫0^∞ S0/((k − ω²)² + d²ω²) dω = π·S0/(2dk) and ∫ω²·... = π·S0/(2d)."""
     for d, k in ((0.05, 0.4), (0.3, 1.5), (0.01, 0.25)):
