@@ -4,6 +4,7 @@ with noise and an offset, the release, the errors, and the KVLCC2 model test."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -338,3 +339,27 @@ def test_records_below_floating_point_precision_are_a_clear_error():
     with pytest.raises(rm.InvalidArgumentError, match=r"x: the record's excursions \(2e-301\) "
                        r"are below 1e-292, where floating point loses its precision"):  # fmt: skip
         rm.decay.analyze(t, 1e-300 * linear_decay(0.03, 1.0, 0.2, t))
+
+
+def test_what_the_hostile_suite_found_in_decay():
+    """An empty record (np.median warned "Mean of empty slice"); the paper envelope long before
+    the release (exp overflowed, with a RuntimeWarning): inf, as at t = −inf; ω(A) of a fit
+    beyond A = 1e154, where A² overflows (0·inf was nan): A·√(3/4·c3) to leading order, and
+    ζ(A) = d1/(2ω) then."""
+    from rollmotion._decay_fit import equivalent_damping_ratio, natural_frequency
+
+    t = np.arange(0.0, 40.0, 0.01)
+    result = rm.decay.analyze(t, linear_decay(0.05, 2.0, 0.3, t), t_start=None)
+    model = rm.RollModel(rm.Damping(0.05), rm.Restoring(0.4, 0.5))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(rm.InvalidArgumentError, match=r"^x: an empty record"):
+            rm.decay.find_release(np.empty(0), np.empty(0))
+        far = result.paper_envelope([-1e17, -math.inf, result.t_start])
+        omega = natural_frequency(model, [1e200, -1e160, math.inf, 0.1])
+        zeta = equivalent_damping_ratio(model, 1e200)
+    assert far[0] == far[1] == math.inf and far[2] == pytest.approx(abs(result.x_release))
+    np.testing.assert_allclose(omega[:2], math.sqrt(0.375) * np.array([1e200, 1e160]), rtol=1e-15)
+    assert omega[2] == math.inf
+    assert omega[3] == pytest.approx(math.sqrt(0.4 + 0.375 * 0.01), rel=1e-15)
+    assert zeta == pytest.approx(0.05 / (2 * math.sqrt(0.375) * 1e200), rel=1e-15)

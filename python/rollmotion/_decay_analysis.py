@@ -187,7 +187,8 @@ class DecayAnalysis:
         Returns
         -------
         ndarray
-            The envelope, in the record's unit.
+            The envelope, in the record's unit; inf where it overflows a float (times long
+            before the release, as at t = -inf).
 
         Raises
         ------
@@ -196,7 +197,8 @@ class DecayAnalysis:
         """
         d = 2.0 * self.damping_ratio * self.natural_frequency
         elapsed = float_array("t", t, ndim=None, finite=False) - self.t_start
-        return np.asarray(abs(self.x_release) * np.exp(-0.5 * d * elapsed))
+        with np.errstate(over="ignore"):  # far before the release: inf, as at t = -inf
+            return np.asarray(abs(self.x_release) * np.exp(-0.5 * d * elapsed))
 
     def summary(self) -> str:
         """A few lines for a person: periods, ζ and the cycles' ζ against amplitude."""

@@ -239,8 +239,15 @@ def natural_frequency(model: RollModel, amplitude: ArrayLike) -> FloatArray:
     a = float_array("amplitude", amplitude, ndim=None, finite=False)
     r = model.restoring
     if isinstance(r, Restoring):
-        a2 = a**2
-        return np.asarray(np.sqrt(np.maximum(r.c1 + a2 * (0.75 * r.c3 + 0.625 * r.c5 * a2), 0.0)))
+        big = np.abs(a) > _BIG_AMPLITUDE
+        with np.errstate(over="ignore", invalid="ignore"):  # the big ones are replaced
+            a2 = a**2
+            omega = np.array(
+                np.sqrt(np.maximum(r.c1 + a2 * (0.75 * r.c3 + 0.625 * r.c5 * a2), 0.0))
+            )
+        if big.any():
+            omega[big] = _large_amplitude_frequency(r, np.abs(a[big]))
+        return np.asarray(omega)
     # θ cut where A·cos θ crosses a table angle: a smooth integrand on each piece, so 8 Gauss
     # points a piece are exact to rounding (one grid too coarse for the kinks would give 3e-6)
     nodes, weights = np.polynomial.legendre.leggauss(8)
@@ -259,16 +266,32 @@ def natural_frequency(model: RollModel, amplitude: ArrayLike) -> FloatArray:
     return np.asarray(np.sqrt(np.maximum(omega2, 0.0)))
 
 
+# beyond this amplitude ω(A) of a polynomial is taken as A·√(c1/A² + 3/4·c3 + 5/8·c5·A²), so
+# that A² (which overflows beyond 1e154) does not make it inf·0
+_BIG_AMPLITUDE = 1e100
+
+
+def _large_amplitude_frequency(r: Restoring, b: FloatArray) -> FloatArray:
+    """ω(A) = A·√(c1/A² + 3/4·c3 + 5/8·c5·A²) at amplitudes A = ``b`` > 1e100 (rad)."""
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        quintic = 0.625 * r.c5 * (b * b) if r.c5 else 0.0  # no 0·inf of c5 = 0
+        root = np.sqrt(np.maximum(r.c1 / b / b + 0.75 * r.c3 + quintic, 0.0))
+        return np.asarray(np.where(root > 0.0, b * root, 0.0))  # 0, not inf·0, at A = inf
+
+
 def equivalent_damping_ratio(model: RollModel, amplitude: ArrayLike) -> FloatArray:
     """ζ_eq(A) of the module doc (A in rad)."""
     a = np.abs(float_array("amplitude", amplitude, ndim=None, finite=False))
     omega = natural_frequency(model, a)
     d = model.damping
     with np.errstate(divide="ignore"):
-        linear = np.where(omega > 0, d.linear / (2.0 * np.where(omega > 0, omega, 1.0)), np.inf)
-    return np.asarray(
-        linear + 4.0 / (3.0 * math.pi) * d.quadratic * a + 0.375 * d.cubic * omega * a * a
-    )
+        linear = np.where(omega > 0, d.linear / (2.0 * np.where(omega > 0, omega, 1.0)),
+                          np.where(np.isnan(omega), np.nan, np.inf))  # fmt: skip
+    with np.errstate(over="ignore", invalid="ignore"):  # A beyond 1e154: inf, as at A = inf
+        # no term of a zero coefficient (0·inf where A overflows it)
+        quadratic = 4.0 / (3.0 * math.pi) * d.quadratic * a if d.quadratic else 0.0
+        cubic = 0.375 * d.cubic * omega * a * a if d.cubic else 0.0
+        return np.asarray(linear + quadratic + cubic)
 
 
 # -- a damping that can produce energy -----------------------------------------------------------

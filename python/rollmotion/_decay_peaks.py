@@ -62,6 +62,8 @@ class Signal:
 
     @classmethod
     def of(cls, x: FloatArray) -> Signal:
+        if x.size == 0:
+            raise InvalidArgumentError("x: an empty record (no samples)")
         center = float(np.median(x))
         scale = float(np.max(np.abs(x - center)))
         if scale == 0.0:
