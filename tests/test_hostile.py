@@ -1740,7 +1740,6 @@ EXEMPT = {
 #: completeness test lists them, and does not fail for them.
 PENDING: dict[str, str] = {}
 
-_TO_FIX = "stop 18: reported, to fix"
 #: Bugs of other areas not fixed yet: (entry, exception or warning class, message pattern) ->
 #: who fixes it. The suite tolerates exactly these; remove a line with its fix.
 KNOWN: dict[tuple[str, type[BaseException], str], str] = {
@@ -1748,16 +1747,12 @@ KNOWN: dict[tuple[str, type[BaseException], str], str] = {
     ("decay.analyze", RuntimeWarning, "overflow|underflow|invalid value"): "item 11, decay",
     ("identify", ZeroDivisionError, "Weights sum to zero"): "issue 8 item 7, decay",
     ("identify", RuntimeWarning, "overflow|underflow|invalid value"): "item 11, decay",
-    ("DecayAnalysis.methods", RuntimeWarning, "overflow"): "envelopes far outside, decay",
-    ("DecayFit.methods", RuntimeWarning, "divide by zero|overflow|invalid"): "ω(A) = 0, decay",
     ("ikeda.components", AssertionError, "nan"): "a nan argument gives nan, ikeda",
-    ("ikeda.simplified", OverflowError, "too large"): "10**400, ikeda",
-    ("decay.find_release", RuntimeWarning, "empty"): "decay: an empty record",
     ("ikeda.components", RuntimeWarning, "overflow|invalid|divide"): "B/d 1e16, ω̂ = 0, ikeda",
 }
 
 
-#: What the suite found in rm.waves (stop 18, in KNOWN until fixed).
+#: What the suite found in rm.waves (stop 18, fixed: each stays a regression case).
 _PM = W.pierson_moskowitz(4.0, 8.0)
 _ARRAYS = {
     "frequency": GRID[:12],
@@ -1866,6 +1861,15 @@ REGRESSIONS: list[tuple[str, dict[str, Any], str]] = [
     ("simulate", {"model": _SOFT, "x0": 0.1, "v0": 0.0, "t_end": 1.0, "dt": 0.1,
                   "keep_every": 99999999999999999999999, "capsize_angle": None,
                   "max_bytes": 2**31}, "OverflowError (issue 8 item 7)"),
+    ("decay.find_release", {"t": np.empty(0), "x": np.empty(0)}, "RuntimeWarning: empty slice"),
+    ("DecayAnalysis.methods", {"method": "paper_envelope", "value": [-1.6e16, 0.0]},
+     "RuntimeWarning: overflow in exp"),
+    ("DecayFit.methods", {"method": "natural_frequency_at",
+                          "value": np.array([-np.inf, -5.1e16, 1e200])}, "0·inf: invalid"),
+    ("DecayFit.methods", {"method": "damping_ratio_at", "value": np.array([np.inf, 1e200])},
+     "0·inf: invalid"),
+    ("ikeda.simplified", {"natural_frequency": np.array([-(10**400), 1], dtype=object)},
+     "OverflowError"),
     *_WAVES_FOUND,
 ]  # fmt: skip
 

@@ -148,7 +148,10 @@ class DecayAnalysis:
         """
         zeta0, zeta1 = self.zeta_coefficients
         amplitudes = float_array("amplitude", amplitude, ndim=None, finite=False)
-        return np.asarray(zeta0 + zeta1 * np.abs(amplitudes))
+        with np.errstate(over="ignore"):  # ζ1·A beyond a float: ±inf, as at A = inf
+            slope = (zeta1 * np.abs(amplitudes) if zeta1
+                     else np.where(np.isnan(amplitudes), np.nan, 0.0))  # fmt: skip
+            return np.asarray(zeta0 + slope)
 
     def envelope(self, t: ArrayLike) -> FloatArray:
         """The amplitude envelope through the peaks (of both signs), interpolated linearly in
