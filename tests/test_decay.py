@@ -363,3 +363,14 @@ def test_what_the_hostile_suite_found_in_decay():
     assert omega[2] == math.inf
     assert omega[3] == pytest.approx(math.sqrt(0.4 + 0.375 * 0.01), rel=1e-15)
     assert zeta == pytest.approx(0.05 / (2 * math.sqrt(0.375) * 1e200), rel=1e-15)
+
+
+def test_a_record_of_angles_near_the_largest_float_is_refused_by_name():
+    # the median of [-1e308, -1e308] overflowed (a RuntimeWarning), and the excursions of
+    # [-1.7e308, 1.7e308, 1.7e308] about 1.7e308 overflow: both are records in no unit
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(rm.InvalidArgumentError, match=r"^x: not a decay: .*constant"):
+            rm.decay.find_release([-1e308, -5e-324], [-1e308, -1e308])
+        with pytest.raises(rm.InvalidArgumentError, match=r"^x: the record's excursions from"):
+            rm.decay.find_release([0.0, 1.0, 2.0], [-1.7e308, 1.7e308, 1.7e308])

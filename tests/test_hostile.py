@@ -1742,14 +1742,7 @@ PENDING: dict[str, str] = {}
 
 #: Bugs of other areas not fixed yet: (entry, exception or warning class, message pattern) ->
 #: who fixes it. The suite tolerates exactly these; remove a line with its fix.
-KNOWN: dict[tuple[str, type[BaseException], str], str] = {
-    ("decay.analyze", ZeroDivisionError, "Weights sum to zero"): "issue 8 item 7, decay",
-    ("decay.analyze", RuntimeWarning, "overflow|underflow|invalid value"): "item 11, decay",
-    ("identify", ZeroDivisionError, "Weights sum to zero"): "issue 8 item 7, decay",
-    ("identify", RuntimeWarning, "overflow|underflow|invalid value"): "item 11, decay",
-    ("ikeda.components", AssertionError, "nan"): "a nan argument gives nan, ikeda",
-    ("ikeda.components", RuntimeWarning, "overflow|invalid|divide"): "B/d 1e16, ω̂ = 0, ikeda",
-}
+KNOWN: dict[tuple[str, type[BaseException], str], str] = {}
 
 
 #: What the suite found in rm.waves (stop 18, fixed: each stays a regression case).
@@ -1862,6 +1855,8 @@ REGRESSIONS: list[tuple[str, dict[str, Any], str]] = [
                   "keep_every": 99999999999999999999999, "capsize_angle": None,
                   "max_bytes": 2**31}, "OverflowError (issue 8 item 7)"),
     ("decay.find_release", {"t": np.empty(0), "x": np.empty(0)}, "RuntimeWarning: empty slice"),
+    ("decay.find_release", {"t": [-1e308, -5e-324], "x": [-1e308, -1e308]},
+     "RuntimeWarning: overflow in the median"),
     ("DecayAnalysis.methods", {"method": "paper_envelope", "value": [-1.6e16, 0.0]},
      "RuntimeWarning: overflow in exp"),
     ("DecayFit.methods", {"method": "natural_frequency_at",

@@ -64,8 +64,16 @@ class Signal:
     def of(cls, x: FloatArray) -> Signal:
         if x.size == 0:
             raise InvalidArgumentError("x: an empty record (no samples)")
-        center = float(np.median(x))
-        scale = float(np.max(np.abs(x - center)))
+        with np.errstate(over="ignore"):
+            center = float(np.median(x))
+            if not math.isfinite(center):  # the mean of the middle two overflowed (1e308 each)
+                center = 2.0 * float(np.median(0.5 * x))
+            scale = float(np.max(np.abs(x - center)))
+        if not math.isfinite(scale):
+            raise InvalidArgumentError(
+                f"x: the record's excursions from its median {center:.6g} are beyond the range "
+                "of a float (angles of 1e308 in no unit)"
+            )
         if scale == 0.0:
             raise InvalidArgumentError(f"x: not a decay: the record is constant ({center:.6g})")
         if scale < SMALLEST_SCALE:
