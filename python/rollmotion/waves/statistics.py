@@ -212,7 +212,9 @@ def clopper_pearson(k: ArrayLike, n: ArrayLike, confidence: float = 0.95) -> tup
     some, short = k_arr > 0, k_arr < trials
     low, high = np.zeros(k_arr.shape), np.ones(k_arr.shape)
     low[some] = _beta_quantile(alpha / 2, k_arr[some], trials[some] - k_arr[some] + 1)
-    high[short] = _beta_quantile(1 - alpha / 2, k_arr[short] + 1, trials[short] - k_arr[short])
+    high[short] = _beta_quantile(
+        alpha / 2, k_arr[short] + 1, trials[short] - k_arr[short], upper=True
+    )
     # within an ulp of k/n (n near 2⁵³) the rounded ends keep their order and stay off 0 and 1
     p = k_arr / trials
     low[some] = np.minimum(low[some], p[some])
@@ -220,33 +222,34 @@ def clopper_pearson(k: ArrayLike, n: ArrayLike, confidence: float = 0.95) -> tup
     return (low[()], high[()]) if low.ndim == 0 else (low, high)
 
 
-def _beta_quantile(q: float, a: FloatArray, b: FloatArray) -> FloatArray:
-    """The q-quantile x of Beta(a, b), I_x(a, b) = q, elementwise.
+def _beta_quantile(
+    level: float, a: FloatArray, b: FloatArray, *, upper: bool = False
+) -> FloatArray:
+    """The x of Beta(a, b) with I_x(a, b) = ``level`` (or, ``upper``, 1 − I_x(a, b) = ``level``:
+    the upper tail, so that 1 − α/2 does not round), elementwise.
 
-    scipy's inverse (``betaincinv``, boost's ``ibeta_inv``) is checked against the CDF, which
-    is accurate; where it is off (for b far above a it floors at 2⁻⁵⁶, or lands where the CDF
-    is 1: I_x(1000, 1e10) = q at x = 9.39e-8, not its 2.38e-7), x is found again by bisection
-    on the floats' bits (at most 64 CDFs of the elements concerned): the smallest float whose
-    CDF reaches q. Above q = 1/2 the upper tail 1 − I is compared, as it is more accurate.
+    scipy's inverse (``betaincinv``, ``betainccinv``: boost's ``ibeta_inv``) is checked
+    against the CDF, which is accurate; where it is off (for b far above a it floors at 2⁻⁵⁶,
+    or lands where the CDF is 1: I_x(1000, 1e10) = 0.025 at x = 9.39e-8, not its 2.38e-7), x is
+    found again by bisection on the floats' bits (at most 64 CDFs of the elements concerned):
+    the smallest float whose lower tail reaches ``level`` (or whose upper tail falls to it).
     """
-    from scipy.special import betainc, betaincc, betaincinv
+    from scipy.special import betainc, betaincc, betainccinv, betaincinv
 
-    upper = q > 0.5
-    level = 1.0 - q if upper else q
+    tail = betaincc if upper else betainc
     with np.errstate(all="ignore"):
-        x = np.asarray(betaincinv(a, b, q), dtype=np.float64)
-        tail = betaincc(a, b, x) if upper else betainc(a, b, x)
-    off = ~(np.abs(tail - level) <= _QUANTILE_TOLERANCE * level)
+        x = np.asarray((betainccinv if upper else betaincinv)(a, b, level), dtype=np.float64)
+        off = ~(np.abs(tail(a, b, x) - level) <= _QUANTILE_TOLERANCE * level)
     if not off.any():
         return x
     a_off, b_off = a[off], b[off]
-    lo = np.zeros(a_off.shape, dtype=np.int64)  # the bits of 0.0: its CDF is 0 < q
-    hi = np.full(a_off.shape, np.float64(1.0).view(np.int64))  # of 1.0: its CDF is 1 >= q
+    lo = np.zeros(a_off.shape, dtype=np.int64)  # the bits of 0.0: I = 0
+    hi = np.full(a_off.shape, np.float64(1.0).view(np.int64))  # of 1.0: I = 1
     while np.any(hi - lo > 1):
         mid = lo + (hi - lo) // 2
-        at = mid.view(np.float64)
         with np.errstate(all="ignore"):
-            below = betaincc(a_off, b_off, at) > level if upper else betainc(a_off, b_off, at) < q
+            value = tail(a_off, b_off, mid.view(np.float64))
+        below = value > level if upper else value < level  # the quantile lies above mid
         lo = np.where(below, mid, lo)
         hi = np.where(below, hi, mid)
     x[off] = hi.view(np.float64)
