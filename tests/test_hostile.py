@@ -162,9 +162,10 @@ def check_trajectory(traj: rm.Trajectory, kw: dict[str, Any]) -> None:
 def _model_of(model: rm.RollModel, params: Mapping[str, Any] | None, j: int) -> rm.RollModel:
     if not params:
         return model
-    return model.replace(
-        **{name: float(np.asarray(a, dtype=float)[j]) for name, a in params.items()}
-    )
+    return model.replace(  # a 0-d array is one value for every trajectory
+        **{name: float(np.asarray(a, dtype=float).reshape(-1)[j if np.ndim(a) else 0])
+           for name, a in params.items()}
+    )  # fmt: skip
 
 
 def check_sweep(result: rm.SweepResult, kw: dict[str, Any]) -> None:
@@ -1771,6 +1772,8 @@ _WAVES_FOUND: list[tuple[str, dict[str, Any], str]] = [
     ("waves.pierson_moskowitz", {"hs": 1.0, "tp": 4.0,
                                  "frequency": [2**64, np.complex128(1j)]}, "ComplexWarning"),
     ("waves.jonswap", {"hs": 1.0, "tp": 1e300, "gamma": 1.0, "frequency": None}, "tz = inf"),
+    ("waves.pierson_moskowitz", {"hs": 8.0, "tp": 1e308, "frequency": None},
+     "RuntimeWarning: overflow in the grid's Hs (densities of 1e308)"),
     ("waves.LinearResponse.transfer", {"frequency": None}, "RuntimeWarning: invalid"),
     ("waves.realisation", {**_DRAW, "index": 0, "duration": 50.0, "check": "no"},
      "check = 'no' taken as True"),
@@ -1822,6 +1825,8 @@ REGRESSIONS: list[tuple[str, dict[str, Any], str]] = [
                        "delimiter": ""}, "TypeError from csv"),
     ("HpmSeries.evaluate", {"t": _HUGE, "quantity": "x"}, "OverflowError"),
     ("HpmSeries.terms_of", {"stage": math.nan, "merged": False}, "ValueError from int(nan)"),
+    ("HpmSeries.terms_of", {"stage": 0, "merged": np.array([1.0, 2.0])},
+     "ValueError: the truth value of an array"),
     ("HpmSeries.formula", {"digits": 6, "stage": 1.5}, "stage 1 silently"),
     ("SafeBasin.in_safe_well", {"x": np.empty(0), "v": np.zeros(4)}, "numpy broadcast error"),
     ("Table", {"title": "", "columns": {"": np.array(0.0)}}, "TypeError: len() of unsized"),

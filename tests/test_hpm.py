@@ -75,6 +75,15 @@ def test_formula_evaluates_to_the_series(ex1: rm.paper.Example) -> None:
     np.testing.assert_allclose(total, s.x(t), atol=1e-13)
 
 
+@pytest.mark.parametrize("merged", [np.array([1.0, 2.0]), 1.0, "no", None])
+def test_terms_of_takes_merged_as_a_flag(ex1: rm.paper.Example, merged: object) -> None:
+    # the hostile suite's find: an array was a ValueError from its truth value, 1.0 and "no"
+    # were taken as True, None as False
+    s = rm.hpm(ex1.model, ex1.x0, ex1.v0)
+    with pytest.raises(rm.InvalidArgumentError, match=r"^merged = .*: must be True or False"):
+        s.terms_of(0, merged=merged)
+
+
 def test_derivatives_and_moments(ex1: rm.paper.Example) -> None:
     s = rm.hpm(ex1.model, ex1.x0, ex1.v0, order=4)
     t = np.linspace(0.0, 20.0, 2001)

@@ -478,6 +478,8 @@ GZ_SHIP = rm.RollModel(
          r"^frequency\[1\] = 0\.0: must be > 0"),
         (lambda: W.pierson_moskowitz(4.0, 1e-308, frequency=[1.0, 2.0]), r"^tp = 1e-308: so small"),
         (lambda: W.default_frequencies(1e-307), r"^tp = 1e-307: must be a finite period"),
+        # densities next to the largest float, whose trapezoidal sums overflowed
+        (lambda: W.pierson_moskowitz(8.0, 1e308), r"^hs = 8\.0, tp = 1e\+308: .* overflows"),
         # the moment of a sea, and the ship in it
         (lambda: W.excitation(EXC.wave, [math.nan, []]), r"^moment: cannot be read as an array"),
         (lambda: W.excitation(EXC.wave, lambda w: None), r"^moment = None: must be an array"),

@@ -625,8 +625,9 @@ class HpmSeries:
         ------
         InvalidArgumentError
             A negative stage, or a stage other than 0 of a single-stage series (a multistage
-            series builds the stages up to the one asked for).
+            series builds the stages up to the one asked for); ``merged`` not True or False.
         """
+        merged = flag("merged", merged)
         raw = self._raw_terms(stage)
         rows = _real_rows(raw, merged)
         cols = {name: np.array([r[i] for r in rows], dtype=np.float64)

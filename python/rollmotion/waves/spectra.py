@@ -61,6 +61,8 @@ MAX_POINTS = 10_000_000
 # the smallest normal float and the log of the largest: a moment outside is computed in logs
 _TINY = float(np.finfo(np.float64).tiny)
 _LOG_MAX = math.log(float(np.finfo(np.float64).max))
+# a parametric density beyond this (an eighth of the largest float) is refused as an overflow
+_DENSITY_MAX = float(np.finfo(np.float64).max) / 8.0
 
 
 def default_frequencies(tp: float, points: int = DEFAULT_POINTS) -> FloatArray:
@@ -646,8 +648,10 @@ def _pm_shape(w: FloatArray, hs: float, wp: float) -> FloatArray:
 
 
 def _checked_density(density: FloatArray, hs: float, tp: float) -> FloatArray:
-    """The density, or an error naming hs and tp when it overflows or underflows to nothing."""
-    if not np.all(np.isfinite(density)):
+    """The density, or an error naming hs and tp when it overflows (or comes within a factor 8
+    of it, where its sums and its density per Hz would) or underflows to nothing.
+    """
+    if not np.all(np.isfinite(density) & (density <= _DENSITY_MAX)):
         raise InvalidArgumentError(
             f"hs = {shown(hs)}, tp = {shown(tp)}: the spectral density (of order "
             "5/16·Hs²·Tp/(2π) m²·s/rad) overflows a float (give Hs in m and Tp in s)"
@@ -675,7 +679,10 @@ def _with_tail(spectrum: Spectrum, scale: float, wp: float, *, pm_beyond: bool) 
 def _check_hs(spectrum: Spectrum, hs: float, what: str) -> Spectrum:
     # the grid's own Hs (without the tail): what a seaway on this grid realises
     w = spectrum.frequency
-    found = 4.0 * math.sqrt(float(np.trapezoid(spectrum.density, w)))
+    m0 = _grid_moment(w, spectrum.density, 0)
+    if math.isnan(m0):  # a grid at 1e300 rad/s, or a density of 1e300 m²·s/rad
+        m0 = math.exp(_log_grid_moment(w, spectrum.density, 0))  # finite: the Spectrum's check
+    found = 4.0 * math.sqrt(m0)
     if abs(found / hs - 1.0) > _HS_TOLERANCE:
         warnings.warn(
             f"{what}: Hs over the grid {w[0]:.4g}..{w[-1]:.4g} rad/s is {found:.4g} m, "
