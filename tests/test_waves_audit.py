@@ -289,6 +289,21 @@ def test_repeat_correlation_is_its_definition(components, duration, monkeypatch)
     assert r.repeat_correlation() == pytest.approx(expected, abs=1e-11)
 
 
+@pytest.mark.parametrize(("components", "duration"), [(100, 3000.0), (400, 5000.0)])
+def test_the_repeat_check_in_component_chunks_and_passes_is_its_definition(
+    components, duration, monkeypatch
+):
+    # many components (1e5 took 74 s as one lag block per product): chunks of components
+    # whose sums add up, and ρ held a few blocks at a time, the crossing in a later pass
+    r = W.realisation(EXC, seed=4, index=2, duration=duration, components=components, check=False)
+    expected = brute_force_repeat(r, duration)
+    for offset_values, rho_values, product_values in [(50, 30, 100), (333, 7, 2000)]:
+        monkeypatch.setattr(realisation_module, "_OFFSET_VALUES", offset_values)
+        monkeypatch.setattr(realisation_module, "_RHO_VALUES", rho_values)
+        monkeypatch.setattr(realisation_module, "_PRODUCT_VALUES", product_values)
+        assert r.repeat_correlation() == pytest.approx(expected, abs=1e-11)
+
+
 def test_a_record_shorter_than_its_correlation_time_does_not_repeat():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # used to warn "comes back to 1.00 of itself within 0.5 s"

@@ -94,6 +94,14 @@ def test_one_component_per_equal_energy_bin():
         assert np.all((p >= 0) & (p < 2 * math.pi))
 
 
+def test_components_beyond_the_address_space_are_a_memory_error():
+    # max_bytes raised out of the way: 8·2**50 bytes per array exceed any x86-64 or arm64
+    # address space, so the allocation fails on every machine (it aborted the interpreter)
+    with pytest.raises(MemoryError, match=r"components = 1125899906842624: .* not be allocated"):
+        rm.waves.draw_components(excitation(), seed=1, index=0, components=2**50,
+                                 max_bytes=2**64 - 1)  # fmt: skip
+
+
 def test_fixed_by_seed_and_index_alone():
     e = excitation()
     one = rm.waves.draw_components(e, seed=5, index=42)

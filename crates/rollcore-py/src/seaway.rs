@@ -65,10 +65,12 @@ impl CoreSeaway {
         count: usize,
     ) -> PyResult<ComponentArrays<'py>> {
         let n = self.inner.components();
-        let mut a = vec![0.0; count * n];
-        let mut w = vec![0.0; count * n];
-        let mut p = vec![0.0; count * n];
-        let mut one = vec![rollcore::seaway::Component::default(); n];
+        let mut a = zeros(count, n)?;
+        let mut w = zeros(count, n)?;
+        let mut p = zeros(count, n)?;
+        let mut one = Vec::new();
+        one.try_reserve_exact(n).map_err(|_| out_of_memory(1, n))?;
+        one.resize(n, rollcore::seaway::Component::default());
         for j in 0..count {
             self.inner.realisation_into(first + j as u64, &mut one);
             for (k, c) in one.iter().enumerate() {
@@ -233,4 +235,26 @@ pub fn seaway_sweep_py<'py>(
     }
     out.set_item("isa", checked.isa.name())?;
     Ok(out)
+}
+
+/// `count · n` zeros, or a MemoryError naming the sizes when the machine cannot hold them (a
+/// plain `vec!` would abort the interpreter).
+fn zeros(count: usize, n: usize) -> PyResult<Vec<f64>> {
+    let len = count
+        .checked_mul(n)
+        .ok_or_else(|| out_of_memory(count, n))?;
+    let mut values = Vec::new();
+    values
+        .try_reserve_exact(len)
+        .map_err(|_| out_of_memory(count, n))?;
+    values.resize(len, 0.0);
+    Ok(values)
+}
+
+fn out_of_memory(count: usize, n: usize) -> PyErr {
+    let bytes = 8.0 * count as f64 * n as f64;
+    pyo3::exceptions::PyMemoryError::new_err(format!(
+        "count = {count}, components = {n}: the components ({bytes:.4e} bytes per array) could \
+         not be allocated: ask for fewer trajectories or components"
+    ))
 }

@@ -71,12 +71,14 @@ REPEAT_LIMIT = 0.5
 #: seconds; at least 64 components are counted); a longer record is searched over its first
 #: lags only, with a warning.
 REPEAT_WORK = 2**31
-# the repeat check's blocks of lags: at most about 1e6 cosines of offsets, and matrix products
-# below OpenBLAS's threading threshold (M·N·K < 2**18): on a loaded machine its threads made the
-# check 4 times slower (32 ms against 7.6 ms at N = 100 over 3 h, load 4)
+# the repeat check's blocks of lags: at most about 1e6 cosines of offsets per chunk of
+# components, ρ held 2**20 lags at a time, and matrix products below OpenBLAS's threading
+# threshold (M·N·K < 2**18): on a loaded machine its threads made the check 4 times slower
+# (32 ms against 7.6 ms at N = 100 over 3 h, load 4)
 _LAG_BLOCK = 256
 _OFFSET_VALUES = 1_000_000
 _PRODUCT_VALUES = 1 << 18
+_RHO_VALUES = 1 << 20
 # bytes of one drawn component in the arrays of `realisations` (amplitude, frequency, phase)
 _COMPONENT_BYTES = 3 * 8
 
@@ -391,9 +393,11 @@ def repeat_peak(
     from twice the first lag where ρ < 1/2 up to ``duration`` (s); 0 when ρ does not fall
     below 1/2 within it (a record shorter than its correlation time cannot repeat).
 
-    The lags j = j0 + m of a block split cos(ω·τ) by the angle-addition formula into two matrix
-    products, of the cosines and sines of the block starts and of the offsets m·δ, so that only
-    about 2·√(lags)·N cosines are taken. At most ``REPEAT_WORK`` (lag, component) pairs are
+    The lags j = J·b + m, in blocks of b ≈ √(lags) (at most ``_LAG_BLOCK``), split cos(ω·τ) by
+    the angle-addition formula into two matrix products, of the cosines and sines of the block
+    starts J·b·δ and of the offsets m·δ, so that only about 4·√(lags)·N cosines are taken; the
+    components go in chunks of at most ``_OFFSET_VALUES`` offset values, their sums added up,
+    so that memory stays bounded for any N. At most ``REPEAT_WORK`` (lag, component) pairs are
     evaluated (at least 64 components counted).
 
     Returns
@@ -410,18 +414,36 @@ def repeat_peak(
     dtau = math.pi / (8.0 * max(float(np.max(np.abs(w))), 1e-300))
     every = int(min(duration / dtau, 2.0**62)) + 1
     lags = min(every, max(2, REPEAT_WORK // max(n, 64)))  # few components: the per-lag work counts
-    block = max(1, min(_LAG_BLOCK, _OFFSET_VALUES // n, lags))
-    starts_per_product = max(1, _PRODUCT_VALUES // (n * block))
-    offsets = np.multiply.outer(w, np.arange(block) * dtau)  # (N, block)
-    cos_offsets, sin_offsets = np.cos(offsets), np.sin(offsets)
-    first, best = -1, 0.0
+    block = max(1, min(_LAG_BLOCK, math.isqrt(lags - 1) + 1))
+    chunk = max(1, min(n, _OFFSET_VALUES // block))
+    parts = [slice(c, min(c + chunk, n)) for c in range(0, n, chunk)]
+    offset_lags = np.arange(block) * dtau
+
+    def offsets(part: slice) -> tuple[FloatArray, FloatArray]:
+        angle = np.multiply.outer(w[part], offset_lags)  # (chunk, block)
+        return np.cos(angle), np.sin(angle)
+
+    kept = offsets(parts[0]) if len(parts) == 1 else None  # else recomputed per pass
     blocks = -(-lags // block)
-    for j0 in range(0, blocks, starts_per_product):
-        phase = np.multiply.outer(
-            np.arange(j0, min(j0 + starts_per_product, blocks)) * (block * dtau), w
-        )
-        rho = (np.cos(phase) * weights) @ cos_offsets - (np.sin(phase) * weights) @ sin_offsets
-        base = j0 * block
+    per_pass = max(1, _RHO_VALUES // block)  # the blocks of ρ held at once
+    first, best = -1, 0.0
+    for b0 in range(0, blocks, per_pass):
+        b1 = min(b0 + per_pass, blocks)
+        rho = np.zeros((b1 - b0, block))
+        for part in parts:
+            cos_offsets, sin_offsets = kept if kept is not None else offsets(part)
+            # products of M·K·block < _PRODUCT_VALUES: K components at a time
+            k = max(1, min(part.stop - part.start, _PRODUCT_VALUES // block))
+            starts = max(1, _PRODUCT_VALUES // (k * block))
+            for c in range(0, part.stop - part.start, k):
+                wp = w[part][c : c + k]
+                wt = weights[part][c : c + k]
+                co, so = cos_offsets[c : c + k], sin_offsets[c : c + k]
+                for j0 in range(b0, b1, starts):
+                    j1 = min(j0 + starts, b1)
+                    phase = np.multiply.outer(np.arange(j0, j1) * (block * dtau), wp)
+                    rho[j0 - b0 : j1 - b0] += (np.cos(phase) * wt) @ co - (np.sin(phase) * wt) @ so
+        base = b0 * block
         flat = rho.ravel()[: lags - base]
         if first < 0:
             below = np.flatnonzero(flat < 0.5)
