@@ -237,7 +237,7 @@ pub fn seaway_sweep_py<'py>(
     Ok(out)
 }
 
-/// `count · n` zeros, or a MemoryError naming the sizes when the machine cannot hold them (a
+/// `count · n` zeros, or a `MemoryError` naming the sizes when the machine cannot hold them (a
 /// plain `vec!` would abort the interpreter).
 fn zeros(count: usize, n: usize) -> PyResult<Vec<f64>> {
     let len = count
