@@ -347,7 +347,8 @@ class HpmSeries:
         out, lo, hi = self._core.evaluate(quantity, flat)
         if flat.size:
             self._check(lo, hi)
-        return out.reshape(times.shape)
+        shaped: FloatArray = out.reshape(times.shape)
+        return shaped
 
     def x(self, t: ArrayLike) -> FloatArray:
         """Roll angle x(t) (rad), same shape as ``t``.

@@ -325,7 +325,7 @@ def _check_values(
     seaway, also the seaway kernel's own checks (a parametric term, the params it cannot vary,
     the warm-up), on no trajectory.
     """
-    check = {**kwargs, "t_end": 0.0, "keep_every": None}
+    check: dict[str, Any] = {**kwargs, "t_end": 0.0, "keep_every": None}
     _rollcore.sweep(model._core, x0, v0, params=params, **check)
     if sea is not None:
         none = [(name, values[:0]) for name, values in params]

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import os
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 from ._base import pyplot, save_figure
 
@@ -56,7 +56,6 @@ def decay_analysis(
     import numpy as np
 
     plt = pyplot()
-    figure: Figure
     figure, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), constrained_layout=True)
     t = np.asarray(t, dtype=np.float64)
     x = np.asarray(x, dtype=np.float64)
@@ -76,7 +75,7 @@ def decay_analysis(
     _zeta_panel(bottom, analysis, units, 1.0)
     if path is not None:
         save_figure(figure, path)
-    return figure
+    return cast("Figure", figure)  # pyplot is imported lazily, as Any
 
 
 def decay_fit(
@@ -117,7 +116,6 @@ def decay_fit(
         raise InvalidArgumentError(f"units = {units!r}: must be 'rad' or 'deg'")
     scale = math.degrees(1.0) if units == "deg" else 1.0
     plt = pyplot()
-    figure: Figure
     figure, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), constrained_layout=True)
     top.plot(fit.t, scale * fit.measured, lw=0.9, color="0.3", label="measured")
     top.plot(fit.t, scale * fit.fitted, lw=0.9, color="C3", ls="--", label="fitted")
@@ -136,7 +134,7 @@ def decay_fit(
     bottom.legend(fontsize=8)
     if path is not None:
         save_figure(figure, path)
-    return figure
+    return cast("Figure", figure)  # pyplot is imported lazily, as Any
 
 
 def _measured_range(analysis: DecayAnalysis, n: int) -> Any:

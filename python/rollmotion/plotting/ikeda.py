@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from ._base import figure_and_axes, pyplot, save_figure
 
@@ -177,7 +177,6 @@ def ikeda_decay(comparison: DecayComparison, path: str | os.PathLike[str] | None
     import numpy as np
 
     plt = pyplot()
-    figure: Figure
     figure = plt.figure(figsize=(10, 8.5), constrained_layout=True)
     grid = figure.add_gridspec(2, 2)
     zeta_ax = figure.add_subplot(grid[0, 0])
@@ -234,4 +233,4 @@ def ikeda_decay(comparison: DecayComparison, path: str | os.PathLike[str] | None
     decay_ax.legend(loc="upper right", fontsize=8)
     if path is not None:
         save_figure(figure, path)
-    return figure
+    return cast("Figure", figure)  # pyplot is imported lazily, as Any

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -122,7 +122,6 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
     if units == "deg":
         amplitude = np.degrees(amplitude)
     panels = result.x0.size
-    figure: Figure
     figure, axes = plt.subplots(1, panels, figsize=(5.2 * panels + 1.0, 4.3), squeeze=False,
                                 sharey=True)  # fmt: skip
     r, a = result.frequency_ratio, result.amplitude
@@ -163,4 +162,4 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
         axes[0][-1].legend(loc="upper right", fontsize="small", facecolor="0.6")
     if path is not None:
         save_figure(figure, path)
-    return figure
+    return cast("Figure", figure)  # pyplot is imported lazily, as Any
