@@ -269,3 +269,81 @@ def test_a_run_at_rest_beside_an_unsettled_one_gives_no_runtime_warning():
         with pytest.warns(rm.ConvergenceWarning, match="1 of 2 runs did not settle"):
             rm.parametric_roll(ship, [2.0], [0.15], x0=[0.0, 0.01], t_end=150.0, dt=0.05,
                                settle=100.0)  # fmt: skip
+
+
+# --- slow growth just above the threshold (review: a = 0.0805 reported "steady" at 0.0076 rad) ---
+def _mathieu_rhs(a: float):
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        x, v = y
+        return [v, -0.02 * v - (0.25 * x - 0.1 * x**3) * (1 + a * math.cos(t))]
+
+    return rhs
+
+
+def _dop853_extremes(a: float, y0: list[float], t0: float, t1: float) -> tuple[np.ndarray, ...]:
+    """The times and |x| of the extremes (events x' = 0) of a DOP853 run at rtol 1e-10."""
+    from scipy.integrate import solve_ivp
+
+    run = solve_ivp(_mathieu_rhs(a), (t0, t1), y0, method="DOP853", rtol=1e-10, atol=1e-13,
+                    events=lambda t, y: float(y[1]))  # fmt: skip
+    return run.t_events[0], np.abs(run.y_events[0][:, 0]), run.y[:, -1]
+
+
+def _dop853_exponent(a: float) -> float:
+    """ln(max|μ|)/T of x'' + 0.02x' + 0.25(1 + a cos t)x = 0, T = 2π, from a DOP853 monodromy
+    (rtol 1e-12)."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        return [y[1], -0.02 * y[1] - 0.25 * (1 + a * math.cos(t)) * y[0]]
+
+    cols = [solve_ivp(rhs, (0.0, 2 * math.pi), y0, method="DOP853", rtol=1e-12,
+                      atol=1e-15).y[:, -1] for y0 in ([1.0, 0.0], [0.0, 1.0])]  # fmt: skip
+    return math.log(float(np.max(np.abs(np.linalg.eigvals(np.column_stack(cols)))))) / (2 * math.pi)
+
+
+def test_slow_growth_just_above_the_threshold_is_not_steady() -> None:
+    a = 0.0805  # the threshold at r = 2 is 0.080007
+    lam = _dop853_exponent(a)
+    assert 5.9e-5 < lam < 6.4e-5  # upright unstable, e-folding in 16000 s
+    with pytest.warns(rm.ConvergenceWarning, match=r"1 of 1 runs changed by less than "
+                      r"steady_rtol between the halves, but upright is unstable there .*: "
+                      r"r = 2, a = 0\.0805, x0 = 0\.01 rad: 0\.007556 -> 0\.007577 rad, "
+                      r"σ = 5\.5\de-05 1/s, λ = 6\.16e-05 1/s \(σ/λ = 0\.89\d\)"
+                      ) as record:  # fmt: skip
+        m = rm.parametric_roll(GROWING_SHIP, [2.0], [a], t_end=1500.0, dt=0.05, settle=1400.0)
+    assert len(record) == 1
+    assert not m.steady[0, 0]
+    # the halves alone passed: a change of 0.3 % of max|x| (< steady_rtol = 1 %)
+    assert 0 < m.amplitude_change[0, 0] < 0.01 * m.steady_amplitude[0, 0]
+    # DOP853: the same transient at 1400..1500 s (RK4 at the step times: within 3e-5 rad) ...
+    t, peaks, state = _dop853_extremes(a, [0.01, 0.0], 0.0, 1500.0)
+    early = float(np.max(peaks[t >= 1400.0]))
+    assert m.steady_amplitude[0, 0] == pytest.approx(early, abs=3e-5)
+    # ... which goes on growing at the upright's Floquet exponent (within 5 %: the cubic
+    # restoring slows it by (A/A*)² < 1 %) ...
+    t, peaks, state = _dop853_extremes(a, list(state), 1500.0, 10000.0)
+    late = float(np.max(peaks[t >= 9900.0]))
+    assert late > 1.6 * early
+    assert math.log(late / early) / 8500.0 == pytest.approx(lam, rel=0.05)
+    # ... to a steady roll 14 times larger, which a long map finds steady (both tests), and
+    # DOP853 from the map's final state stays on (max|x| of both halves of 2000 s within 1e-6)
+    long = rm.parametric_roll(GROWING_SHIP, [2.0], [a], t_end=100000.0, dt=0.05, settle=99000.0)
+    assert long.steady[0, 0] and long.steady_amplitude[0, 0] > 14 * m.steady_amplitude[0, 0]
+    t, peaks, _ = _dop853_extremes(a, [float(long.x_end[0, 0]), float(long.v_end[0, 0])],
+                                   100000.0, 102000.0)  # fmt: skip
+    first, second = np.max(peaks[t < 101000.0]), np.max(peaks[t >= 101000.0])
+    assert abs(second - first) < 1e-6
+    assert long.steady_amplitude[0, 0] == pytest.approx(second, abs=3e-5)
+
+
+def test_a_settled_roll_near_the_threshold_is_steady_and_matches_dop853() -> None:
+    # a = 0.09 (upright unstable, λ = 1.2e-3 1/s): grown from 0.01 rad and settled by 5800 s
+    a = 0.09
+    assert rm.stability_chart(GROWING_SHIP, [2.0], [a]).unstable[0, 0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        m = rm.parametric_roll(GROWING_SHIP, [2.0], [a], t_end=6000.0, dt=0.05, settle=5800.0)
+    assert m.steady[0, 0]
+    t, peaks, _ = _dop853_extremes(a, [0.01, 0.0], 0.0, 6000.0)
+    assert m.steady_amplitude[0, 0] == pytest.approx(float(np.max(peaks[t >= 5800.0])), abs=3e-5)

@@ -232,6 +232,76 @@ class _Monodromies:
         return m, tr, det
 
 
+#: The a-priori relative error of max|μ| per period that :func:`upright_exponents` aims at
+#: (RK4's estimate θ⁵/(120·N⁴)): an error of about 1e-8/T in the exponent (measured up to
+#: 1e-7/T), for ten times fewer steps than the chart's 1e-11.
+_EXPONENT_TARGET = 1e-8
+
+
+def upright_exponents(lin: Linearisation, ratio: FloatArray, amplitude: FloatArray,
+                      dt: float | None = None) -> tuple[FloatArray, NDArray[np.bool_]]:  # fmt: skip
+    """The Floquet exponent of upright, λ = ln(max|μ|)/T (1/s), and whether upright is
+    unstable, for cells given as pairs (ratio[k], amplitude[k]).
+
+    .. math::
+
+        x'' + d_1 x' + (k_0 + a k_1 \\cos(\\omega_e t + \\varphi_e))\\, x = 0,
+        \\qquad x(t + T) = \\mu\\, x(t),\\ T = 2\\pi/\\omega_e
+
+    The monodromies of :func:`stability_chart` (the Rust kernel ``rollcore::hill``), with each
+    cell's steps per period from RK4's error estimate θ⁵/(120·N⁴) (see
+    :func:`default_steps_per_period`) at 1e-8 rather than 1e-11 (about ten times fewer steps),
+    at least 64, with ``dt`` at most four times the steps of a run at dt over the period (an
+    error 256 times below that run's own), rounded up to one of 8 levels per octave, one kernel
+    run per level. Measured on 201 x 201 cells (d1 = 0.02 1/s, c1 = 0.36, r = 0.5..3,
+    h = 0..1): λ within 9e-8 1/s (2e-8 where |λ| < 1e-3 1/s) and 1e-3 of itself of
+    :attr:`StabilityChart.exponent`, and the same cells unstable.
+    "Unstable" is :attr:`StabilityChart.unstable`: |tr M| > 1 + e^(-d1·T), every cell when
+    d1 < 0.
+
+    Parameters
+    ----------
+    lin : Linearisation
+        The model about upright.
+    ratio, amplitude : ndarray (n,)
+        r = ωe/ω0 (> 0) and the parametric amplitude a (>= 0) of each cell.
+    dt : float, optional
+        The step (s) of the runs the exponents are for.
+
+    Returns
+    -------
+    exponent : ndarray (n,)
+        λ (1/s); inf where M overflowed over one period.
+    unstable : ndarray (n,) of bool
+    """
+    n = ratio.size
+    exponent, unstable = np.full(n, np.nan), np.zeros(n, dtype=bool)
+    if n == 0:
+        return exponent, unstable
+    relative = np.abs(amplitude * (lin.k1_per_amplitude / lin.k0))
+    damping = abs(lin.d1) / lin.natural_frequency
+    stiff = 0.5 * np.log1p(np.minimum(relative, 1e300))
+    damp = math.log(damping) if damping > 0 else -math.inf
+    log_theta = math.log(2 * math.pi) + np.maximum(stiff, damp) - np.log(ratio)
+    log_steps = (5.0 * log_theta - math.log(120.0 * _EXPONENT_TARGET)) / 4.0
+    raw = np.ceil(np.exp(np.minimum(log_steps, math.log(_MAX_STEPS))))
+    if dt is not None:  # no finer than four times a run's steps over the period
+        raw = np.minimum(raw, np.ceil(8 * math.pi / (ratio * lin.natural_frequency * dt)))
+    raw = np.clip(raw, _MIN_STEPS, _MAX_STEPS)
+    levels, which = np.unique(raw.astype(np.int64), return_inverse=True)
+    steps = np.array([_quantised(int(s) + int(s) % 2) for s in levels])[which.ravel()]
+    for level in np.unique(steps):
+        cells = np.flatnonzero(steps == level)
+        _, tr, det = _Monodromies(lin, int(level)).trace_det(ratio[cells], amplitude[cells])
+        period = 2.0 * math.pi / (ratio[cells] * lin.natural_frequency)
+        with np.errstate(all="ignore"):
+            modulus = np.abs(_multipliers(tr, det)[:, 0])
+            exponent[cells] = np.where(np.isfinite(tr), np.log(modulus) / period, np.inf)
+            margin = _margin(tr, np.exp(-lin.d1 * period))
+        unstable[cells] = (margin > 0) | (lin.d1 < 0)
+    return exponent, unstable
+
+
 def _multipliers(tr: FloatArray, det: FloatArray) -> NDArray[np.complex128]:
     """The roots of μ² - tr·μ + det = 0, (..., 2), the larger in modulus first."""
     half = tr.astype(np.complex128) / 2

@@ -8,8 +8,9 @@
 A :func:`rollmotion.sweep` over the whole grid (and every initial disturbance) per leg of the
 run, with the parametric amplitude a and frequency ωe per trajectory: each leg of each cell is
 bit for bit :func:`rollmotion.simulate` of the model with those values (and the phases advanced
-to the leg's start). The measured part is run in two halves, whose max |x| are compared: the
-self-check of the steady amplitude.
+to the leg's start). The measured part is run in two halves, whose max |x| are compared, and
+where upright is unstable their rate of change is compared with the Floquet exponent of
+upright (Landau's amplitude equation): the self-check of the steady amplitude.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import finite_float, float_array, real_number
 from ..errors import ConvergenceWarning, InvalidArgumentError
 from ..models import Harmonic, Harmonics, Parametric, RollModel
-from ._chart import MAX_RATIO, _csv_text, _grid
+from ._chart import MAX_RATIO, Linearisation, _csv_text, _grid, upright_exponents
 
 if TYPE_CHECKING:
     import pandas
@@ -63,13 +64,19 @@ class ParametricRollMap:
         0 completed, 1 capsized, 2 not finite, 3 out of a GZ table's range (as
         the ``status`` of :class:`rollmotion.SweepResult`), in any leg of the run.
     steady : ndarray of bool
-        The self-check of ``steady_amplitude``: True where the run completed and max |x| over
+        The self-check of ``steady_amplitude``: True where the run completed, max |x| over
         the second half of ``settle <= t <= t_end`` differs from max |x| over the first half by
         at most ``steady_rtol`` of the largest of the two and of the disturbance
         √(x0² + (v0/ω0)²) (so a motion that dies out counts as settled once its change is
-        that small); False where it changed more (still growing or decaying: the amplitude
-        is a transient), where each half is shorter than the cell's period (the natural
-        period, two encounter periods and the wave periods), or where the run stopped.
+        that small), and, where upright is unstable (Floquet exponent λ > 0 of the linearised
+        cell, as :func:`rollmotion.stability_chart`), the rate σ = ln(second/first)/(the
+        second half) at which max |x| still changes gives |√(1 - σ/λ) - 1| <= ``steady_rtol``
+        (Landau's amplitude equation d ln A/dt = λ - β·A², steady at A*² = λ/β, puts max |x|
+        at A = A*·√(1 - σ/λ): a roll that grows slowly, just above the threshold, grows at
+        about λ and is not steady however small its change over the window); False where it
+        changed more (still growing or decaying: the amplitude is a transient), where each
+        half is shorter than the cell's period (the natural period, two encounter periods and
+        the wave periods), or where the run stopped.
     amplitude_change : ndarray
         max |x| over the second half minus max |x| over the first half (rad): > 0 still
         growing (``steady_amplitude`` too small), < 0 still decaying; NaN where the run stopped.
@@ -303,40 +310,67 @@ class _Check:
     times: tuple[float, float, float]  # settle, the middle, t_end (s)
     rtol: float
 
-    def steady(self, completed: NDArray[np.bool_]) -> NDArray[np.bool_]:
-        """Completed, long enough, and changed by at most rtol."""
+    def settled(self, completed: NDArray[np.bool_]) -> NDArray[np.bool_]:
+        """Completed, long enough, and changed by at most rtol between the halves."""
         scale = np.maximum(np.maximum(self.first, self.second), self.disturbance)
         small = np.abs(self.second - self.first) <= self.rtol * scale
         return np.asarray(completed & (self.window >= self.need) & small)
 
-    def _named(self, runs: NDArray[np.intp], cells: tuple[FloatArray, ...]) -> str:
-        """The runs, the largest relative change first (five of them): r, a, x0 and both maxima."""
+    @property
+    def growth(self) -> FloatArray:
+        """σ = ln(second/first)/(the second half) (1/s): max|x|'s rate of growth (< 0: decay)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.asarray(np.log(self.second / self.first) / (self.times[2] - self.times[1]))
+
+    def landau(self, exponent: FloatArray) -> FloatArray:
+        """A/A* = √(1 - σ/λ): max|x| over the steady amplitude by Landau's amplitude equation
+        d ln A/dt = λ - β·A² (the normal form of the instability, A*² = λ/β); 0 where σ >= λ
+        (growing as fast as the linear instability), 1 where λ is NaN (not computed).
+        """
+        with np.errstate(invalid="ignore"):
+            ratio = np.sqrt(np.maximum(1.0 - self.growth / exponent, 0.0))
+        return np.asarray(np.where(np.isnan(exponent), 1.0, ratio))
+
+    def _named(self, runs: NDArray[np.intp], cells: tuple[FloatArray, ...],
+               order: FloatArray, extra: FloatArray | None = None) -> str:  # fmt: skip
+        """Five of the runs, the largest ``order`` first: r, a, x0 and both maxima (and, with
+        ``extra``, the exponent λ: σ, λ and σ/λ).
+        """
+        worst = runs[np.argsort(-order[runs], kind="stable")]
+        shown = []
+        for k in worst[:5]:
+            text = (f"r = {cells[0][k]:.4g}, a = {cells[1][k]:.4g}, x0 = {cells[2][k]:.4g} rad: "
+                    f"{self.first[k]:.4g} -> {self.second[k]:.4g} rad")  # fmt: skip
+            if extra is not None:
+                text += (f", σ = {self.growth[k]:.3g} 1/s, λ = {extra[k]:.3g} 1/s "
+                         f"(σ/λ = {self.growth[k] / extra[k]:.3g})")  # fmt: skip
+            shown.append(text)
+        return "; ".join(shown) + (f"; and {worst.size - 5} more" if worst.size > 5 else "")
+
+    def _relative_change(self) -> FloatArray:
         larger = np.maximum(self.first, self.second)
         change = np.abs(self.second - self.first)
         # a run at rest (x0 = v0 = 0) beside the named ones: 0/0, ranked last
-        relative = np.divide(change, larger, out=np.zeros_like(change), where=larger > 0)
-        worst = runs[np.argsort(-relative[runs], kind="stable")]
-        shown = "; ".join(
-            f"r = {cells[0][k]:.4g}, a = {cells[1][k]:.4g}, x0 = {cells[2][k]:.4g} rad: "
-            f"{self.first[k]:.4g} -> {self.second[k]:.4g} rad"
-            for k in worst[:5]
-        )
-        return shown + (f"; and {worst.size - 5} more" if worst.size > 5 else "")
+        return np.divide(change, larger, out=np.zeros_like(change), where=larger > 0)
 
-    def warn(self, completed: NDArray[np.bool_], steady: NDArray[np.bool_],
+    def warn(self, completed: NDArray[np.bool_], settled: NDArray[np.bool_],
+             steady: NDArray[np.bool_], exponent: FloatArray,
              cells: tuple[FloatArray, FloatArray, FloatArray]) -> None:  # fmt: skip
         """One ConvergenceWarning naming the completed runs that did not pass: those still
-        growing (their amplitude too small) first, then those still decaying (too large).
+        growing (their amplitude too small) first, then those still decaying (too large), then
+        those that passed the halves but not Landau's test where upright is unstable.
         """
         short = completed & (self.window < self.need)
-        changed = completed & ~steady & ~short
+        changed = completed & ~settled & ~short
+        slow = settled & ~steady
         settle, middle, t_end = self.times
         total = int(completed.sum())
         parts = []
         if changed.any():
             growing = np.flatnonzero(changed & (self.second > self.first))
             decaying = np.flatnonzero(changed & (self.second <= self.first))
-            kinds = [f"{runs.size} still {kind}: {self._named(runs, cells)}"
+            order = self._relative_change()
+            kinds = [f"{runs.size} still {kind}: {self._named(runs, cells, order)}"
                      for runs, kind in ((growing, "growing (steady_amplitude too small)"),
                                         (decaying, "decaying (steady_amplitude too large)"))
                      if runs.size]  # fmt: skip
@@ -346,6 +380,19 @@ class _Check:
                 f"steady_rtol = {self.rtol:g} of the larger, or of the disturbance): "
                 + "; ".join(kinds)
                 + " (raise t_end and settle)"
+            )
+        if slow.any():
+            runs = np.flatnonzero(slow)
+            order = np.abs(self.landau(exponent) - 1.0)
+            parts.append(
+                f"{runs.size} of {total} runs changed by less than steady_rtol between the "
+                "halves, but upright is unstable there (Floquet exponent λ > 0) and max|x| "
+                f"still changes at a rate σ = ln(max|x| over {middle:g}..{t_end:g} s / over "
+                f"{settle:g}..{middle:g} s)/{t_end - middle:.4g} s that puts it more than "
+                "steady_rtol from the steady amplitude A* by Landau's amplitude equation "
+                "d ln A/dt = λ - β·A² (A/A* = √(1 - σ/λ)): "
+                + self._named(runs, cells, order, exponent)
+                + " (raise t_end and settle: near the threshold the roll settles at a rate 2λ)"
             )
         if short.any():
             halves = (f"each half of t = {settle:g}..{t_end:g} s lasts {self.window:.4g} s"
@@ -360,6 +407,23 @@ class _Check:
             message = "; also ".join(parts)
             warnings.warn(f"parametric_roll: {message} (see ParametricRollMap.steady)",
                           ConvergenceWarning, stacklevel=3)  # fmt: skip
+
+
+def _upright_exponents(lin: Linearisation, check: _Check, settled: NDArray[np.bool_],
+                       ratio: FloatArray, amplitude: FloatArray,
+                       dt: float) -> FloatArray:  # fmt: skip
+    """λ (1/s) of each run that passed the halves from a motion (max|x| > 0), where upright is
+    unstable; NaN elsewhere (runs laid out disturbance-major over the amplitude-major cells).
+    """
+    exponent = np.full(settled.size, np.nan)
+    runs = np.flatnonzero(settled & (check.first > 0))
+    if runs.size == 0:
+        return exponent
+    cells, which = np.unique(runs % (amplitude.size * ratio.size), return_inverse=True)
+    rows, columns = np.divmod(cells, ratio.size)
+    lam, unstable = upright_exponents(lin, ratio[columns], amplitude[rows], dt)
+    exponent[runs] = np.where(unstable, lam, np.nan)[which.ravel()]
+    return exponent
 
 
 def parametric_roll(
@@ -393,7 +457,19 @@ def parametric_roll(
     max |x| over the second half of the measured part must be within ``steady_rtol`` of max
     |x| over the first half, relative to the larger of the two or to the disturbance
     √(x0² + (v0/ω0)²), and each half must span the natural period, two encounter periods and
-    the wave periods. The runs that fail are named in one ConvergenceWarning.
+    the wave periods. Where upright is unstable (the Floquet exponent λ of the cell's
+    linearisation, from the monodromies of :func:`rollmotion.stability_chart` at a relative
+    error of about 1e-8 per period, > 0), the growth rate σ = ln(second/first)/(the second
+    half) of max |x| must also be small beside λ: |√(1 - σ/λ) - 1| <= ``steady_rtol``, the
+    distance of max |x| from the steady amplitude by Landau's amplitude equation
+    d ln A/dt = λ - β·A² (the normal form of the instability near its threshold). Just above
+    the threshold λ is small and a roll growing at it changes by less than ``steady_rtol``
+    over any short window: this test still refuses it (σ ≈ λ), and accepts it once settled
+    (σ ≈ 0; it settles at a rate of about 2λ). σ is measured from the two maxima, so within
+    about (the period)/(the half) of itself, and to the rounding of max |x| at the step times
+    ((ω·dt)²/8 of it): very near the threshold a settled roll may need a longer window to
+    pass. With a wave moment the forced roll dilutes σ (a parametric roll still small beside
+    the forced one may pass). The runs that fail are named in one ConvergenceWarning.
 
     A softening GZ curve or quadratic damping makes the map differ from the linear chart: the
     amplitude saturates inside the tongue, and outside it (the subcritical region) a large
@@ -420,7 +496,8 @@ def parametric_roll(
         A run stops, capsized, when |x| exceeds this angle (rad).
     steady_rtol : float
         The tolerance of the steadiness check (-), > 0: the change of max |x| between the two
-        halves of the measured part, relative to the larger or to the disturbance.
+        halves of the measured part, relative to the larger or to the disturbance, and (where
+        upright is unstable) Landau's distance |√(1 - σ/λ) - 1| from the steady amplitude.
     threads : int, optional
         Threads of the kernel.
     progress : bool, optional
@@ -441,7 +518,8 @@ def parametric_roll(
     -----
     ConvergenceWarning
         Runs that completed but did not pass the steadiness check (their number, the worst
-        five with max |x| over both halves), and runs whose halves are too short to check.
+        five with max |x| over both halves; for those that failed only the test against the
+        Floquet exponent, also σ, λ and σ/λ), and runs whose halves are too short to check.
 
     Examples
     --------
@@ -496,8 +574,10 @@ def parametric_roll(
                    min(legs[-2][1], legs[-1][1]) if halves else 0.0,
                    (settle_time, legs[-1][0] if halves else t_end, t_end), rtol)  # fmt: skip
     completed = status == 0
-    steady = check.steady(completed)
-    check.warn(completed, steady, (r.ravel(), a.ravel(), x0s[d].ravel()))
+    settled = check.settled(completed)
+    exponent = _upright_exponents(lin, check, settled, ratio, amp, dt)
+    steady = settled & (np.abs(check.landau(exponent) - 1.0) <= rtol)
+    check.warn(completed, settled, steady, exponent, (r.ravel(), a.ravel(), x0s[d].ravel()))
     amplitude_out = np.where(completed, np.maximum(first, second), np.nan)
     change = np.where(completed, second - first, np.nan)
 
