@@ -705,6 +705,10 @@ _spectrum = Arg(
     st.sampled_from(SPECTRA),
     st.one_of(hostile_model, st.sampled_from([LINEAR, GRID, REALISATION, SEAWAYS[0]])),
 )
+_tail = Arg(
+    st.one_of(st.none(), st.tuples(st.floats(0.0, 10.0), st.floats(0.1, 10.0))),
+    st.one_of(hostile_real, hostile_array(2), st.tuples(hostile_real, hostile_real)),
+)
 _parameters = Arg(
     st.one_of(
         st.just({}), st.dictionaries(st.sampled_from(["hs", "tp", "k0"]), st.floats(0.1, 20))
@@ -785,6 +789,7 @@ _WAVES: dict[str, Case] = {
             "quantity": Arg(st.just("wave elevation"), hostile_text),
             "unit": Arg(st.just("m²·s/rad"), hostile_text),
             "parameters": _parameters,
+            "tail": _tail,
         },
         check_spectrum,
     ),

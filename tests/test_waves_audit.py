@@ -5,6 +5,7 @@ short and long records against its definition, Welch segments too short."""
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import math
 import pickle
@@ -439,3 +440,69 @@ def test_the_statistics_of_a_trajectory_or_a_linear_response_are_refused_by_name
         for result in (trajectory, linear):
             with pytest.raises(rm.InvalidArgumentError, match="must be a SweepResult"):
                 call(result)
+
+
+# -- the tail is a field: dataclasses.replace keeps it (review) ------------------------------
+
+
+def _grid_and_tail_moment(s, n, hs, tp, gamma):
+    """The trapezoid of ωⁿ·S over the grid plus ∫ ωⁿ·S_J beyond it by adaptive quadrature."""
+    f = lambda w: w**n * dnv_jonswap(w, hs, tp, gamma)  # noqa: E731
+    beyond = quad(f, s.frequency[-1], np.inf, limit=400, epsabs=0, epsrel=1e-13)[0]
+    return float(np.trapezoid(s.frequency**n * s.density, s.frequency)) + beyond
+
+
+@pytest.mark.parametrize("gamma", [1.0, 3.3])
+def test_dataclasses_replace_keeps_the_tail_and_the_moments(gamma):
+    hs, tp = 4.0, 10.0
+    s = W.jonswap(hs, tp, gamma)
+    m0, m1, m2 = (_grid_and_tail_moment(s, n, hs, tp, gamma) for n in (0, 1, 2))
+    tz, t1 = 2 * math.pi * math.sqrt(m0 / m2), 2 * math.pi * m0 / m1
+    for new in (dataclasses.replace(s, quantity="sea", parameters={}), dataclasses.replace(s)):
+        assert new.tail == s.tail is not None
+        # used to drop the tail: Tz +1.4 % (γ = 3.3), +1.7 % (PM)
+        assert new.tz == pytest.approx(tz, rel=2e-9) and new.t1 == pytest.approx(t1, rel=2e-9)
+    # on a finer grid of the same closed form the tail still applies beyond it: the moments are
+    # those of the closed form from 0 to infinity (the grid's trapezoid error: 4e-11 here)
+    wp = 2 * math.pi / tp
+    fine = np.linspace(0.2 * wp, 5 * wp, 400_001)
+    finer = dataclasses.replace(s, frequency=fine, density=dnv_jonswap_array(fine, hs, tp, gamma))
+    m0, m1, m2 = (closed_form_moment(n, hs, tp, gamma) for n in (0, 1, 2))
+    assert finer.tz == pytest.approx(2 * math.pi * math.sqrt(m0 / m2), rel=2e-9)
+    assert finer.t1 == pytest.approx(2 * math.pi * m0 / m1, rel=2e-9)
+    # and tail=None drops it: the grid alone
+    bare = dataclasses.replace(s, tail=None)
+    assert bare.m0 == pytest.approx(float(np.trapezoid(s.density, s.frequency)), rel=1e-15)
+
+
+def dnv_jonswap_array(w, hs, tp, gamma):
+    """:func:`dnv_jonswap` over an array of ω."""
+    wp = 2 * math.pi / tp
+    pm = 5 / 16 * hs**2 * wp**4 * w**-5 * np.exp(-5 / 4 * (w / wp) ** -4)
+    sigma = np.where(w <= wp, 0.07, 0.09)
+    return (
+        (1 - 0.287 * math.log(gamma)) * pm * gamma ** np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
+    )
+
+
+@pytest.mark.parametrize(
+    ("tail", "match"),
+    [
+        (3.0, r"^tail = 3\.0: must be None or \(C, B\)"),
+        ((1.0,), r"^tail = \(1\.0,\): must be None or \(C, B\)"),
+        ((math.nan, 1.0), r"^tail\[0\] = nan: must be finite"),
+        ((1.0, 0.0), r"^tail = \(1\.0, 0\.0\): C must be >= 0 and B > 0"),
+        ((-1.0, 1.0), r"^tail = \(-1\.0, 1\.0\): C must be >= 0 and B > 0"),
+    ],
+)
+def test_a_bad_tail_is_named(tail, match):
+    with pytest.raises(rm.InvalidArgumentError, match=match):
+        W.Spectrum([0.0, 1.0], [0.0, 1.0], tail=tail)
+
+
+def test_the_tail_is_not_part_of_a_sweep_stores_identity():
+    from rollmotion._store import canonical
+
+    s = W.jonswap(4.0, 10.0, 3.3)
+    assert canonical(s) == canonical(dataclasses.replace(s, tail=None))
+    assert "tail" not in canonical(s)["fields"]

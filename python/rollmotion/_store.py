@@ -88,7 +88,9 @@ def canonical(obj: Any) -> Any:
     """A JSON description of ``obj`` that determines it completely.
 
     Dataclasses (the model and its terms) are described field by field with their type, so a
-    term added to the model is part of the description without any change here; arrays by
+    term added to the model is part of the description without any change here (a field whose
+    ``metadata`` has ``"identity": False`` is left out: it does not change what a sweep
+    computes, as a spectrum's closed-form tail beyond its grid); arrays by
     dtype, shape and values (or a SHA-256 of their bytes when large); floats exactly (JSON
     writes the shortest repr that round-trips). An object of any other type is a TypeError: a
     programming error, to be added here rather than left out of the identity.
@@ -100,7 +102,8 @@ def canonical(obj: Any) -> Any:
     if isinstance(obj, (int, np.integer, float, np.floating)):
         return _number(obj)
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        fields = {f.name: canonical(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+        fields = {f.name: canonical(getattr(obj, f.name)) for f in dataclasses.fields(obj)
+                  if f.metadata.get("identity", True)}  # fmt: skip
         return {"type": _type_name(obj), "fields": fields}
     return _container(obj)
 

@@ -15,12 +15,13 @@ hold the spectrum is flagged with a :class:`~rollmotion.RangeWarning` when it is
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -95,12 +96,20 @@ class Spectrum:
         What the density is of and its unit, for labels ("wave elevation", "m²·s/rad").
     parameters : dict
         How it was built (Hs, Tp, γ), for reference; not used in any computation.
+    tail : (float, float), optional
+        (C, B) of the density S(ω) = C·ω⁻⁵·exp(−B·ω⁻⁴) beyond the grid's last frequency
+        (C in m²·s⁻⁴, B in s⁻⁴ for a wave elevation), whose exact integral the moments add
+        (see :meth:`moment`); C >= 0 and B > 0, finite. Set by :func:`pierson_moskowitz` and
+        :func:`jonswap`; kept by ``dataclasses.replace`` (give ``tail=None`` with arrays that do
+        not continue as that form). Not part of a sweep store's identity: what a seaway
+        realises is the grid alone.
 
     Raises
     ------
     InvalidArgumentError
         Arrays of different lengths, fewer than 2 points, a non-finite or negative value,
-        frequencies not strictly increasing, ``parameters`` not a mapping.
+        frequencies not strictly increasing, ``parameters`` not a mapping, a ``tail`` that is
+        not None or a pair (C >= 0, B > 0) of finite numbers.
 
     Notes
     -----
@@ -115,10 +124,10 @@ class Spectrum:
     quantity: str = "wave elevation"
     unit: str = "m²·s/rad"
     parameters: dict[str, float] = field(default_factory=dict)
-    # (C, B) of the density C·ω⁻⁵·exp(−B·ω⁻⁴) beyond the grid, whose integral the moments add;
-    # set by the parametric constructors. Not a field: a sweep store's identity (the fields)
-    # stays that of the arrays, which alone decide what is realised.
-    _tail: ClassVar[tuple[float, float] | None] = None
+    # left out of a sweep store's identity (rollmotion._store.canonical): the arrays alone
+    # decide what is realised
+    tail: tuple[float, float] | None = field(default=None, repr=False,
+                                             metadata={"identity": False})  # fmt: skip
 
     def __post_init__(self) -> None:
         w = finite_array("frequency", self.frequency)
@@ -153,6 +162,7 @@ class Spectrum:
         object.__setattr__(self, "frequency", w)
         object.__setattr__(self, "density", s)
         object.__setattr__(self, "parameters", dict(self.parameters))
+        object.__setattr__(self, "tail", _checked_tail(self.tail))
 
     # -- constructors --------------------------------------------------------------------------
     @classmethod
@@ -258,9 +268,9 @@ class Spectrum:
 
     def _tail_moment(self, n: float) -> float:
         """∫ ωⁿ·C·ω⁻⁵·exp(−B·ω⁻⁴) dω beyond the grid (0 without a tail), in closed form."""
-        if self._tail is None:
+        if self.tail is None:
             return 0.0
-        c, b = self._tail
+        c, b = self.tail
         if c == 0.0:
             return 0.0
         if n >= 4.0:
@@ -426,6 +436,28 @@ class Spectrum:
         return spectrum(self, path, ax, **kwargs)
 
 
+def _checked_tail(value: Any) -> tuple[float, float] | None:
+    """``tail``: None, or (C, B) as floats, C >= 0 and B > 0, finite."""
+    if value is None:
+        return None
+    try:
+        items = () if isinstance(value, (str, bytes, Mapping)) else tuple(value)
+    except TypeError:  # not iterable
+        items = ()
+    if len(items) != 2:
+        raise InvalidArgumentError(
+            f"tail = {shown(value)}: must be None or (C, B) of the density C·ω⁻⁵·exp(−B·ω⁻⁴) "
+            "beyond the grid"
+        )
+    c, b = finite_float("tail[0]", items[0]), finite_float("tail[1]", items[1])
+    if not (c >= 0 and b > 0):
+        raise InvalidArgumentError(
+            f"tail = ({shown(c)}, {shown(b)}): C must be >= 0 and B > 0 (the density "
+            "C·ω⁻⁵·exp(−B·ω⁻⁴) beyond the grid)"
+        )
+    return (c, b)
+
+
 def _brief(value: Any) -> str:
     """A parameter's value as a repr shows it: numbers with :g, anything else by its repr."""
     if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
@@ -483,8 +515,8 @@ def _with_tail(spectrum: Spectrum, scale: float, wp: float, *, pm_beyond: bool) 
         hs = spectrum.parameters["hs"]
         c = scale * 5.0 / 16.0 * (hs * hs) * wp**4
         b = 1.25 * wp**4
-        if math.isfinite(c) and math.isfinite(b):
-            object.__setattr__(spectrum, "_tail", (c, b))
+        if math.isfinite(c) and math.isfinite(b) and b > 0:
+            return dataclasses.replace(spectrum, tail=(c, b))
     return spectrum
 
 
