@@ -61,6 +61,31 @@ def test_simulate_from_toml_with_option_override(tmp_path):
     assert float(lines[-1].split(",")[1]) == traj.x[-1]
 
 
+def test_simulate_status_goes_into_the_csv_as_the_api_writes_it(tmp_path):
+    pd = pytest.importorskip("pandas")
+    upset = ("--d1", "0", "--c1", "-1", "--x0", "0.1", "--t-end", "10", "--dt", "0.01",
+             "--capsize-angle", "1")  # fmt: skip
+    traj = rm.simulate(rm.RollModel(rm.Damping(linear=0.0), rm.Restoring(c1=-1.0)), 0.1, 0.0,
+                       t_end=10.0, dt=0.01, capsize_angle=1.0)  # fmt: skip
+    # to a file: the bytes of Trajectory.to_csv(status=True), pandas reads it with comment="#"
+    out = tmp_path / "traj.csv"
+    result = run("simulate", *upset, "--status", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    assert out.read_text() == traj.to_csv_text(status=True)
+    assert out.read_text().splitlines()[1] == "# status: capsized (|x| passed capsize_angle)"
+    np.testing.assert_array_equal(pd.read_csv(out, comment="#")["x"].to_numpy(), traj.x)
+    assert "status capsized at t = 2.99321 s" in result.stderr
+    # to standard output: the same text, and the status on stderr as without --status
+    result = run("simulate", *upset, "--status")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == traj.to_csv_text(status=True)
+    assert "rollmotion simulate: 301 points, status capsized" in result.stderr
+    # without --status: the plain CSV, as before
+    result = run("simulate", *upset, "--out", str(out))
+    assert out.read_text() == traj.to_csv_text() and "#" not in out.read_text()
+    np.testing.assert_array_equal(pd.read_csv(out)["t"].to_numpy(), traj.t)
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [

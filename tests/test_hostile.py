@@ -1475,9 +1475,14 @@ REGISTRY: dict[str, Case] = {
         ("columns", "title"),
     ),
     "Trajectory.to_csv": Case(
-        lambda path: rm.simulate(FORCED_SOFT, 0.1, 0.0, t_end=1.0, dt=0.5).to_csv(path),
-        {"path": Arg(st.builds(fresh_path, st.just(".csv")), hostile_path)},
-        names=("path",),
+        lambda path, status=False: rm.simulate(FORCED_SOFT, 0.1, 0.0, t_end=1.0, dt=0.5).to_csv(
+            path, status=status
+        ),
+        {
+            "path": Arg(st.builds(fresh_path, st.just(".csv")), hostile_path),
+            "status": Arg(st.booleans(), hostile_flag),
+        },
+        names=("path", "status"),
         allowed=(OSError,),
     ),
     "paper.example": Case(

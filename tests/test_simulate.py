@@ -172,6 +172,46 @@ def test_trajectory_csv_round_trip(tmp_path):
     assert list(frame.columns) == ["x", "v", "a", "restoring", "damping"]
 
 
+# x'' - x = 0 from (0.1, 0): x = 0.1·cosh t passes 1 rad at t = acosh(10) = 2.99322 s
+UPSET = rm.RollModel(rm.Damping(linear=0.0), rm.Restoring(c1=-1.0))
+
+
+def test_the_default_csv_is_plain_and_read_csv_reads_it(tmp_path):
+    pd = pytest.importorskip("pandas")
+    traj = rm.simulate(UPSET, 0.1, 0.0, t_end=10.0, dt=0.01, capsize_angle=1.0)
+    path = tmp_path / "traj.csv"
+    traj.to_csv(path)
+    assert "#" not in path.read_text()  # unchanged: no status without status=True
+    frame = pd.read_csv(path)
+    assert list(frame.columns) == ["t", "x", "v", "a", "restoring", "damping"]
+    np.testing.assert_array_equal(frame["x"].to_numpy(), traj.x)
+
+
+def test_csv_with_status_says_how_the_run_ended(tmp_path):
+    pd = pytest.importorskip("pandas")
+    traj = rm.simulate(UPSET, 0.1, 0.0, t_end=10.0, dt=0.01, capsize_angle=1.0)
+    assert traj.t_status == pytest.approx(math.acosh(10.0), abs=1e-4)  # RK4 and interpolation
+    path = tmp_path / "traj.csv"
+    traj.to_csv(path, status=True)
+    lines = path.read_text().splitlines()
+    assert lines[:3] == ["t,x,v,a,restoring,damping",
+                         "# status: capsized (|x| passed capsize_angle)",
+                         f"# t_status: {traj.t_status!r} s"]  # fmt: skip
+    assert float(lines[2].split()[2]) == traj.t_status  # the shortest exact float
+    frame = pd.read_csv(path, comment="#")
+    assert len(frame) == len(traj) == 301
+    for name, column in traj.columns().items():
+        np.testing.assert_array_equal(frame[name].to_numpy(), column)
+    data = np.genfromtxt(path, delimiter=",", names=True)  # skips the # lines too
+    np.testing.assert_array_equal(data["v"], traj.v)
+    assert traj.to_csv_text(status=True) == path.read_text()
+    assert traj.to_pandas().attrs == {"status": "capsized", "t_status": traj.t_status}
+    done = rm.simulate(UPSET, 0.1, 0.0, t_end=1.0, dt=0.01)
+    assert done.status_lines() == ["# status: completed", "# t_status: 1.0 s"]
+    with pytest.raises(rm.InvalidArgumentError, match="status = 'yes'"):
+        traj.to_csv(path, status="yes")  # type: ignore[arg-type]
+
+
 def test_ctrl_c_stops_a_long_run():
     """A run of 1e10 steps (minutes) answers SIGINT within seconds, as KeyboardInterrupt."""
     code = (

@@ -100,14 +100,43 @@ class Trajectory:
             "damping": self.damping,
         }
 
-    def to_csv_text(self) -> str:
-        """The trajectory as CSV text, every float in its shortest exact form."""
+    def status_lines(self) -> list[str]:
+        """How the run ended, as the ``#`` lines :meth:`to_csv_text` writes with ``status``:
+        ``# status: capsized (|x| passed capsize_angle)`` and ``# t_status: 41.25 s`` (the
+        shortest exact float).
+        """
+        return [f"# status: {self.status.value}{_STOPPED_WHY.get(self.status.value, '')}",
+                f"# t_status: {self.t_status!r} s"]  # fmt: skip
+
+    def to_csv_text(self, *, status: bool = False) -> str:
+        """The trajectory as CSV text, every float in its shortest exact form.
+
+        Parameters
+        ----------
+        status : bool
+            Also say how the run ended (:attr:`status`, :attr:`t_status`), in two ``#`` lines
+            after the header row (see :meth:`status_lines`), as rollmotion's tables do: read it
+            with ``pandas.read_csv(path, comment="#")`` or ``numpy.genfromtxt(path,
+            delimiter=",", names=True)``. Off by default, so that ``pandas.read_csv(path)``
+            reads the file as it always did.
+
+        Returns
+        -------
+        str
+
+        Raises
+        ------
+        InvalidArgumentError
+            ``status`` not a bool.
+        """
+        from ._validation import flag
+
         columns = self.columns()
-        lines = [",".join(columns)]
+        lines = [",".join(columns), *(self.status_lines() if flag("status", status) else [])]
         lines += [",".join(map(repr, row)) for row in zip(*(c.tolist() for c in columns.values()))]
         return "\n".join(lines) + "\n"
 
-    def to_csv(self, path: str | os.PathLike[str]) -> None:
+    def to_csv(self, path: str | os.PathLike[str], *, status: bool = False) -> None:
         """Writes :meth:`to_csv_text` to ``path`` atomically.
 
         Parameters
@@ -115,25 +144,42 @@ class Trajectory:
         path : path-like
             The file to write, in a folder that exists; it gets the mode of a file opened for
             writing (an existing file keeps its mode, a new one ``0o666 & ~umask``).
+        status : bool
+            Also write how the run ended, in two ``#`` lines after the header (see
+            :meth:`to_csv_text`; read with ``pandas.read_csv(path, comment="#")``).
 
         Raises
         ------
         InvalidArgumentError
-            ``path`` is not a path, is a folder, or its folder does not exist.
+            ``path`` is not a path, is a folder, or its folder does not exist; ``status`` not a
+            bool.
         OSError
             ``path`` cannot be written.
         """
         from ._files import atomic_write_text
         from ._validation import path_like
 
-        atomic_write_text(path_like("path", path), self.to_csv_text())
+        text = self.to_csv_text(status=status)
+        atomic_write_text(path_like("path", path), text)
 
     def to_pandas(self) -> pandas.DataFrame:
-        """A DataFrame indexed by t (needs pandas)."""
+        """A DataFrame indexed by t (needs pandas); ``attrs`` hold ``status`` (its value, a
+        str) and ``t_status`` (s).
+        """
         from ._optional import require
 
         pd = require("pandas", "pandas")
-        return pd.DataFrame(self.columns()).set_index("t")
+        frame = pd.DataFrame(self.columns()).set_index("t")
+        frame.attrs.update(status=self.status.value, t_status=self.t_status)
+        return frame
+
+
+#: Why a run stopped before t_end (by its status's value), after the status.
+_STOPPED_WHY = {
+    "capsized": " (|x| passed capsize_angle)",
+    "non_finite": " (the state overflowed; check dt and the model)",
+    "out_of_range": " (a step left the GZ table's angles; the moment beyond them is unknown)",
+}
 
 
 def simulate(

@@ -26,11 +26,15 @@ def add(sub: Any) -> None:
         shown = f"{text} (default: {default})" if default is not None else text
         p.add_argument(f"--{name.replace('_', '-')}", dest=name, type=kind, help=shown)
     p.add_argument("--out", type=Path, help="CSV file to write (default: standard output)")
+    p.add_argument("--status", action="store_true",
+                   help="also write how the run ended (status, t_status) in two '#' lines after "
+                   "the header, as Trajectory.to_csv(status=True) (read with "
+                   "pandas.read_csv(path, comment='#'))")  # fmt: skip
     p.set_defaults(run=_simulate)
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from ..simulate import Status, simulate
+    from ..simulate import _STOPPED_WHY, Status, simulate
 
     config = read_config(args, "simulate", {name: name for name in RUN_OPTIONS}, ("t_end", "dt"))
     run: dict[str, Any] = {name: default if getattr(args, name) is None else getattr(args, name)
@@ -39,20 +43,12 @@ def _simulate(args: argparse.Namespace) -> int:
     x0, v0 = run.pop("x0"), run.pop("v0")
     traj = simulate(model, x0, v0, **run)
     status = (f"{len(traj)} points, status {traj.status.value} at t = {traj.t_status:g} s"
-              f"{_WHY.get(traj.status.value, '')}")  # fmt: skip
+              f"{_STOPPED_WHY.get(traj.status.value, '')}")  # fmt: skip
     if args.out is None:
-        sys.stdout.write(traj.to_csv_text())
-        if traj.status is not Status.COMPLETED:  # the CSV alone does not say why it stops
+        sys.stdout.write(traj.to_csv_text(status=args.status))
+        if traj.status is not Status.COMPLETED:  # said on stderr too, with or without --status
             print(f"rollmotion simulate: {status}", file=sys.stderr)
     else:
-        traj.to_csv(args.out)
+        traj.to_csv(args.out, status=args.status)
         print(f"wrote {args.out}: {status}", file=sys.stderr)
     return 0
-
-
-#: Why a run stopped before t_end (by its status), after the status line.
-_WHY = {
-    "capsized": " (|x| passed capsize_angle)",
-    "non_finite": " (the state overflowed; check --dt and the model)",
-    "out_of_range": " (a step left the GZ table's angles; the moment beyond them is unknown)",
-}
