@@ -422,6 +422,55 @@ def test_the_sweeps_repeat_check_is_the_direct_sum(components, duration, amplitu
         assert searched == duration
 
 
+def test_the_repeat_check_is_computed_once_per_seaway(monkeypatch):
+    """Review: every sweep of the same seaway recomputed realisation 0's repeat correlation
+    (88 ms for 1000 components over 3 h, seconds for 10⁴); it is kept per seaway and duration."""
+    import importlib
+
+    module = importlib.import_module("rollmotion.waves.realisation")  # not the function
+    calls = []
+    original = module.repeat_peak
+
+    def counted(*args):
+        calls.append(args[2])
+        return original(*args)
+
+    monkeypatch.setattr(module, "repeat_peak", counted)
+    if hasattr(module, "_first_repeat_peak"):  # a fresh cache (none before the fix)
+        module._first_repeat_peak.cache_clear()
+    exc = SEA.excitation
+    sea = rm.waves.Seaway(exc, seed=1, components=2, duration=3000.0)
+    outcomes = []
+    for seaway in (sea, sea, rm.waves.Seaway(exc, seed=1, components=2, duration=3000.0)):
+        with pytest.warns(rm.RangeWarning, match="components = 2: realisation 0") as record:
+            r = rm.sweep(SOFT, np.zeros(2), 0.0, t_end=20.0, dt=0.1, sea=seaway)
+        outcomes.append(([str(w.message) for w in record], r.max_abs_x, r.x_end))
+    assert calls == [3000.0]  # the second sweep, and an equal seaway's, did not recompute
+    for messages, peak, end in outcomes[1:]:
+        assert messages == outcomes[0][0]  # the same warning, given by every sweep
+        np.testing.assert_array_equal(peak, outcomes[0][1])
+        np.testing.assert_array_equal(end, outcomes[0][2])
+    # the kept value is the direct sum ρ(τ) = Σa²·cos(ωτ)/Σa² over the lags, written out here
+    real = sea.realisation(0, 3000.0, check=False)
+    dtau = math.pi / (8 * np.max(real.frequency))
+    tau = np.arange(int(3000.0 / dtau) + 1) * dtau
+    rho = np.cos(np.multiply.outer(tau, real.frequency)) @ (
+        real.amplitude**2 / np.sum(real.amplitude**2)
+    )
+    expected = float(rho[2 * np.flatnonzero(rho < 0.5)[0] :].max())
+    assert f"comes back to {expected:.2f} of itself within 3000 s" in outcomes[0][0][0]
+    cached = module.first_repeat_peak(exc, 1, 2, "equal", 3000.0)
+    assert cached[0] == pytest.approx(expected, abs=1e-12) and calls == [3000.0]
+    # what fixes it is the key: another duration, seed or component count is computed anew
+    with pytest.warns(rm.RangeWarning):
+        rm.sweep(SOFT, np.zeros(2), 0.0, t_end=20.0, dt=0.1,
+                 sea=rm.waves.Seaway(exc, seed=1, components=2, duration=2000.0))  # fmt: skip
+    with pytest.warns(rm.RangeWarning):
+        rm.sweep(SOFT, np.zeros(2), 0.0, t_end=20.0, dt=0.1,
+                 sea=rm.waves.Seaway(exc, seed=2, components=2, duration=3000.0))  # fmt: skip
+    assert calls == [3000.0, 2000.0, 3000.0]
+
+
 def test_the_repeat_check_of_one_component_is_its_cosine():
     from rollmotion.waves.realisation import repeat_peak
 

@@ -418,17 +418,17 @@ def _check_sea_restoring(
 def _check_sea_record(sea: Seaway, t_end: float) -> None:
     """A RangeWarning, as :func:`rollmotion.waves.realisation` gives, when realisation 0 comes
     back close to itself within the seaway's duration (by default t_end): too few components.
+    The correlation is computed once per seaway and duration (``first_repeat_peak``); the
+    warning is given by every sweep.
     """
     import warnings
 
     from .errors import RangeWarning
-    from .waves.realisation import REPEAT_LIMIT, draw_components, repeat_peak
+    from .waves.realisation import REPEAT_LIMIT, first_repeat_peak
 
     duration = t_end if sea.duration is None else sea.duration
-    amplitude, frequency, _ = draw_components(sea.excitation, seed=sea.seed, index=0,
-                                              components=sea.components,
-                                              amplitudes=sea.amplitudes)  # fmt: skip
-    rho, _ = repeat_peak(amplitude, frequency, duration)  # a lower bound beyond ~500 h: enough
+    # once per seaway and duration (kept); a lower bound beyond ~500 h: enough
+    rho, _ = first_repeat_peak(sea.excitation, sea.seed, sea.components, sea.amplitudes, duration)
     if rho > REPEAT_LIMIT:
         warnings.warn(
             f"sea.components = {sea.components}: realisation 0 comes back to {rho:.2f} of "

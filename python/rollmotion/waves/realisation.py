@@ -135,6 +135,36 @@ def core_seaway(
     return _core(excitation, seed, n, amplitudes)
 
 
+def first_repeat_peak(
+    excitation: Excitation,
+    seed: int,
+    components: int | None,
+    amplitudes: AmplitudeKind,
+    duration: float,
+) -> tuple[float, float]:
+    """:func:`repeat_peak` of realisation 0 of the seaway (``excitation``, ``seed``,
+    ``components``, ``amplitudes``, all already checked) over ``duration`` (s): the sweep's
+    repeat check, computed once per seaway and duration and kept (an LRU of 32, keyed like the
+    core's seaway by the excitation itself, frozen with read-only arrays, and the numbers that
+    fix the draw), so that the sweeps of one seaway pay for it once.
+
+    Returns
+    -------
+    rho, searched : float
+        As :func:`repeat_peak`.
+    """
+    n = DEFAULT_COMPONENTS if components is None else components
+    return _first_repeat_peak(excitation, seed, n, amplitudes, float(duration))
+
+
+@functools.lru_cache(maxsize=32)
+def _first_repeat_peak(excitation: Excitation, seed: int, n: int, kind: AmplitudeKind,
+                       duration: float) -> tuple[float, float]:  # fmt: skip
+    amplitude, frequency, _ = draw_components(excitation, seed=seed, index=0, components=n,
+                                              amplitudes=kind)  # fmt: skip
+    return repeat_peak(amplitude, frequency, duration)
+
+
 def _check_size(count: int, n: int, max_bytes: int) -> None:
     """Refuses arrays of 3·count·n doubles beyond ``max_bytes``, before the core allocates."""
     size = _COMPONENT_BYTES * count * (n + 1)  # and one realisation's scratch
