@@ -705,6 +705,10 @@ _spectrum = Arg(
     st.sampled_from(SPECTRA),
     st.one_of(hostile_model, st.sampled_from([LINEAR, GRID, REALISATION, SEAWAYS[0]])),
 )
+_tail = Arg(
+    st.one_of(st.none(), st.tuples(st.floats(0.0, 10.0), st.floats(0.1, 10.0))),
+    st.one_of(hostile_real, hostile_array(2), st.tuples(hostile_real, hostile_real)),
+)
 _parameters = Arg(
     st.one_of(
         st.just({}), st.dictionaries(st.sampled_from(["hs", "tp", "k0"]), st.floats(0.1, 20))
@@ -785,6 +789,7 @@ _WAVES: dict[str, Case] = {
             "quantity": Arg(st.just("wave elevation"), hostile_text),
             "unit": Arg(st.just("m²·s/rad"), hostile_text),
             "parameters": _parameters,
+            "tail": _tail,
         },
         check_spectrum,
     ),
@@ -1470,9 +1475,14 @@ REGISTRY: dict[str, Case] = {
         ("columns", "title"),
     ),
     "Trajectory.to_csv": Case(
-        lambda path: rm.simulate(FORCED_SOFT, 0.1, 0.0, t_end=1.0, dt=0.5).to_csv(path),
-        {"path": Arg(st.builds(fresh_path, st.just(".csv")), hostile_path)},
-        names=("path",),
+        lambda path, status=False: rm.simulate(FORCED_SOFT, 0.1, 0.0, t_end=1.0, dt=0.5).to_csv(
+            path, status=status
+        ),
+        {
+            "path": Arg(st.builds(fresh_path, st.just(".csv")), hostile_path),
+            "status": Arg(st.booleans(), hostile_flag),
+        },
+        names=("path", "status"),
         allowed=(OSError,),
     ),
     "paper.example": Case(
