@@ -64,12 +64,15 @@ def frequency_response(
     step changing W by at most about 5 % of itself (so a wide range such as 0.3..700 rad/s is
     followed through the resonance without jumping between branches); where it does not reach
     the upper end (it turns back, or stops at capsize), the curve from the upper end down is
-    followed as well, as a second branch (``branch``). Folds are refined to the point; every
-    point's stability comes from its Floquet multipliers, computed in the Rust core from the
-    reconstructed orbit. Without a wave moment (parametric roll alone) the branches start from
-    the upright state's branch points in the range and within half and twice its ends (a
-    range that starts inside the instability tongue has its stable branch leave from the
-    tongue's edge below it), cut to the range.
+    followed as well, as a second branch (``branch``). At each end of the range every response
+    of the first-harmonic (describing function) balance below 0.9 of the amplitude limit is
+    solved on the full balance, and each one that no branch ends at starts a branch of its own
+    (a range that ends inside a hysteresis band has three responses there). Folds are refined
+    to the point; every point's stability comes from its Floquet multipliers, computed in the
+    Rust core from the reconstructed orbit. Without a wave moment (parametric roll alone) the
+    branches start from the upright state's branch points in the range and within half and
+    twice its ends (a range that starts inside the instability tongue has its stable branch
+    leave from the tongue's edge below it), cut to the range.
 
     Parameters
     ----------
@@ -118,7 +121,9 @@ def frequency_response(
     Warns
     -----
     ConvergenceWarning
-        The corrector failed before the end of the range (the curve stops there), the
+        The corrector failed before the end of the range (the curve stops there), an end of
+        the range where fewer responses were found than the first-harmonic balance has (named),
+        the
         truncation estimate exceeds ``tol``, or ``max_points`` was reached; part of the range
         that no branch reaches (named: give ``start`` there); a fold whose multiplier nearest
         +1 is off 1 by more than 1e-3 (not a true fold, or an inaccurate orbit); orbits whose

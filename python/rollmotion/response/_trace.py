@@ -20,6 +20,7 @@ from .._validation import finite_float
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from ._balance import Balance, orbit_extremes
 from ._continuation import Arc, Continuation, newton_at
+from ._describing import response_guesses
 
 __all__ = [
     "Issues",
@@ -41,6 +42,8 @@ Issues = list[tuple[type[Warning], str]]
 #: The most ln ω changes in one unit of scaled arclength (a step is at most 0.05 of one: ω
 #: changes by at most about 5 % a step, however wide the range).
 _LOG_SCALE = 1.0
+#: Newton iterations from a first-harmonic guess (from a good one it converges in about 6).
+_GUESS_ITERATIONS = 15
 #: A corrector that fails with the orbit beyond this share of a GZ table's last angle failed
 #: because the orbit's samples left the table.
 _NEAR_TABLE_END = 0.99
@@ -254,6 +257,8 @@ def follow(
             if down is not None and len(down.z) > 1:
                 branches.append(down.z)
                 folds.append(down.folds)
+        if forward.end != "points":
+            _cover_ends(balance, trace, stop, limits, (branches, folds), max_points, issues)
         _report_coverage(balance, branches, lo, hi, issues)
         return branches, folds, False
     backward = trace.run(z0, -t0, stop=stop, max_points=max_points)
@@ -310,6 +315,66 @@ def _from_top(
     arc = trace.run(z0, t0, stop=stop, max_points=max_points, closes_at=met)
     _finish(balance, arc, hi, limits, issues)
     return arc
+
+
+def _cover_ends(
+    balance: Balance,
+    trace: Continuation,
+    stop: Callable[[FloatArray, FloatArray], str],
+    limits: Limits,
+    found: tuple[list[list[FloatArray]], list[list[tuple[int, FloatArray]]]],
+    max_points: int,
+    issues: Issues,
+) -> None:
+    """Every response at each end of the range on a branch: from each root of the
+    first-harmonic balance there (``response_guesses``) Newton's method on the full balance,
+    and from each solution that no branch ends at, a branch followed into the range (added to
+    ``found``). A range that ends inside a hysteresis band has two or three responses there,
+    of which the curve from the other end reaches one. Where fewer responses were found at an
+    end than the first-harmonic balance has and Newton's method failed from one of its roots,
+    a ``ConvergenceWarning`` names the frequency.
+    """
+    branches, folds = found
+    ends = (limits.lo, limits.hi)
+    guesses = response_guesses(balance, np.array(ends), min(limits.capsize, limits.table))
+    for w, direction, roots in zip(ends, (1.0, -1.0), guesses):
+        failed: list[FloatArray] = []
+        for guess, simple in roots:
+            c, ok, _ = newton_at(balance.residual, balance.scale, guess, w, _GUESS_ITERATIONS)
+            if not ok:
+                if simple:
+                    failed.append(guess)
+                continue
+            if limit_reason(balance, c, limits) or _ends_at(branches, c, w) is not None:
+                continue
+            z0 = np.append(c, math.log(w))
+            t0 = np.zeros(balance.size + 1)
+            t0[-1] = direction
+            arc = trace.run(z0, trace.tangent(z0, t0), stop=stop, max_points=max_points)
+            _finish(balance, arc, w, limits, issues)
+            if len(arc.z) > 1:
+                branches.append(arc.z)
+                folds.append(arc.folds)
+        known = sum(1 for b in branches for p in (b[0], b[-1]) if p[-1] == w)
+        simple_roots = sum(1 for _, simple in roots if simple)
+        if failed and known < simple_roots:
+            sizes = ", ".join(f"{float(np.max(np.abs(balance.basis @ g))):.3g}" for g in failed)
+            issues.append((ConvergenceWarning,
+                           f"at {_named(balance)} = {_swept(balance, w):.6g} rad/s (an end of "
+                           f"the range) the first-harmonic balance has {simple_roots} responses "
+                           f"but {known} were found: Newton's method failed from the estimate "
+                           f"of about {sizes} rad; give start=(W, x0, v0) near that response to "
+                           "follow its branch"))  # fmt: skip
+
+
+def _ends_at(branches: list[list[FloatArray]], c: FloatArray, w: float) -> int | None:
+    """The branch that starts or ends at the solution (c, w), or None."""
+    size = float(np.max(np.abs(c)))
+    for number, points in enumerate(branches):
+        for p in (points[0], points[-1]) if points else ():
+            if p[-1] == w and float(np.max(np.abs(p[:-1] - c))) <= 1e-7 * size + 1e-300:
+                return number
+    return None
 
 
 def _report_coverage(
