@@ -92,3 +92,74 @@ def test_an_end_whose_responses_are_not_all_found_is_named(monkeypatch):
     with pytest.warns(rm.ConvergenceWarning, match=r"at W = 1\.4 rad/s \(an end of the range\) "
                       r"the first-harmonic balance has 3 responses but 1 were found"):  # fmt: skip
         rm.frequency_response(HARDENING, (0.5, 1.4))
+
+
+# light damping, strong forcing: small loops of the superharmonic resonance of order 3 near
+# 0.27 and 0.46 rad/s below the main one
+LIGHT = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=1.0, c3=1.0),
+                     rm.Harmonic(1.0, 1.0))  # fmt: skip
+
+
+def light_rhs(w):
+    def rhs(t, y):
+        return [y[1], np.cos(w * t) - 0.02 * y[1] - y[0] - y[0] ** 3]
+
+    return rhs
+
+
+def wider_steps(monkeypatch, factor):
+    """The continuation with its steps (and so the spacing of the points) scaled by factor."""
+    from rollmotion.response import _trace
+
+    original = _trace.tracer
+
+    def tracer(balance, reference, lo, hi):
+        trace = original(balance, reference, lo, hi)
+        trace.step *= factor
+        trace.max_step *= factor
+        return trace
+
+    monkeypatch.setattr(_trace, "tracer", tracer)
+
+
+@pytest.fixture(scope="module")
+def light_curves():
+    with pytest.MonkeyPatch.context() as patch, warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the loops' truncation estimate
+        default = rm.frequency_response(LIGHT, (0.2, 2.5), harmonics=25)
+        wider_steps(patch, 2.0)
+        wide = rm.frequency_response(LIGHT, (0.2, 2.5), harmonics=25)
+    return default, wide
+
+
+def test_fold_kinds_do_not_depend_on_the_point_spacing(light_curves):
+    """The kind came from the stability of the fold's neighbouring points: at the default
+    spacing a point 2e-7 past the fold at 0.26884 rad/s, whose multiplier 1.00001 (the fold's
+    own is 1.000012, a truncation error) read as unstable, made it 'none', and twice the
+    spacing 'jump-up'. Now it is the fold's own, the same at both spacings."""
+    default, wide = light_curves
+    assert len(default) != len(wide)
+    assert len(default.folds) == len(wide.folds) == 5
+    for a, b in zip(default.folds, wide.folds):
+        assert abs(a.frequency / b.frequency - 1) < 1e-9
+        assert (a.kind, a.sweep) == (b.kind, b.sweep), (a, b)
+    assert all(f.kind != "none" for f in default.folds)
+
+
+@pytest.mark.parametrize("near", [0.2701, 0.26884, 1.6497])
+def test_fold_kinds_say_where_a_sweep_lands_as_dop853_does(light_curves, near):
+    """Past a fold (2e-3 of its frequency beyond it, in the sweep's direction) DOP853 from the
+    fold's orbit lands on the other stable response: above the fold's max |x| for 'jump-up',
+    below for 'jump-down'. The superharmonic loops' folds used to be 'jump-up' (their stable
+    side lies below the saddle's) where the sweep lands lower, on the main curve."""
+    curve = light_curves[0]
+    fold = min(curve.folds, key=lambda f: abs(f.frequency - near))
+    assert abs(fold.frequency - near) < 1e-4
+    j = int(np.flatnonzero(curve.frequency == fold.frequency)[0])
+    x0, v0 = curve.orbit(j, 0.0)
+    w = fold.frequency * (1 + 2e-3 if fold.sweep == "up" else 1 - 2e-3)
+    landed, drift = steady(light_rhs(w), float(x0), float(v0), 2 * np.pi / w, 3000.0)
+    assert drift < 1e-8
+    assert fold.kind == ("jump-up" if landed > fold.amplitude else "jump-down"), (fold, landed)
+    here = curve.at(w)
+    assert np.min(np.abs(here.amplitude[here.stable] / landed - 1)) < 1e-4

@@ -5,18 +5,24 @@ frequency (``FrequencyResponse.at``).
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numpy.typing import NDArray
 
 from ..models import RollModel
 from ._balance import Balance, orbit_extremes
-from ._continuation import newton_at
+from ._continuation import Continuation, newton_at
 from ._result import Fold, FrequencyResponse
 from ._stability import DEFAULT_STEPS, multipliers
 
 __all__ = ["assemble", "responses_at"]
 
 FloatArray = NDArray[np.float64]
+#: The scaled arclength from a fold to the two points that classify it (``fold_sides``).
+FOLD_SIDE = 1e-3
+#: How far beyond a fold (a share of its frequency) the responses a sweep lands on are sought.
+LANDING = 1e-6
 
 
 def assemble(
@@ -42,21 +48,41 @@ def assemble(
         nodes += ordered
         branch += [number] * len(ordered)
     z = np.array(nodes).reshape(len(nodes), balance.size + 1)
+    n = len(z)
+    labels = np.array(branch, dtype=np.int64)
+    # for each fold's kind: two points just off it along the curve, and the curve's other
+    # responses just beyond it, where a sweep lands; their multipliers come in the curve's call
+    sides = [fold_sides(balance, z[j]) for j in fold_index]
+    landing = [[] if pair is None else _solutions_at(balance, z, labels, _beyond(pair, z[j]))
+               for j, pair in zip(fold_index, sides)]  # fmt: skip
+    extra = [p for pair in sides if pair is not None for p in pair]
+    extra += [p for points in landing for p in points]
+    full, mu, error, stable = _floquet(model, balance, np.vstack([z, *extra]) if extra else z,
+                                       floquet_steps)  # fmt: skip
+    amplitude_all = _amplitudes(full) if len(full) else np.zeros(0)
+    found: list[Side | None] = []
+    k = n
+    for pair in sides:
+        if pair is None:
+            found.append(None)
+            continue
+        at = slice(k, k + 2)
+        found.append(Side(tuple(amplitude_all[at]), mu[at], error[at],
+                          (float(pair[0][-1]), float(pair[1][-1]))))  # fmt: skip
+        k += 2
+    landed: list[list[float]] = []
+    for points in landing:
+        at = slice(k, k + len(points))
+        landed.append([float(a) for a in amplitude_all[at][stable[at]]])
+        k += len(points)
     w = z[:, -1]
     sweep = balance.terms.sweep
-    full = balance.full_coefficients(z[:, :-1])
-    x_max, x_min = orbit_extremes(full) if len(z) else (np.zeros(0), np.zeros(0))
-    samples = z[:, :-1] @ balance.basis.T
-    stiffest = np.sqrt(np.max(np.abs(balance.stiffness(samples)), axis=1)) if len(z) else w
-    par = balance.terms.parametric
-    modulation = None if par is None else (par.amplitude, float(par.harmonic), par.phase)
-    mu, error = multipliers(model, w, full, floquet_steps, stiffest, modulation)
-    # asymptotically stable beyond doubt: an undamped orbit (|μ| = 1) is not
-    stable = np.abs(mu[:, 0]) < 1.0 - np.maximum(error, 1e-12)
+    x_max, x_min = orbit_extremes(full[:n]) if n else (np.zeros(0), np.zeros(0))
+    full, mu, error, stable = full[:n], mu[:n], error[:n], stable[:n]
     a1, b1 = full[:, 1], full[:, 2]
     phase = np.mod(np.arctan2(b1, a1) + balance.terms.forcing_phase + np.pi / 2, 2 * np.pi)
     amplitude = np.maximum(np.abs(x_max), np.abs(x_min))
-    folds = _folds(fold_index, w * sweep, amplitude, stable, mu, np.array(branch))
+    folds = _folds(fold_index, w, amplitude, mu, found, landed, sweep)
     return FrequencyResponse(
         frequency=w * sweep,
         amplitude=amplitude,
@@ -86,21 +112,40 @@ def responses_at(curve: FrequencyResponse, frequency: float) -> FrequencyRespons
     balance: Balance = curve.balance
     w = frequency / balance.terms.sweep
     z = np.column_stack([_kept(balance, curve.coefficients), curve.base_frequency])
+    points = _solutions_at(balance, z, curve.branch, w)
+    return assemble(curve.model, balance, [points], [[]], False, DEFAULT_STEPS)
+
+
+def _solutions_at(
+    balance: Balance, z: FloatArray, branch: NDArray[np.int64], w: float
+) -> list[FloatArray]:
+    """The solutions (c, w) at base frequency w on the curve of points z (rows (c, ω), in
+    branches ``branch``): where a segment spans w, its chord's point corrected by Newton's
+    method there, each solution once.
+    """
     points: list[FloatArray] = []
     for i in range(len(z) - 1):
         a, b = z[i], z[i + 1]
-        if curve.branch[i] != curve.branch[i + 1]:
+        if branch[i] != branch[i + 1]:
             continue
         low, high = sorted((a[-1], b[-1]))
         if not low <= w <= high or low == high:
             continue
-        if b[-1] == w and i + 1 < len(z) - 1 and curve.branch[i + 2] == curve.branch[i + 1]:
+        if b[-1] == w and i + 1 < len(z) - 1 and branch[i + 2] == branch[i + 1]:
             continue  # the next segment starts there
         s = (w - a[-1]) / (b[-1] - a[-1])
         c, ok, _ = newton_at(balance.residual, balance.scale, a[:-1] + s * (b[:-1] - a[:-1]), w)
         if ok and not any(np.allclose(c, p[:-1], rtol=1e-9, atol=1e-12) for p in points):
             points.append(np.append(c, w))
-    return assemble(curve.model, balance, [points], [[]], False, DEFAULT_STEPS)
+    return points
+
+
+def _beyond(pair: tuple[FloatArray, FloatArray], zf: FloatArray) -> float:
+    """The base frequency just beyond the fold zf, on the side where its branch does not reach
+    (both points just off it lie on the other side).
+    """
+    w = float(zf[-1])
+    return w * (1.0 - LANDING if pair[0][-1] + pair[1][-1] > 2.0 * w else 1.0 + LANDING)
 
 
 def _kept(balance: Balance, full: FloatArray) -> FloatArray:
@@ -109,27 +154,106 @@ def _kept(balance: Balance, full: FloatArray) -> FloatArray:
     return full[:, columns]
 
 
+class Side(NamedTuple):
+    """The two points just off a fold (``fold_sides``): max |x|, Floquet multipliers and their
+    error, base frequency.
+    """
+
+    amplitude: tuple[float, ...]
+    multipliers: NDArray[np.complex128]
+    error: FloatArray
+    frequency: tuple[float, float]
+
+
+def _floquet(
+    model: RollModel, balance: Balance, z: FloatArray, floquet_steps: int
+) -> tuple[FloatArray, NDArray[np.complex128], FloatArray, NDArray[np.bool_]]:
+    """The full coefficients, Floquet multipliers, their error and the stability of points z."""
+    w = z[:, -1]
+    full = balance.full_coefficients(z[:, :-1])
+    samples = z[:, :-1] @ balance.basis.T
+    stiffest = np.sqrt(np.max(np.abs(balance.stiffness(samples)), axis=1)) if len(z) else w
+    par = balance.terms.parametric
+    modulation = None if par is None else (par.amplitude, float(par.harmonic), par.phase)
+    mu, error = multipliers(model, w, full, floquet_steps, stiffest, modulation)
+    # asymptotically stable beyond doubt: an undamped orbit (|μ| = 1) is not
+    stable = np.abs(mu[:, 0]) < 1.0 - np.maximum(error, 1e-12)
+    return full, mu, error, stable
+
+
+def _amplitudes(full: FloatArray) -> FloatArray:
+    high, low = orbit_extremes(full)
+    return np.asarray(np.maximum(np.abs(high), np.abs(low)))
+
+
+def fold_sides(balance: Balance, zf: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+    """The solutions (c, ω) at arclength ±``FOLD_SIDE`` from the fold ``zf`` along the curve
+    (c scaled by the orbit's max |x|, ω by itself): one on each side of the turn, near enough
+    that nothing else happens between (the multiplier through +1 is off 1 there by about
+    ``FOLD_SIDE``, far above its error), so that the fold's kind is its own, whatever the
+    spacing of the traced points. None where the corrector fails there.
+    """
+    c, w = zf[:-1], float(zf[-1])
+    peak = max(float(np.max(np.abs(balance.basis @ c))), 1e-300)
+    scale = np.append(np.full(balance.size, peak), w)
+    corrector = Continuation(balance.residual, balance.scale, scale, step=FOLD_SIDE,
+                             min_step=FOLD_SIDE, max_step=FOLD_SIDE)  # fmt: skip
+    _, jac_c, jac_w = balance.residual(c, w)
+    # the curve's direction at the fold: the null vector of the scaled [∂g/∂c, ∂g/∂ω]
+    _, _, vt = np.linalg.svd(np.column_stack([jac_c, jac_w]) * scale)
+    t = np.asarray(vt[-1], dtype=np.float64)
+    pair = [corrector.correct(zf, sign * t, FOLD_SIDE)[0] for sign in (1.0, -1.0)]
+    if pair[0] is None or pair[1] is None:
+        return None
+    return pair[0], pair[1]
+
+
 def _folds(
     index: list[int],
     w: FloatArray,
     amplitude: FloatArray,
-    stable: NDArray[np.bool_],
     mu: NDArray[np.complex128],
-    branch: NDArray[np.int64],
+    sides: list[Side | None],
+    landed: list[list[float]],
+    sweep_harmonic: int,
 ) -> tuple[Fold, ...]:
-    """Each fold (a point of the curve) with its kind, the sweep that reaches it (its frequency
-    is a maximum along the curve: an up-sweep) and its multiplier nearest +1.
+    """Each fold (a point of the curve) with its kind, the sweep that reaches it and its
+    multiplier nearest +1, all from the fold itself, whatever the spacing of the points
+    around it: ``sides`` gives the two points just off it (``fold_sides``), ``landed`` the
+    max |x| of the curve's stable responses just beyond it.
+
+    Through a fold one real multiplier μ passes its value at the fold (1, to the truncation and
+    the Floquet error): the side where it is below is the node's, stable where the other
+    multiplier is inside the unit circle too; the other side is the saddle's. Comparing μ with
+    its value at the fold, not with 1, keeps a fold whose multiplier is 1 + 1e-5 (a truncation
+    error) from being called "none". Where the node is stable a stable branch ends at the fold
+    and a sweep leaves it: "jump-up" where it lands higher than the fold's max |x|,
+    "jump-down" where lower. It lands on the curve's one stable response just beyond the fold
+    where there is one; elsewhere (none, or several) the node's side decides: below the
+    saddle's (the lower branch of an S) "jump-up", above it "jump-down". No stable branch
+    ending there: "none". The sweep: "up" where the frequency is a maximum along the curve
+    (both sides below it), else "down".
     """
     folds = []
-    for j in index:
-        before = j - 1 if j > 0 and branch[j - 1] == branch[j] else j
-        after = j + 1 if j + 1 < len(w) and branch[j + 1] == branch[j] else j
-        sweep = "up" if w[before] <= w[j] and w[after] <= w[j] else "down"
-        if stable[before] == stable[after]:
-            kind = "none"
-        else:
-            s, u = (before, after) if stable[before] else (after, before)
-            kind = "jump-down" if amplitude[s] > amplitude[u] else "jump-up"
-        near_one = float(mu[j][int(np.argmin(np.abs(mu[j] - 1.0)))].real)
-        folds.append(Fold(float(w[j]), float(amplitude[j]), kind, sweep, near_one))
+    for j, side, lands in zip(index, sides, landed):
+        nearest = int(np.argmin(np.abs(mu[j] - 1.0)))
+        at_fold = float(mu[j][nearest].real)
+        kind, sweep = "none", "up"
+        if side is not None:
+            through = []  # (μ through the fold, the other one's modulus + its error) per side
+            for values, err in zip(side.multipliers, side.error):
+                k = int(np.argmin(np.abs(values - at_fold)))
+                through.append((float(values[k].real), float(abs(values[1 - k])) + float(err)))
+            mu_a, mu_b = through[0][0], through[1][0]
+            if (mu_a - at_fold) * (mu_b - at_fold) < 0.0:
+                node = 0 if mu_a < mu_b else 1
+                if through[node][1] < 1.0 and through[node][0] > -1.0:
+                    if len(lands) == 1:
+                        higher = lands[0] > amplitude[j]
+                    else:
+                        higher = side.amplitude[node] < side.amplitude[1 - node]
+                    kind = "jump-up" if higher else "jump-down"
+            sweep = "up" if sum(side.frequency) <= 2.0 * w[j] else "down"
+        folds.append(Fold(float(w[j] * sweep_harmonic), float(amplitude[j]), kind, sweep,
+                          at_fold))  # fmt: skip
     return tuple(folds)

@@ -139,7 +139,8 @@ def frequency_response(
     -----
     Every point's residual is below 1e-10 of the balancing terms. The Floquet multipliers are
     accurate to about 1e-10 (``floquet_error`` gives each estimate). Folds are where a
-    multiplier passes +1; their kind (jump-up or jump-down) follows from which side is stable.
+    multiplier passes +1; their kind (jump-up or jump-down) is where a sweep leaving the stable
+    side lands (``Fold``).
     """
     lo, hi, requested = _frequencies(frequency, continuation)
     harmonics = positive_int("harmonics", harmonics)

@@ -37,8 +37,12 @@ class Fold(NamedTuple):
     amplitude : float
         max |x| of the orbit there (rad).
     kind : str
-        ``"jump-up"`` (the stable branch that ends here is the lower one: a sweep jumps up),
-        ``"jump-down"`` (it is the upper one) or ``"none"`` (no stable branch ends here).
+        Where a stable branch ends here, the way a sweep that reaches it jumps: ``"jump-up"``
+        (it lands above the fold's amplitude) or ``"jump-down"`` (below), on the curve's one
+        stable response just beyond the fold, or where there is none or several, by the
+        stable side (the lower branch of an S jumps up); ``"none"`` where no stable branch
+        ends here. Decided from the fold itself (two points 1e-3 off it along the curve and
+        the responses 1e-6 beyond it), not from the spacing of the curve's points.
     sweep : str
         ``"up"`` when a sweep of increasing frequency reaches it (the frequency is a local
         maximum along the curve), ``"down"`` when a decreasing one does.
