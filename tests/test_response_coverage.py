@@ -163,3 +163,65 @@ def test_fold_kinds_say_where_a_sweep_lands_as_dop853_does(light_curves, near):
     assert fold.kind == ("jump-up" if landed > fold.amplitude else "jump-down"), (fold, landed)
     here = curve.at(w)
     assert np.min(np.abs(here.amplitude[here.stable] / landed - 1)) < 1e-4
+
+
+# parametric roll alone, h = 0.4: the principal tongue near We = 2 rad/s and the second one
+# (even order) near We = ω0 = 1 rad/s
+MATHIEU = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=1.0, c3=0.3),
+                       parametric=rm.Parametric(0.4, 1.0))  # fmt: skip
+
+
+def mathieu_rho(we):
+    """The largest |multiplier| over one encounter period of x'' + 0.02·x' + (1 + 0.4·cos(We·t))·x
+    = 0 (DOP853, rtol 1e-12), and its sign."""
+
+    def rhs(t, y):
+        return [y[1], -0.02 * y[1] - (1 + 0.4 * np.cos(we * t)) * y[0]]
+
+    period = 2 * np.pi / we
+    columns = [solve_ivp(rhs, (0, period), e, method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
+               for e in ([1.0, 0.0], [0.0, 1.0])]  # fmt: skip
+    rho = np.linalg.eigvals(np.array(columns).T)
+    top = rho[int(np.argmax(np.abs(rho)))]
+    return float(abs(top)), float(np.sign(top.real))
+
+
+def test_an_even_order_tongue_is_named_not_called_stable():
+    """Over 0.9..1.3 rad/s the curve used to be empty with 'the upright state is stable' (from
+    one multiplier at 1.08 rad/s), where DOP853's Mathieu multiplier is +1.065 at 0.985 rad/s:
+    the second tongue, whose rolling (at the encounter period) the balance in odd harmonics of
+    We/2 cannot represent. Now the band is named, its edges those of DOP853 to 1e-5, and a
+    small roll there grows in DOP853 (of the nonlinear equation) to a steady rolling."""
+    from scipy.optimize import brentq
+
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        curve = rm.frequency_response(MATHIEU, (0.9, 1.3))
+    assert len(curve) == 0
+    said = [str(w.message) for w in record]
+    assert not [m for m in said if "upright state is stable" in m], said
+    named = [m for m in said if "unstable over We = " in m and "even order" in m]
+    assert len(named) == 1, said
+    lo, hi = (float(v) for v in named[0].split("unstable over We = ")[1].split(" rad/s")[0]
+              .split(".."))  # fmt: skip
+    edges = [brentq(lambda we: mathieu_rho(we)[0] - 1.0, a, b, xtol=1e-12)
+             for a, b in ((0.95, 0.985), (0.985, 1.02))]  # fmt: skip
+    np.testing.assert_allclose([lo, hi], edges, rtol=1e-5)  # printed to 6 digits
+    top, sign = mathieu_rho(0.985)
+    assert top > 1.06 and sign > 0  # ρ > +1: the encounter period
+    assert mathieu_rho(0.95)[0] < 1 and mathieu_rho(1.02)[0] < 1
+
+    def rhs(t, y):
+        return [y[1], -0.02 * y[1] - (y[0] + 0.3 * y[0] ** 3) * (1 + 0.4 * np.cos(0.985 * t))]
+
+    amplitude, drift = steady(rhs, 1e-3, 0.0, 2 * np.pi / 0.985, 3000.0)
+    assert amplitude > 0.05 and drift < 1e-6 * amplitude  # steady rolling at the encounter period
+
+
+def test_an_even_order_tongue_beside_the_branches_is_named():
+    """Over 0.9..2.4 rad/s the principal tongue's branches were traced and nothing said of the
+    second tongue at 0.969..1.004 rad/s."""
+    match = r"unstable over We = 0\.9693\d*\.\.1\.0038\d* rad/s .* no branch point .*even order"
+    with pytest.warns(rm.ConvergenceWarning, match=match):
+        curve = rm.frequency_response(MATHIEU, (0.9, 2.4))
+    assert len(curve) > 0 and curve.frequency.min() > 1.7

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import warnings
 
 import numpy as np
@@ -14,9 +13,10 @@ from ..models import RollModel
 from ._assemble import assemble
 from ._balance import Balance, model_terms
 from ._result import FrequencyResponse
-from ._stability import DEFAULT_STEPS, multipliers
+from ._stability import DEFAULT_STEPS
 from ._trace import Issues, Limits, follow, natural, start_argument
 from ._trace_parametric import BEYOND, ParametricBranches, follow_parametric
+from ._upright import HIGHEST, LOWEST, Band, unstable_bands
 
 __all__ = ["MAX_HARMONICS", "frequency_response", "positive_tolerance"]
 
@@ -239,7 +239,7 @@ def _trace(
     elif parametric_only and start is None:
         found = follow_parametric(balance, limits, max_points, issues)
         branches, folds_z, bifurcations = found.branches, found.folds, found.points
-        _check_upright(model, balance, limits, found, floquet_steps, issues)
+        _check_upright(model, balance, limits, found, issues)
     else:
         begin = None
         if start is not None:
@@ -275,66 +275,81 @@ def _check_result(result: FrequencyResponse, issues: Issues) -> None:
                            "branches?) or its orbit is inaccurate (raise harmonics)"))  # fmt: skip
 
 
-def _upright_multiplier(model: RollModel, balance: Balance, w: float, steps: int) -> float:
-    """The largest |Floquet multiplier| of the upright state x = 0 at base frequency w (over
-    one response period: two encounter periods).
-    """
-    par = balance.terms.parametric
-    assert par is not None
-    samples = np.zeros(balance.n_samples)
-    stiffest = np.sqrt(np.max(np.abs(balance.stiffness(samples))))
-    modulation = (par.amplitude, float(par.harmonic), par.phase)
-    upright = np.zeros((1, 2 * balance.highest + 1))
-    mu, _ = multipliers(model, np.array([w]), upright, steps, np.array([stiffest]), modulation)
-    return float(np.abs(mu[0, 0]))
-
-
 def _check_upright(
     model: RollModel,
     balance: Balance,
     limits: Limits,
     found: ParametricBranches,
-    steps: int,
     issues: Issues,
 ) -> None:
-    """What parametric branches may be missing, from the upright state's Floquet multipliers:
-    none in the range at all, or the range starting (ending) inside an instability tongue whose
-    edge beyond it was not found.
+    """What parametric branches may be missing, from the upright state's Floquet multipliers on
+    a grid over the range (``unstable_bands``): none in the range at all, the range starting
+    (ending) inside an instability tongue whose edge beyond it was not found, or a band where
+    the upright state is unstable that no branch point found accounts for (a tongue of even
+    order, whose rolling the odd-harmonic balance does not represent, or one too narrow for
+    the scan of branch points).
     """
     sweep = balance.terms.sweep
     lo, hi = limits.lo * sweep, limits.hi * sweep
     near, far = lo / BEYOND, hi * BEYOND
+    bands, looked, top = unstable_bands(model, lo, hi)
+    named = ", ".join(f"{b.lo:.6g}..{b.hi:.6g}" for b in bands)
+    grid = f"{looked} frequencies"
     if not found.branches:
-        mid = math.sqrt(limits.lo * limits.hi)
-        mu = _upright_multiplier(model, balance, mid, steps)
-        if mu < 1.0:
+        if not looked:
+            issues.append((ConvergenceWarning,
+                           f"no branch of rolling from a tongue edge within We = {near:.6g}.."
+                           f"{far:.6g} rad/s enters We = {lo:.6g}..{hi:.6g} rad/s, which lies "
+                           f"below {LOWEST:g}·ω0 (tongues of order above 8) or above "
+                           f"{HIGHEST:g}·ω0 (none): an empty curve"))  # fmt: skip
+        elif not bands:
             issues.append((ConvergenceWarning,
                            f"the upright state is stable over We = {lo:.6g}..{hi:.6g} rad/s "
-                           f"(|μ| = {mu:.6g} < 1 at We = {mid * sweep:.6g}) and no branch of "
-                           f"rolling from a tongue edge within We = {near:.6g}..{far:.6g} rad/s "
-                           "enters it: no parametric roll found in this range (an empty "
-                           "curve)"))  # fmt: skip
+                           f"(|μ| <= {top:.6g} < 1 over an encounter period at {grid}) and no "
+                           f"branch of rolling from a tongue edge within We = {near:.6g}.."
+                           f"{far:.6g} rad/s enters it: no parametric roll found in this range "
+                           "(an empty curve)"))  # fmt: skip
         else:
             issues.append((ConvergenceWarning,
-                           f"the upright state is unstable over We = {lo:.6g}..{hi:.6g} rad/s "
-                           f"(|μ| = {mu:.6g} > 1 at We = {mid * sweep:.6g}: inside an "
-                           "instability tongue), but no branch of rolling from its edges "
-                           f"(looked for within We = {near:.6g}..{far:.6g} rad/s) enters the "
-                           "range: an empty curve; widen the range, or give start=(We, x0, v0) "
-                           "near a rolling state (e.g. from rm.parametric_roll)"))  # fmt: skip
+                           f"the upright state is unstable over We = {named} rad/s (|μ| = "
+                           f"{max(b.largest for b in bands):.6g} > 1: inside an instability "
+                           "tongue), but no branch of rolling from its edges (looked for within "
+                           f"We = {near:.6g}..{far:.6g} rad/s) enters the range: an empty "
+                           "curve; widen the range, or give start=(We, x0, v0) near a rolling "
+                           "state (e.g. from rm.parametric_roll)" + _even_note(bands)))  # fmt: skip
         return
-    for w, beyond, side in ((limits.lo, found.below, "below"), (limits.hi, found.above, "above")):
-        if beyond:
-            continue
-        mu = _upright_multiplier(model, balance, w, steps)
-        if mu > 1.0 + 1e-9:
-            edge = f"{near:.6g}..{lo:.6g}" if side == "below" else f"{hi:.6g}..{far:.6g}"
+    points = [p * sweep for p in found.points]
+    for band in bands:
+        at_lo, at_hi = band.lo <= lo, band.hi >= hi
+        for end, at, beyond, side in ((lo, at_lo, found.below, "below"),
+                                      (hi, at_hi, found.above, "above")):  # fmt: skip
+            if at and not beyond and not band.even:
+                edge = f"{near:.6g}..{lo:.6g}" if side == "below" else f"{hi:.6g}..{far:.6g}"
+                issues.append((ConvergenceWarning,
+                               f"the upright state is unstable at We = {end:.6g} rad/s (|μ| = "
+                               f"{band.largest:.6g}: the range's end lies inside an instability "
+                               f"tongue) and no tongue edge was found {side} it (within We = "
+                               f"{edge} rad/s): rolling branches that leave from there were not "
+                               "traced; widen the range, or give start=(We, x0, v0) near a "
+                               "rolling state"))  # fmt: skip
+        inside = any(band.outer[0] <= p <= band.outer[1] for p in points)
+        if band.even or not (inside or (at_lo and found.below) or (at_hi and found.above)):
             issues.append((ConvergenceWarning,
-                           f"the upright state is unstable at We = {w * sweep:.6g} rad/s (|μ| = "
-                           f"{mu:.6g}: the range's end lies inside an instability tongue) and no "
-                           f"tongue edge was found {side} it (within We = {edge} rad/s): rolling "
-                           "branches that leave from there were not traced; widen the range, or "
-                           "give start=(We, x0, v0) near a rolling state"))  # fmt: skip
+                           f"the upright state is unstable over We = {band.lo:.6g}..{band.hi:.6g}"
+                           f" rad/s (|μ| up to {band.largest:.6g} over an encounter period, at "
+                           f"{grid}), where no branch point of the balance was found: its "
+                           "rolling is missing from the curve" + _even_note([band])))  # fmt: skip
+
+
+def _even_note(bands: list[Band]) -> str:
+    """What the warning adds for a tongue of even order (ρ > 1)."""
+    if not any(b.even for b in bands):
+        return ""
+    return (
+        " (a tongue of even order, near We = 2·ω0/n for n = 2, 4, ...: the motion that grows "
+        "there has the encounter period, which the balance in odd harmonics of We/2 does not "
+        "represent; simulate it, e.g. with rm.parametric_roll)"
+    )
 
 
 def _frequencies(frequency: ArrayLike, continuation: bool) -> tuple[float, float, FloatArray]:
