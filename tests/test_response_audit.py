@@ -221,6 +221,7 @@ def test_without_the_search_beyond_the_range_the_warnings_say_unstable(monkeypat
     state's Floquet multipliers say: unstable (and that the rolling branches were missed)."""
     for module in (_trace_parametric, _curve):
         monkeypatch.setattr(module, "BEYOND", 1.0 + 1e-12)
+    monkeypatch.setattr(_trace_parametric, "TONGUE_WINDOW", 0.0)  # nor the tongue's own
     with pytest.warns(rm.ConvergenceWarning, match=r"upright state is unstable over We = "
                       r"0\.95\.\.1\.05 rad/s \(\|μ\| = 1\.\d+ > 1"):  # fmt: skip
         assert len(rm.frequency_response(PARAMETRIC, (0.95, 1.05))) == 0

@@ -225,3 +225,30 @@ def test_an_even_order_tongue_beside_the_branches_is_named():
     with pytest.warns(rm.ConvergenceWarning, match=match):
         curve = rm.frequency_response(MATHIEU, (0.9, 2.4))
     assert len(curve) > 0 and curve.frequency.min() > 1.7
+
+
+# hardening parametric roll: the principal tongue at We = 1.849..2.146 rad/s, its branches
+# bending up along the backbone (We ≈ 2·ω(A)) to We = 4.4..4.8 rad/s at A ≈ 2.2..2.9 rad
+HARD_MATHIEU = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=1.0, c3=1.0),
+                            parametric=rm.Parametric(0.3, 2.0))  # fmt: skip
+
+
+def test_a_branch_from_a_tongue_far_below_the_range_is_found():
+    """The scan for tongue edges covered lo/2..2·hi = 2.2..9.6 rad/s only: the curve over
+    4.4..4.8 rad/s was empty, said 'no parametric roll found', where DOP853 at 4.6 rad/s has
+    two attractors, upright and a roll of 2.7547 rad at twice the encounter period."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        curve = rm.frequency_response(HARD_MATHIEU, (4.4, 4.8), harmonics=15)
+    assert 1.84 < curve.bifurcations[0] < 1.85 and 2.14 < curve.bifurcations[1] < 2.15
+    assert curve.frequency.min() == 4.4 and curve.frequency.max() == 4.8
+    here = curve.at(4.6)
+    assert here.stable.sum() == 1
+
+    def rhs(t, y):
+        return [y[1], -0.02 * y[1] - (y[0] + y[0] ** 3) * (1 + 0.3 * np.cos(4.6 * t))]
+
+    period = 2 * (2 * np.pi / 4.6)
+    reference = attractors(rhs, period, [(1e-3, 0.0), (2.7, 0.0), (-2.5, 1.0)], 2000.0)
+    assert len(reference) == 2 and reference[0] < 1e-9
+    np.testing.assert_allclose(here.amplitude[here.stable], reference[1], rtol=1e-6)

@@ -70,9 +70,13 @@ def frequency_response(
     (a range that ends inside a hysteresis band has three responses there). Folds are refined
     to the point; every point's stability comes from its Floquet multipliers, computed in the
     Rust core from the reconstructed orbit. Without a wave moment (parametric roll alone) the
-    branches start from the upright state's branch points in the range and within half and
+    branches start from the upright state's branch points in the range, within half and
     twice its ends (a range that starts inside the instability tongue has its stable branch
-    leave from the tongue's edge below it), cut to the range.
+    leave from the tongue's edge below it) and near the principal tongue (at We ≈ 2·ω0, whose
+    branches follow the backbone to ranges far from it), cut to the range; the upright
+    state's Floquet multipliers on a grid over the range name any band where it is unstable
+    and no branch accounts for it (a tongue of even order, at We ≈ ω0, whose rolling at the
+    encounter period the odd harmonics of We/2 leave out).
 
     Parameters
     ----------
@@ -129,7 +133,9 @@ def frequency_response(
         +1 is off 1 by more than 1e-3 (not a true fold, or an inaccurate orbit); orbits whose
         Floquet multipliers are not finite (NaN, reported not stable); without a wave moment,
         an empty curve (saying whether the upright state is stable there, by its multipliers)
-        or a range end inside an instability tongue whose edge was not found.
+        a range end inside an instability tongue whose edge was not found, or a band of
+        encounter frequencies where the upright state is unstable and no branch point was
+        found (named).
     RangeWarning
         The response passed the angle of vanishing stability (capsize), 10 rad where the
         model has none (an undamped resonance), or a GZ table's last angle (its orbit would
@@ -295,26 +301,27 @@ def _check_upright(
     bands, looked, top = unstable_bands(model, lo, hi)
     named = ", ".join(f"{b.lo:.6g}..{b.hi:.6g}" for b in bands)
     grid = f"{looked} frequencies"
+    scanned = ", ".join(f"{a * sweep:.6g}..{b * sweep:.6g}" for a, b in found.windows)
     if not found.branches:
         if not looked:
             issues.append((ConvergenceWarning,
-                           f"no branch of rolling from a tongue edge within We = {near:.6g}.."
-                           f"{far:.6g} rad/s enters We = {lo:.6g}..{hi:.6g} rad/s, which lies "
+                           f"no branch of rolling from a tongue edge within We = {scanned} "
+                           f"rad/s enters We = {lo:.6g}..{hi:.6g} rad/s, which lies "
                            f"below {LOWEST:g}·ω0 (tongues of order above 8) or above "
                            f"{HIGHEST:g}·ω0 (none): an empty curve"))  # fmt: skip
         elif not bands:
             issues.append((ConvergenceWarning,
                            f"the upright state is stable over We = {lo:.6g}..{hi:.6g} rad/s "
                            f"(|μ| <= {top:.6g} < 1 over an encounter period at {grid}) and no "
-                           f"branch of rolling from a tongue edge within We = {near:.6g}.."
-                           f"{far:.6g} rad/s enters it: no parametric roll found in this range "
+                           f"branch of rolling from a tongue edge within We = {scanned} rad/s "
+                           "enters it: no parametric roll found in this range "
                            "(an empty curve)"))  # fmt: skip
         else:
             issues.append((ConvergenceWarning,
                            f"the upright state is unstable over We = {named} rad/s (|μ| = "
                            f"{max(b.largest for b in bands):.6g} > 1: inside an instability "
                            "tongue), but no branch of rolling from its edges (looked for within "
-                           f"We = {near:.6g}..{far:.6g} rad/s) enters the range: an empty "
+                           f"We = {scanned} rad/s) enters the range: an empty "
                            "curve; widen the range, or give start=(We, x0, v0) near a rolling "
                            "state (e.g. from rm.parametric_roll)" + _even_note(bands)))  # fmt: skip
         return

@@ -108,7 +108,7 @@ class FrequencyResponse:
     bifurcations : tuple of float
         Without a wave moment: the encounter frequencies where rolling branches leave the
         upright state (the edges of the parametric instability tongue), rad/s, sorted: those in the
-        range and those found within half and twice its ends.
+        range, those found within half and twice its ends and those of the principal tongue.
     """
 
     frequency: FloatArray

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._balance import Balance
-from ._branches import branch_points, null_vector
+from ._branches import branch_points, null_vector, principal_tongue
 from ._continuation import newton_at
 from ._trace import (
     Issues,
@@ -28,7 +28,7 @@ from ._trace import (
     tracer,
 )
 
-__all__ = ["BEYOND", "ParametricBranches", "follow_parametric"]
+__all__ = ["BEYOND", "TONGUE_WINDOW", "ParametricBranches", "follow_parametric", "searched"]
 
 FloatArray = NDArray[np.float64]
 Folds = list[tuple[int, FloatArray]]
@@ -36,6 +36,8 @@ Folds = list[tuple[int, FloatArray]]
 _UPRIGHT = 1e-6
 #: Branch points are looked for down to lo / BEYOND and up to hi·BEYOND as well.
 BEYOND = 2.0
+#: And within this many of the principal tongue's relative half-widths of its centre.
+TONGUE_WINDOW = 4.0
 
 
 @dataclass
@@ -50,6 +52,8 @@ class ParametricBranches:
     points: list[float] = field(default_factory=list)
     below: bool = False
     above: bool = False
+    #: the ranges of base frequencies scanned for branch points
+    windows: list[tuple[float, float]] = field(default_factory=list)
 
 
 def follow_parametric(
@@ -60,12 +64,13 @@ def follow_parametric(
     capsize angle or the table's end, or returns upright; cut to the range.
     """
     lo, hi = limits.lo, limits.hi
-    scanned = branch_points(balance, lo / BEYOND, hi * BEYOND)  # one scan for all three
+    windows = searched(balance, lo, hi)
+    scanned = [w for a, b in windows for w in branch_points(balance, a, b)]
     inside = [w for w in scanned if lo <= w <= hi]
-    below = [w for w in scanned if w < lo]
-    above = [w for w in scanned if w > hi]
+    below = sorted(w for w in scanned if w < lo)
+    above = sorted(w for w in scanned if w > hi)
     found = ParametricBranches(points=sorted(inside + below + above), below=bool(below),
-                               above=bool(above))  # fmt: skip
+                               above=bool(above), windows=windows)  # fmt: skip
     if not found.points:
         return found
     reference = min(0.3, 0.5 * limits.capsize)
@@ -88,7 +93,7 @@ def follow_parametric(
             end = min(found.points, key=lambda p: abs(p - float(arc.z[-1][-1])))
             arc.z[-1] = np.append(np.zeros(balance.size), end)
             reached.append(end)
-        elif lo <= arc.z[-1][-1] <= hi or arc.end == "points":
+        elif lo <= arc.z[-1][-1] <= hi or arc.end in ("points", "stalled"):
             report_end(balance, arc, limits, issues)
         drop_beyond_table(balance, arc, limits)
         for points, folds in clip(balance, arc.z, arc.folds, lo, hi):
@@ -97,6 +102,28 @@ def follow_parametric(
                 found.folds.append(folds)
                 edges += [p for p in (points[0], points[-1]) if p[-1] in (lo, hi)]
     return found
+
+
+def searched(balance: Balance, lo: float, hi: float) -> list[tuple[float, float]]:
+    """The ranges of base frequencies scanned for branch points: lo / BEYOND .. hi·BEYOND, and
+    the principal tongue's neighbourhood (``TONGUE_WINDOW`` of its relative half-width either
+    side, the half-width taken >= 1/16: at least ±0.25 in ln ω) where it lies beyond that: the
+    branches from its edges follow the backbone (We ≈ 2·ω(A)) and reach ranges far from the
+    tongue at large amplitudes.
+    """
+    near, far = lo / BEYOND, hi * BEYOND
+    windows = [(near, far)]
+    tongue = principal_tongue(balance)
+    if tongue is None:
+        return windows
+    centre, half = tongue
+    spread = TONGUE_WINDOW * max(half, 1.0 / 16.0)
+    a, b = centre * math.exp(-spread), centre * math.exp(spread)
+    if a < near:
+        windows.insert(0, (a, min(b, near)))
+    if b > far:
+        windows.append((max(a, far), b))
+    return [(x, y) for x, y in windows if x < y]
 
 
 def _stop(
