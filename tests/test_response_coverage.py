@@ -252,3 +252,34 @@ def test_a_branch_from_a_tongue_far_below_the_range_is_found():
     reference = attractors(rhs, period, [(1e-3, 0.0), (2.7, 0.0), (-2.5, 1.0)], 2000.0)
     assert len(reference) == 2 and reference[0] < 1e-9
     np.testing.assert_allclose(here.amplitude[here.stable], reference[1], rtol=1e-6)
+
+
+# damping weak at intermediate speeds: an isola of large responses above the main peak
+ISOLA = rm.RollModel(rm.Damping(linear=0.05, quadratic=-0.3, cubic=0.5),
+                     rm.Restoring(c1=1.0, c3=0.1), rm.Harmonic(0.0026, 1.0))  # fmt: skip
+
+
+def test_an_isola_inside_the_range_is_found_without_a_start():
+    """Over 0.95..1.05 rad/s the curve had the main peak only (< 0.1 rad), silently: DOP853 at
+    1.005 rad/s settles on 0.0758 rad from rest and on 0.3665 rad from a large roll. The
+    first-harmonic balance has three responses there; the two the main curve does not explain
+    start the isola, followed round until it closes."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        curve = rm.frequency_response(ISOLA, (0.95, 1.05), harmonics=15)
+    isola = curve.branch == 1
+    assert set(curve.branch) == {0, 1} and curve.amplitude[isola].min() > 0.2
+    np.testing.assert_allclose(curve.coefficients[isola][0], curve.coefficients[isola][-1],
+                               atol=1e-12)  # fmt: skip
+    assert [f.kind for f in curve.folds] == ["jump-down", "jump-down"]
+    here = curve.at(1.005)
+    assert len(here) == 3
+
+    def rhs(t, y):
+        v = y[1]
+        damping = 0.05 * v - 0.3 * abs(v) * v + 0.5 * v**3
+        return [v, 0.0026 * np.cos(1.005 * t) - damping - y[0] - 0.1 * y[0] ** 3]
+
+    reference = attractors(rhs, 2 * np.pi / 1.005, [(0.0, 0.0), (0.0, 0.37)], 4000.0)
+    assert len(reference) == 2
+    np.testing.assert_allclose(np.sort(here.amplitude[here.stable]), reference, rtol=1e-6)

@@ -147,7 +147,9 @@ def test_folds_are_refined_to_where_the_curve_turns():
 
 def test_an_isola_is_followed_round_and_closes():
     main = rm.frequency_response(ISOLA, (0.95, 1.05), harmonics=15)
-    assert main.amplitude.max() < 0.1 and not main.folds  # the main curve: one small peak
+    # the main curve: one small peak (the isola inside the range is found too, as another branch:
+    # test_response_coverage)
+    assert main.amplitude[main.branch == 0].max() < 0.1
     # a state on the isola's upper branch, at wave phase 0 (x ≈ A·sin(Wt): x0 = 0, v0 = A·W)
     isola = rm.frequency_response(ISOLA, (0.95, 1.05), harmonics=15, start=(1.005, 0.0, 0.37))
     assert isola.closed

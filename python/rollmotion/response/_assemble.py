@@ -16,7 +16,7 @@ from ._continuation import Continuation, newton_at
 from ._result import Fold, FrequencyResponse
 from ._stability import DEFAULT_STEPS, multipliers
 
-__all__ = ["assemble", "responses_at"]
+__all__ = ["assemble", "responses_at", "solutions_at"]
 
 FloatArray = NDArray[np.float64]
 #: The scaled arclength from a fold to the two points that classify it (``fold_sides``).
@@ -53,7 +53,7 @@ def assemble(
     # for each fold's kind: two points just off it along the curve, and the curve's other
     # responses just beyond it, where a sweep lands; their multipliers come in the curve's call
     sides = [fold_sides(balance, z[j]) for j in fold_index]
-    landing = [[] if pair is None else _solutions_at(balance, z, labels, _beyond(pair, z[j]))
+    landing = [[] if pair is None else solutions_at(balance, z, labels, _beyond(pair, z[j]))
                for j, pair in zip(fold_index, sides)]  # fmt: skip
     extra = [p for pair in sides if pair is not None for p in pair]
     extra += [p for points in landing for p in points]
@@ -112,11 +112,11 @@ def responses_at(curve: FrequencyResponse, frequency: float) -> FrequencyRespons
     balance: Balance = curve.balance
     w = frequency / balance.terms.sweep
     z = np.column_stack([_kept(balance, curve.coefficients), curve.base_frequency])
-    points = _solutions_at(balance, z, curve.branch, w)
+    points = solutions_at(balance, z, curve.branch, w)
     return assemble(curve.model, balance, [points], [[]], False, DEFAULT_STEPS)
 
 
-def _solutions_at(
+def solutions_at(
     balance: Balance, z: FloatArray, branch: NDArray[np.int64], w: float
 ) -> list[FloatArray]:
     """The solutions (c, w) at base frequency w on the curve of points z (rows (c, ω), in

@@ -67,7 +67,10 @@ def frequency_response(
     followed as well, as a second branch (``branch``). At each end of the range every response
     of the first-harmonic (describing function) balance below 0.9 of the amplitude limit is
     solved on the full balance, and each one that no branch ends at starts a branch of its own
-    (a range that ends inside a hysteresis band has three responses there). Folds are refined
+    (a range that ends inside a hysteresis band has three responses there); at 96 frequencies
+    inside the range, a first-harmonic response that no branch explains starts the branch
+    through it (an isola, followed round: where Newton's method does not converge from the
+    first-harmonic estimate an isola is not found, and ``start`` is needed). Folds are refined
     to the point; every point's stability comes from its Floquet multipliers, computed in the
     Rust core from the reconstructed orbit. Without a wave moment (parametric roll alone) the
     branches start from the upright state's branch points in the range, within half and
@@ -96,8 +99,9 @@ def frequency_response(
     start : (float, float, float), optional
         ``(W, x0, v0)``: follow the curve through the periodic response at W whose state at
         wave phase 0 is near (x0, v0) rad, rad/s (e.g. a steady state of
-        :func:`rollmotion.response_sweep`), in both directions; it finds an isola, which the
-        curve from the lower end never reaches. The result is then ``closed`` if it is one.
+        :func:`rollmotion.response_sweep`), in both directions, and that alone; it finds an
+        isola that the search from the first-harmonic balance misses. The result is then
+        ``closed`` if it is one.
     tol : float
         Largest accepted truncation estimate (the first neglected harmonics' size, from the
         residual there, over max |x|), > 0;

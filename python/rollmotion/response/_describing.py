@@ -36,8 +36,9 @@ from ._balance import Balance
 __all__ = ["SEARCHED", "response_guesses"]
 
 FloatArray = NDArray[np.float64]
-#: Amplitudes on the grid of F(A, W) and samples of θ in the equivalent stiffness and damping.
-_AMPLITUDES, _PHASES = 240, 16
+#: Amplitudes on the grid of F(A, W), samples of θ in the equivalent stiffness and damping, and
+#: speed amplitudes V = W·A on which the damping's is interpolated.
+_AMPLITUDES, _PHASES, _SPEEDS = 240, 16, 512
 #: A local minimum of |F| below this share of M is kept as a (near-double) root.
 _NEAR_DOUBLE = 0.05
 #: The share of the amplitude limit searched: an orbit near the angle of vanishing stability is
@@ -70,40 +71,38 @@ def response_guesses(
     with np.errstate(all="ignore"):  # beyond a table or overflowing: no root there
         restoring = terms.restoring(amplitude[:, None] * cos)
         stiffness = 2.0 * np.mean(restoring * cos, axis=1) / amplitude
-        speed = (wave[:, None] * amplitude)[:, :, None]  # (n_w, n_a, 1)
-        damping = 2.0 * np.mean(terms.damping(speed * sin) * sin, axis=2) / speed[:, :, 0]
+        # the damping's first harmonic depends on the speed amplitude V = W·A alone: on a
+        # grid of V, interpolated in ln V
+        speed = (wave[:, None] * amplitude).ravel()
+        grid = np.geomspace(float(np.min(speed)), float(np.max(speed)) * (1 + 1e-12), _SPEEDS)
+        per_speed = 2.0 * np.mean(terms.damping(grid[:, None] * sin) * sin, axis=1) / grid
+        damping = np.interp(np.log(speed), np.log(grid), per_speed).reshape(len(w), -1)
         impedance = stiffness - wave[:, None] ** 2 + 1j * wave[:, None] * damping  # (n_w, n_a)
         f = amplitude * np.abs(impedance) - m
-    out: list[list[tuple[FloatArray, bool]]] = []
+    finite = np.isfinite(f)
+    a, b = f[:, :-1], f[:, 1:]
+    both = finite[:, :-1] & finite[:, 1:]
+    crossing = both & ((a == 0.0) | (a * b < 0.0))
+    # a local minimum of |F| near 0 without a sign change: a near-double root (next to a fold)
+    here, before = np.abs(a[:, 1:]), np.abs(f[:, :-2])
+    small = both[:, 1:] & finite[:, :-2] & (here <= _NEAR_DOUBLE * m)
+    lowest = (here < before) & (here <= np.abs(b[:, 1:])) & (f[:, :-2] * a[:, 1:] > 0.0)
+    minimum = np.zeros_like(crossing)
+    minimum[:, 1:] = small & lowest & ~crossing[:, 1:]
+    rows, cols = np.nonzero(crossing | minimum)
+    with np.errstate(all="ignore"):
+        s = np.where(crossing[rows, cols], a[rows, cols] / (a[rows, cols] - b[rows, cols]), 0.0)
+    s = np.where(np.isfinite(s), s, 0.0)
+    at_root = impedance[rows, cols] + s * (impedance[rows, cols + 1] - impedance[rows, cols])
     phase = complex(math.cos(terms.forcing_phase), math.sin(terms.forcing_phase))
+    response = m * phase / at_root
     at = [j for j, k in enumerate(balance.orders) if k == p]
-    for row, z in zip(f, impedance):
-        roots: list[tuple[complex, bool]] = []
-        for i in range(len(row) - 1):
-            a, b = row[i], row[i + 1]
-            if not (math.isfinite(a) and math.isfinite(b)):
-                continue
-            if a == 0.0 or a * b < 0.0:
-                roots.append((_lerp(z, i, a / (a - b) if a != b else 0.0), True))
-            elif (
-                i > 0
-                and abs(a) <= _NEAR_DOUBLE * m
-                and abs(a) < abs(row[i - 1])
-                and (abs(a) <= abs(b) and row[i - 1] * a > 0.0)
-            ):
-                roots.append((complex(z[i]), False))  # |F| has a minimum near 0: near-double
-        guesses = []
-        for impedance_at, simple in roots:
-            response = m * phase / impedance_at
-            c = np.zeros(balance.size)
-            if at:
-                c[at[0]] = response.real
-                if len(at) > 1:
-                    c[at[1]] = -response.imag
-            guesses.append((c, simple))
-        out.append(guesses)
+    out: list[list[tuple[FloatArray, bool]]] = [[] for _ in w]
+    for row, r, simple in zip(rows, response, crossing[rows, cols]):
+        c = np.zeros(balance.size)
+        if at:
+            c[at[0]] = r.real
+            if len(at) > 1:
+                c[at[1]] = -r.imag
+        out[int(row)].append((c, bool(simple)))
     return out
-
-
-def _lerp(z: NDArray[np.complex128], i: int, s: float) -> complex:
-    return complex(z[i] + s * (z[i + 1] - z[i]))

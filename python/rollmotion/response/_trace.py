@@ -21,6 +21,7 @@ from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError,
 from ._balance import Balance, orbit_extremes
 from ._continuation import Arc, Continuation, newton_at
 from ._describing import response_guesses
+from ._isolas import find_isolas
 
 __all__ = [
     "Issues",
@@ -259,8 +260,38 @@ def follow(
                 folds.append(down.folds)
         if forward.end != "points":
             _cover_ends(balance, trace, stop, limits, (branches, folds), max_points, issues)
+
+            def along(
+                c: FloatArray, w: float
+            ) -> tuple[list[FloatArray], list[tuple[int, FloatArray]]]:
+                points, found, _ = through(balance, trace, stop, limits, c, w, max_points, issues)
+                return points, found
+
+            largest = min(limits.capsize, limits.table)
+            find_isolas(balance, (lo, hi, largest), (branches, folds), along)
         _report_coverage(balance, branches, lo, hi, issues)
         return branches, folds, False
+    points, merged = _both_ways(balance, trace, stop, limits, forward, z0, t0, max_points,
+                                issues)  # fmt: skip
+    _report_coverage(balance, [points], lo, hi, issues)
+    return [points], [merged], False
+
+
+def _both_ways(
+    balance: Balance,
+    trace: Continuation,
+    stop: Callable[[FloatArray, FloatArray], str],
+    limits: Limits,
+    forward: Arc,
+    z0: FloatArray,
+    t0: FloatArray,
+    max_points: int,
+    issues: Issues,
+) -> tuple[list[FloatArray], list[tuple[int, FloatArray]]]:
+    """The arc ``forward`` from z0 (in ω, finished) joined to the one from z0 the other way:
+    the points in order and the folds indexed in them.
+    """
+    w0 = float(forward.z[0][-1])
     backward = trace.run(z0, -t0, stop=stop, max_points=max_points)
     _finish(balance, backward, w0, limits, issues)
     n_back = len(backward.z)
@@ -268,8 +299,34 @@ def follow(
     merged = [(n_back - 2 - i, z) for i, z in backward.folds] + [
         (i + n_back - 1, z) for i, z in forward.folds
     ]
-    _report_coverage(balance, [points], lo, hi, issues)
-    return [points], [sorted(merged, key=lambda f: f[0])], False
+    return points, sorted(merged, key=lambda f: f[0])
+
+
+def through(
+    balance: Balance,
+    trace: Continuation,
+    stop: Callable[[FloatArray, FloatArray], str],
+    limits: Limits,
+    c0: FloatArray,
+    w0: float,
+    max_points: int,
+    issues: Issues,
+) -> tuple[list[FloatArray], list[tuple[int, FloatArray]], bool]:
+    """The branch through the solution (c0, w0), both ways until it closes or leaves: its
+    points, folds and whether it closed (an isola).
+    """
+    z0 = np.append(c0, math.log(w0))
+    t0 = np.zeros(balance.size + 1)
+    t0[-1] = 1.0
+    t0 = trace.tangent(z0, t0)
+    forward = trace.run(z0, t0, stop=stop, max_points=max_points, closes_at=z0)
+    _finish(balance, forward, w0, limits, issues)
+    if forward.end == "closed":
+        forward.z.append(np.append(c0, w0))
+        return forward.z, forward.folds, True
+    points, folds = _both_ways(balance, trace, stop, limits, forward, z0, t0, max_points,
+                                issues)  # fmt: skip
+    return points, folds, False
 
 
 def _finish(balance: Balance, arc: Arc, w0: float, limits: Limits, issues: Issues) -> None:
