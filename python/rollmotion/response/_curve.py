@@ -310,9 +310,10 @@ def _check_upright(
         if not looked:
             issues.append((ConvergenceWarning,
                            f"no branch of rolling from a tongue edge within We = {scanned} "
-                           f"rad/s enters We = {lo:.6g}..{hi:.6g} rad/s, which lies "
-                           f"below {LOWEST:g}·ω0 (tongues of order above 8) or above "
-                           f"{HIGHEST:g}·ω0 (none): an empty curve"))  # fmt: skip
+                           f"rad/s enters We = {lo:.6g}..{hi:.6g} rad/s, and the upright "
+                           "state's stability is not checked there (only within "
+                           f"{LOWEST:g}..{HIGHEST:g}·ω0, where R0'(0) > 0): an empty "
+                           "curve"))  # fmt: skip
         elif not bands:
             issues.append((ConvergenceWarning,
                            f"the upright state is stable over We = {lo:.6g}..{hi:.6g} rad/s "

@@ -68,6 +68,8 @@ def unstable_bands(model: RollModel, lo: float, hi: float) -> tuple[list[Band], 
     par = model.parametric
     assert par is not None
     w0 = float(model.natural_frequency)
+    if not w0 > 0:  # R0'(0) <= 0: no tongues about an upright state that is not stable
+        return [], 0, 0.0
     amplitude = abs(float(par.amplitude))
     k0 = w0 * w0
     r1 = getattr(par, "restoring", None)
