@@ -223,7 +223,7 @@ def test_an_even_order_tongue_beside_the_branches_is_named():
     second tongue at 0.969..1.004 rad/s."""
     match = r"unstable over We = 0\.9693\d*\.\.1\.0038\d* rad/s .* no branch point .*even order"
     with pytest.warns(rm.ConvergenceWarning, match=match):
-        curve = rm.frequency_response(MATHIEU, (0.9, 2.4))
+        curve = rm.frequency_response(MATHIEU, (0.9, 2.4), harmonics=9)
     assert len(curve) > 0 and curve.frequency.min() > 1.7
 
 
