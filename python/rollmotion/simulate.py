@@ -114,7 +114,7 @@ class Trajectory:
         Parameters
         ----------
         status : bool
-            Also say how the run ended (:attr:`status`, :attr:`t_status`), in two ``#`` lines
+            Also say how the run ended (``status``, ``t_status``), in two ``#`` lines
             after the header row (see :meth:`status_lines`), as rollmotion's tables do: read it
             with ``pandas.read_csv(path, comment="#")`` or ``numpy.genfromtxt(path,
             delimiter=",", names=True)``. Off by default, so that ``pandas.read_csv(path)``
