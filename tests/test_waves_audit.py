@@ -5,9 +5,11 @@ short and long records against its definition, Welch segments too short."""
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import math
 import pickle
+import re
 import warnings
 from types import SimpleNamespace
 
@@ -289,6 +291,21 @@ def test_repeat_correlation_is_its_definition(components, duration, monkeypatch)
     assert r.repeat_correlation() == pytest.approx(expected, abs=1e-11)
 
 
+@pytest.mark.parametrize(("components", "duration"), [(100, 3000.0), (400, 5000.0)])
+def test_the_repeat_check_in_component_chunks_and_passes_is_its_definition(
+    components, duration, monkeypatch
+):
+    # many components (1e5 took 74 s as one lag block per product): chunks of components
+    # whose sums add up, and ρ held a few blocks at a time, the crossing in a later pass
+    r = W.realisation(EXC, seed=4, index=2, duration=duration, components=components, check=False)
+    expected = brute_force_repeat(r, duration)
+    for offset_values, rho_values, product_values in [(50, 30, 100), (333, 7, 2000)]:
+        monkeypatch.setattr(realisation_module, "_OFFSET_VALUES", offset_values)
+        monkeypatch.setattr(realisation_module, "_RHO_VALUES", rho_values)
+        monkeypatch.setattr(realisation_module, "_PRODUCT_VALUES", product_values)
+        assert r.repeat_correlation() == pytest.approx(expected, abs=1e-11)
+
+
 def test_a_record_shorter_than_its_correlation_time_does_not_repeat():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # used to warn "comes back to 1.00 of itself within 0.5 s"
@@ -537,23 +554,44 @@ def test_spectrum_parameters_are_what_a_sweep_store_keys_on():
 
 def test_periods_of_seas_whose_moments_leave_the_range_of_a_float():
     # Tp = 1e300 s: m2 = 1e-600 underflowed and Tz was inf; Tp = 1e-200 s: ωp⁴ raised
-    # OverflowError. The PM's Tz/Tp = 2π·√(m0/m2)/Tp = √(4/5·√(5/4)/√π) = 0.71037 (DNV,
-    # from m_n = 5/64·Hs²·ωp⁴·B^((n-4)/4)·Γ(1 − n/4), B = 5/4·ωp⁴), and the periods scale with
-    # Tp exactly on the default grid, which is proportional to 1/Tp
+    # OverflowError. The closed form's tail C·ω⁻⁵·exp(−B·ω⁻⁴), B = 5/4·ωp⁴, is a float for Tp
+    # from 6e-77 to 5e77 s: beyond, refused by name; within, the PM's Tz/Tp = √(4/5·√(5/4)/√π)
+    # = 0.71037 (DNV, from m_n = 5/64·Hs²·ωp⁴·B^((n-4)/4)·Γ(1 − n/4)), and the periods scale
+    # with Tp exactly on the default grid, which is proportional to 1/Tp
     closed = math.sqrt(0.8 * math.sqrt(1.25) / math.sqrt(math.pi))
     reference = W.pierson_moskowitz(1.0, 10.0)
-    for tp in (1e300, 1e-200, 1e-300):
+    for tp in (1e300, 1e-200, 1e78, 1e-77):
+        with pytest.raises(
+            rm.InvalidArgumentError, match=rf"^hs = 1\.0, tp = {re.escape(repr(tp))}: "
+        ):
+            W.pierson_moskowitz(1.0, tp)
+    for tp in (1e70, 1e-70):
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            s = W.pierson_moskowitz(1.0, tp)
+            s = W.jonswap(1.0, tp, 1.0)
             tz, t1, hs = s.tz, s.t1, s.hs
         assert tz / tp == pytest.approx(closed, rel=2e-5)
         assert tz / tp == pytest.approx(reference.tz / 10.0, rel=1e-12)
         assert t1 / tp == pytest.approx(reference.t1 / 10.0, rel=1e-12)
         assert hs == pytest.approx(reference.hs, rel=1e-12)
-        if tp < 1:  # m2 ~ 1e400 itself is beyond a float: refused by name
-            with pytest.raises(rm.InvalidArgumentError, match=r"^n = 2\.0: m_n = "):
-                s.moment(2)
+    # the grid of a spectrum moved by 2**±990 (exactly: powers of 2), where m2 is 2**∓1980
+    # times its value, beyond a float: the periods in logarithms against plain numpy's
+    # trapezoids at the original scale, times 2**∓990
+    w, d = reference.frequency, reference.density
+    plain_tz = 2 * math.pi * math.sqrt(np.trapezoid(d, w) / np.trapezoid(w**2 * d, w))
+    plain_t1 = 2 * math.pi * np.trapezoid(d, w) / np.trapezoid(w * d, w)
+    for e in (990, -990):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            moved = W.Spectrum(np.ldexp(w, e), np.ldexp(d, -e))
+            tz, t1 = moved.tz, moved.t1
+        assert tz == pytest.approx(math.ldexp(plain_tz, -e), rel=1e-12)
+        assert t1 == pytest.approx(math.ldexp(plain_t1, -e), rel=1e-12)
+        if e > 0:  # m2 = 2**1980 times a float is beyond the range
+            with pytest.raises(rm.InvalidArgumentError, match=r"^n = 2\.0: m_n = .*beyond"):
+                moved.moment(2)
+        else:  # and 2**-1980 times it below the smallest
+            assert moved.moment(2) == 0.0
     # a grid at 1e-200 rad/s: m0 = 1e-400 underflows, and still has periods (the trapezoid of
     # a constant S over [w, 2w]: m1/m0 = 3w/2, m2/m0 = 5w²/2)
     tiny = W.Spectrum([1e-200, 2e-200], [1e-200, 1e-200])
@@ -650,3 +688,69 @@ def test_a_realisation_is_summed_at_any_time_whose_phase_is_resolved():
     direct = math.fsum(a * math.cos(w * t + p)
                        for a, w, p in zip(real.amplitude, real.frequency, real.phase))  # fmt: skip
     assert float(real.moment(t)) == pytest.approx(direct, abs=1e-12 * np.sum(real.amplitude))
+
+
+# -- the tail is a field: dataclasses.replace keeps it (review) ------------------------------
+
+
+def _grid_and_tail_moment(s, n, hs, tp, gamma):
+    """The trapezoid of ωⁿ·S over the grid plus ∫ ωⁿ·S_J beyond it by adaptive quadrature."""
+    f = lambda w: w**n * dnv_jonswap(w, hs, tp, gamma)  # noqa: E731
+    beyond = quad(f, s.frequency[-1], np.inf, limit=400, epsabs=0, epsrel=1e-13)[0]
+    return float(np.trapezoid(s.frequency**n * s.density, s.frequency)) + beyond
+
+
+@pytest.mark.parametrize("gamma", [1.0, 3.3])
+def test_dataclasses_replace_keeps_the_tail_and_the_moments(gamma):
+    hs, tp = 4.0, 10.0
+    s = W.jonswap(hs, tp, gamma)
+    m0, m1, m2 = (_grid_and_tail_moment(s, n, hs, tp, gamma) for n in (0, 1, 2))
+    tz, t1 = 2 * math.pi * math.sqrt(m0 / m2), 2 * math.pi * m0 / m1
+    for new in (dataclasses.replace(s, quantity="sea", parameters={}), dataclasses.replace(s)):
+        assert new.tail == s.tail is not None
+        # used to drop the tail: Tz +1.4 % (γ = 3.3), +1.7 % (PM)
+        assert new.tz == pytest.approx(tz, rel=2e-9) and new.t1 == pytest.approx(t1, rel=2e-9)
+    # on a finer grid of the same closed form the tail still applies beyond it: the moments are
+    # those of the closed form from 0 to infinity (the grid's trapezoid error: 4e-11 here)
+    wp = 2 * math.pi / tp
+    fine = np.linspace(0.2 * wp, 5 * wp, 400_001)
+    finer = dataclasses.replace(s, frequency=fine, density=dnv_jonswap_array(fine, hs, tp, gamma))
+    m0, m1, m2 = (closed_form_moment(n, hs, tp, gamma) for n in (0, 1, 2))
+    assert finer.tz == pytest.approx(2 * math.pi * math.sqrt(m0 / m2), rel=2e-9)
+    assert finer.t1 == pytest.approx(2 * math.pi * m0 / m1, rel=2e-9)
+    # and tail=None drops it: the grid alone
+    bare = dataclasses.replace(s, tail=None)
+    assert bare.m0 == pytest.approx(float(np.trapezoid(s.density, s.frequency)), rel=1e-15)
+
+
+def dnv_jonswap_array(w, hs, tp, gamma):
+    """:func:`dnv_jonswap` over an array of ω."""
+    wp = 2 * math.pi / tp
+    pm = 5 / 16 * hs**2 * wp**4 * w**-5 * np.exp(-5 / 4 * (w / wp) ** -4)
+    sigma = np.where(w <= wp, 0.07, 0.09)
+    return (
+        (1 - 0.287 * math.log(gamma)) * pm * gamma ** np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
+    )
+
+
+@pytest.mark.parametrize(
+    ("tail", "match"),
+    [
+        (3.0, r"^tail = 3\.0: must be None or \(C, B\)"),
+        ((1.0,), r"^tail = \(1\.0,\): must be None or \(C, B\)"),
+        ((math.nan, 1.0), r"^tail\[0\] = nan: must be finite"),
+        ((1.0, 0.0), r"^tail = \(1\.0, 0\.0\): C must be >= 0 and B > 0"),
+        ((-1.0, 1.0), r"^tail = \(-1\.0, 1\.0\): C must be >= 0 and B > 0"),
+    ],
+)
+def test_a_bad_tail_is_named(tail, match):
+    with pytest.raises(rm.InvalidArgumentError, match=match):
+        W.Spectrum([0.0, 1.0], [0.0, 1.0], tail=tail)
+
+
+def test_the_tail_is_not_part_of_a_sweep_stores_identity():
+    from rollmotion._store import canonical
+
+    s = W.jonswap(4.0, 10.0, 3.3)
+    assert canonical(s) == canonical(dataclasses.replace(s, tail=None))
+    assert "tail" not in canonical(s)["fields"]

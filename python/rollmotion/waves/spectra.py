@@ -15,12 +15,13 @@ hold the spectrum is flagged with a :class:`~rollmotion.RangeWarning` when it is
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -121,6 +122,13 @@ class Spectrum:
         How it was built (Hs, Tp, γ), for reference; not used in any computation. Names (str)
         to finite numbers (kept as float), strings or bools, so that a sweep store can key on
         them.
+    tail : (float, float), optional
+        (C, B) of the density S(ω) = C·ω⁻⁵·exp(−B·ω⁻⁴) beyond the grid's last frequency
+        (C in m²·s⁻⁴, B in s⁻⁴ for a wave elevation), whose exact integral the moments add
+        (see :meth:`moment`); C >= 0 and B > 0, finite. Set by :func:`pierson_moskowitz` and
+        :func:`jonswap`; kept by ``dataclasses.replace`` (give ``tail=None`` with arrays that do
+        not continue as that form). Not part of a sweep store's identity: what a seaway
+        realises is the grid alone.
 
     Raises
     ------
@@ -128,7 +136,8 @@ class Spectrum:
         Arrays of different lengths, fewer than 2 points, a non-finite or negative value,
         frequencies not strictly increasing, a variance ∫S dω beyond the range of a float,
         ``quantity`` or ``unit`` not a string, ``parameters`` not a mapping of names to
-        finite numbers, strings or bools.
+        finite numbers, strings or bools, a ``tail`` that is not None or a pair (C >= 0,
+        B > 0) of finite numbers.
 
     Notes
     -----
@@ -143,11 +152,10 @@ class Spectrum:
     quantity: str = "wave elevation"
     unit: str = "m²·s/rad"
     parameters: dict[str, float | str | bool] = field(default_factory=dict)
-    # (K, ωp) of the density K·ωp⁴·ω⁻⁵·exp(−5/4·(ωp/ω)⁴) beyond the grid (K = A_γ·5/16·Hs²),
-    # whose integral the moments add; set by the parametric constructors. Not a field: a sweep
-    # store's identity (the fields) stays that of the arrays, which alone decide what is
-    # realised.
-    _tail: ClassVar[tuple[float, float] | None] = None
+    # left out of a sweep store's identity (rollmotion._store.canonical): the arrays alone
+    # decide what is realised
+    tail: tuple[float, float] | None = field(default=None, repr=False,
+                                             metadata={"identity": False})  # fmt: skip
 
     def __post_init__(self) -> None:
         w = finite_array("frequency", self.frequency)
@@ -185,6 +193,7 @@ class Spectrum:
         object.__setattr__(self, "frequency", w)
         object.__setattr__(self, "density", s)
         object.__setattr__(self, "parameters", parameters)
+        object.__setattr__(self, "tail", _checked_tail(self.tail))
 
     # -- constructors --------------------------------------------------------------------------
     @classmethod
@@ -344,29 +353,29 @@ class Spectrum:
     def _log_tail_moment(self, n: float) -> float:
         """The logarithm of the tail's m_n (−inf without a tail), in closed form.
 
-        .. math:: \\ln\\int_{\\omega_c}^\\infty \\omega^n K\\omega_p^4\\omega^{-5}
-                  e^{-\\frac54(\\omega_p/\\omega)^4} d\\omega
-                  = \\ln\\left[\\tfrac{K}{4}\\,(5/4)^{-a}\\,\\omega_p^{\\,n}\\,
-                  \\gamma\\left(a, \\tfrac54(\\omega_p/\\omega_c)^4\\right)\\right],
-                  \\qquad a = 1 - n/4
+        .. math:: \\ln\\int_{\\omega_c}^\\infty \\omega^n C\\omega^{-5} e^{-B\\omega^{-4}}
+                  d\\omega = \\ln\\left[\\tfrac{C}{4}\\, B^{-a}\\,
+                  \\gamma\\left(a, B\\,\\omega_c^{-4}\\right)\\right], \\qquad a = 1 - n/4
 
-        summed in logarithms, so that no Tp or grid overflows it.
+        summed in logarithms, so that no grid end or order overflows it.
         """
-        if self._tail is None:
+        if self.tail is None:
             return -math.inf
-        k, wp = self._tail
+        c, b = self.tail
+        if c == 0.0:
+            return -math.inf
         if n >= 4.0:
             return math.inf
         from scipy.special import gammainc, gammaln
 
         a = 1.0 - n / 4.0
+        log_b = math.log(b)
         with np.errstate(over="ignore", under="ignore"):
-            u = 1.25 * (np.float64(wp) / self.frequency[-1]) ** 4
+            u = np.exp(log_b - 4.0 * math.log(float(self.frequency[-1])))  # B·ωc⁻⁴
         fraction = float(gammainc(a, u))  # the regularised P(a, u) = γ(a, u)/Γ(a)
         if fraction == 0.0:
             return -math.inf
-        return (math.log(0.25 * k) - a * math.log(1.25) + n * math.log(wp) + float(gammaln(a))
-                + math.log(fraction))  # fmt: skip
+        return math.log(0.25 * c) - a * log_b + float(gammaln(a)) + math.log(fraction)
 
     @property
     def m0(self) -> float:
@@ -543,6 +552,28 @@ class Spectrum:
         return spectrum(self, path, ax, **kwargs)
 
 
+def _checked_tail(value: Any) -> tuple[float, float] | None:
+    """``tail``: None, or (C, B) as floats, C >= 0 and B > 0, finite."""
+    if value is None:
+        return None
+    try:
+        items = () if isinstance(value, (str, bytes, Mapping)) else tuple(value)
+    except TypeError:  # not iterable
+        items = ()
+    if len(items) != 2:
+        raise InvalidArgumentError(
+            f"tail = {shown(value)}: must be None or (C, B) of the density C·ω⁻⁵·exp(−B·ω⁻⁴) "
+            "beyond the grid"
+        )
+    c, b = finite_float("tail[0]", items[0]), finite_float("tail[1]", items[1])
+    if not (c >= 0 and b > 0):
+        raise InvalidArgumentError(
+            f"tail = ({shown(c)}, {shown(b)}): C must be >= 0 and B > 0 (the density "
+            "C·ω⁻⁵·exp(−B·ω⁻⁴) beyond the grid)"
+        )
+    return (c, b)
+
+
 def _brief(value: Any) -> str:
     """A parameter's value as a repr shows it: numbers with :g, anything else by its repr."""
     if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
@@ -665,14 +696,23 @@ def _checked_density(density: FloatArray, hs: float, tp: float) -> FloatArray:
 
 
 def _with_tail(spectrum: Spectrum, scale: float, wp: float, *, pm_beyond: bool) -> Spectrum:
-    """``spectrum`` with the tail K·ωp⁴·ω⁻⁵·exp(−5/4·(ωp/ω)⁴) beyond its grid, K =
-    scale·5/16·Hs², when the density beyond the grid is that form (``pm_beyond``).
+    """``spectrum`` with the tail C·ω⁻⁵·exp(−B·ω⁻⁴) beyond its grid, C = scale·5/16·Hs²·ωp⁴ and
+    B = 5/4·ωp⁴, when the density beyond the grid is that form (``pm_beyond``); an error naming
+    hs and tp when C or B is beyond the range of a float (B is for Tp of 6e-77 to 5e77 s).
     """
     if pm_beyond:
-        hs = float(spectrum.parameters["hs"])
-        k = scale * 5.0 / 16.0 * (hs * hs)
-        if 0.0 < k < math.inf:
-            object.__setattr__(spectrum, "_tail", (k, wp))
+        hs, tp = float(spectrum.parameters["hs"]), float(spectrum.parameters["tp"])
+        # products, not **, which raises OverflowError: C or B beyond a float is refused
+        wp4 = (wp * wp) * (wp * wp)
+        c = scale * 5.0 / 16.0 * (hs * hs) * wp4
+        b = 1.25 * wp4
+        if not (_TINY <= c < math.inf and _TINY <= b < math.inf):
+            raise InvalidArgumentError(
+                f"hs = {shown(hs)}, tp = {shown(tp)}: the closed form's tail C·ω⁻⁵·exp(−B·ω⁻⁴) "
+                f"beyond the grid has C = {c:.3g}, B = 5/4·ωp⁴ = {b:.3g}, beyond the range of "
+                "a float (give Hs in m and Tp in s; Tp from 6e-77 to 5e77 s)"
+            )
+        return dataclasses.replace(spectrum, tail=(c, b))
     return spectrum
 
 
