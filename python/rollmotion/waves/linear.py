@@ -297,8 +297,8 @@ def linear_response(model: Any, excitation: Excitation) -> LinearResponse:
     ------
     InvalidArgumentError
         d1 <= 0 or k0 <= 0 (no stationary response), d1 < 1e-10·√k0 (a resonance too narrow
-        for double precision: :data:`MIN_DAMPING_RATIO`), not a RollModel, not an Excitation,
-        or a roll variance beyond the range of a float.
+        for double precision: ``waves.linear.MIN_DAMPING_RATIO``), not a RollModel, not an
+        Excitation, or a roll variance beyond the range of a float.
     """
     model = _model(model)
     excitation = _excitation(excitation)
@@ -491,7 +491,8 @@ def equivalent_linearisation(
     ------
     ConvergenceError
         k_eq <= 0 (the softening restoring has no stationary Gaussian response: the ship
-        capsizes in this sea), d_eq <= 0 or below 1e-10·√k_eq (:data:`MIN_DAMPING_RATIO`), a
+        capsizes in this sea), d_eq <= 0 or below 1e-10·√k_eq
+        (``waves.linear.MIN_DAMPING_RATIO``), a
         Gaussian roll that passes a GZ table's last angle with a probability above 1e-6 (R is
         not known there), or (with ``strict``) no convergence.
     InvalidArgumentError

@@ -75,7 +75,7 @@ def default_frequencies(tp: float, points: int = DEFAULT_POINTS) -> FloatArray:
     tp : float
         The peak period Tp (s), > 0.
     points : int
-        The number of frequencies, from 2 to :data:`MAX_POINTS` (10⁷).
+        The number of frequencies, from 2 to ``waves.spectra.MAX_POINTS`` (10⁷).
 
     Returns
     -------
@@ -88,7 +88,7 @@ def default_frequencies(tp: float, points: int = DEFAULT_POINTS) -> FloatArray:
         ``tp`` not a finite number > 0 (or so small that 2π/tp overflows), ``points`` not an
         integer >= 2.
     OutputTooLargeError
-        ``points`` above :data:`MAX_POINTS`, refused before anything is allocated.
+        ``points`` above ``waves.spectra.MAX_POINTS``, refused before anything is allocated.
     """
     period = finite_float("tp", tp)
     count = integer("points", points, low=2)
