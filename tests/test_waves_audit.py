@@ -754,3 +754,14 @@ def test_the_tail_is_not_part_of_a_sweep_stores_identity():
     s = W.jonswap(4.0, 10.0, 3.3)
     assert canonical(s) == canonical(dataclasses.replace(s, tail=None))
     assert "tail" not in canonical(s)["fields"]
+
+
+def test_excitation_keeps_its_positional_order():
+    # the spectrum's tail is keyword-only: Excitation(w, s, quantity, unit, parameters, wave)
+    # set wave before the tail field was added, and still does
+    wave = W.pierson_moskowitz(4.0, 8.0)
+    grid = np.linspace(0.2, 2.0, 10)
+    e = W.Excitation(grid, np.ones(10), "roll moment", "(rad/s²)²·s/rad", {}, wave)
+    assert e.wave is wave and e.tail is None
+    with pytest.raises(TypeError):
+        W.Spectrum(grid, np.ones(10), "wave elevation", "m²·s/rad", {}, (1.0, 2.0))  # positional

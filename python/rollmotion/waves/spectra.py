@@ -153,8 +153,9 @@ class Spectrum:
     unit: str = "m²·s/rad"
     parameters: dict[str, float | str | bool] = field(default_factory=dict)
     # left out of a sweep store's identity (rollmotion._store.canonical): the arrays alone
-    # decide what is realised
-    tail: tuple[float, float] | None = field(default=None, repr=False,
+    # decide what is realised; keyword-only, so that Excitation's positional `wave` stays where
+    # it was
+    tail: tuple[float, float] | None = field(default=None, repr=False, kw_only=True,
                                              metadata={"identity": False})  # fmt: skip
 
     def __post_init__(self) -> None:
