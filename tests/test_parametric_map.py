@@ -307,7 +307,7 @@ def test_slow_growth_just_above_the_threshold_is_not_steady() -> None:
     lam = _dop853_exponent(a)
     assert 5.9e-5 < lam < 6.4e-5  # upright unstable, e-folding in 16000 s
     with pytest.warns(rm.ConvergenceWarning, match=r"1 of 1 runs changed by less than "
-                      r"steady_rtol between the halves, but upright is unstable there .*: "
+                      r"steady_rtol between the halves, but near the threshold .*: "
                       r"r = 2, a = 0\.0805, x0 = 0\.01 rad: 0\.007556 -> 0\.007577 rad, "
                       r"σ = 5\.5\de-05 1/s, λ = 6\.16e-05 1/s \(σ/λ = 0\.89\d\)"
                       ) as record:  # fmt: skip
@@ -347,3 +347,32 @@ def test_a_settled_roll_near_the_threshold_is_steady_and_matches_dop853() -> Non
     assert m.steady[0, 0]
     t, peaks, _ = _dop853_extremes(a, [0.01, 0.0], 0.0, 6000.0)
     assert m.steady_amplitude[0, 0] == pytest.approx(float(np.max(peaks[t >= 5800.0])), abs=3e-5)
+
+
+def test_slow_decay_just_below_the_threshold_is_not_steady() -> None:
+    # the mirror of the case above (the review's F7): upright stable, λ = -6.3e-5 1/s, and a
+    # roll decaying at λ changes by 0.3 % over the window, so that the halves alone pass it
+    a = 0.0795
+    lam = _dop853_exponent(a)
+    assert -6.6e-5 < lam < -6.0e-5
+    with pytest.warns(rm.ConvergenceWarning, match=r"1 of 1 runs changed by less than "
+                      r"steady_rtol between the halves, but near the threshold .*: "
+                      r"r = 2, a = 0\.0795, x0 = 0\.01 rad: 0\.006321 -> 0\.006301 rad, "
+                      r"σ = -6\.3\de-05 1/s, λ = -6\.3\de-05 1/s"):  # fmt: skip
+        m = rm.parametric_roll(GROWING_SHIP, [2.0], [a], t_end=1500.0, dt=0.05, settle=1400.0)
+    assert not m.steady[0, 0]
+    assert 0 < -m.amplitude_change[0, 0] < 0.01 * m.steady_amplitude[0, 0]
+    # DOP853: the same transient at 1400..1500 s, decaying on at λ (within 5 %) towards upright
+    t, peaks, state = _dop853_extremes(a, [0.01, 0.0], 0.0, 1500.0)
+    early = float(np.max(peaks[t >= 1400.0]))
+    assert m.steady_amplitude[0, 0] == pytest.approx(early, abs=3e-5)
+    t, peaks, _ = _dop853_extremes(a, list(state), 1500.0, 10000.0)
+    late = float(np.max(peaks[t >= 9900.0]))
+    assert late < 0.65 * early
+    assert math.log(late / early) / 8500.0 == pytest.approx(lam, rel=0.05)
+    # a run decayed to within steady_rtol of upright is steady at rest (no Landau test)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        rest = rm.parametric_roll(GROWING_SHIP, [2.0], [0.02], t_end=1500.0, dt=0.05,
+                                  settle=1400.0)  # fmt: skip
+    assert rest.steady[0, 0] and rest.steady_amplitude[0, 0] < 1e-4

@@ -73,7 +73,9 @@ class ParametricRollMap:
         second half) at which max |x| still changes gives |√(1 - σ/λ) - 1| <= ``steady_rtol``
         (Landau's amplitude equation d ln A/dt = λ - β·A², steady at A*² = λ/β, puts max |x|
         at A = A*·√(1 - σ/λ): a roll that grows slowly, just above the threshold, grows at
-        about λ and is not steady however small its change over the window); False where it
+        about λ and is not steady however small its change over the window; so, where upright
+        is stable and max |x| is above ``steady_rtol`` of the disturbance, is a roll decaying
+        at about λ < 0, just below the threshold); False where it
         changed more (still growing or decaying: the amplitude is a transient), where each
         half is shorter than the cell's period (the natural period, two encounter periods and
         the wave periods), or where the run stopped.
@@ -324,12 +326,13 @@ class _Check:
 
     def landau(self, exponent: FloatArray) -> FloatArray:
         """A/A* = √(1 - σ/λ): max|x| over the steady amplitude by Landau's amplitude equation
-        d ln A/dt = λ - β·A² (the normal form of the instability, A*² = λ/β); 0 where σ >= λ
-        (growing as fast as the linear instability), 1 where λ is NaN (not computed).
+        d ln A/dt = λ - β·A² (the normal form of the instability, A*² = λ/β); 0 where σ/λ >= 1
+        (changing as fast as the linearised upright: growing where it is unstable, decaying
+        where it is stable, with no steady roll to settle on), 1 where λ is NaN (not tested).
         """
-        with np.errstate(invalid="ignore"):
+        with np.errstate(invalid="ignore", divide="ignore"):
             ratio = np.sqrt(np.maximum(1.0 - self.growth / exponent, 0.0))
-        return np.asarray(np.where(np.isnan(exponent), 1.0, ratio))
+        return np.asarray(np.where(np.isnan(exponent) | (exponent == 0), 1.0, ratio))
 
     def _named(self, runs: NDArray[np.intp], cells: tuple[FloatArray, ...],
                order: FloatArray, extra: FloatArray | None = None) -> str:  # fmt: skip
@@ -386,13 +389,15 @@ class _Check:
             order = np.abs(self.landau(exponent) - 1.0)
             parts.append(
                 f"{runs.size} of {total} runs changed by less than steady_rtol between the "
-                "halves, but upright is unstable there (Floquet exponent λ > 0) and max|x| "
+                "halves, but near the threshold (upright unstable, Floquet exponent λ > 0, or "
+                "stable, λ < 0, with a roll above steady_rtol of the disturbance) max|x| "
                 f"still changes at a rate σ = ln(max|x| over {middle:g}..{t_end:g} s / over "
                 f"{settle:g}..{middle:g} s)/{t_end - middle:.4g} s that puts it more than "
                 "steady_rtol from the steady amplitude A* by Landau's amplitude equation "
                 "d ln A/dt = λ - β·A² (A/A* = √(1 - σ/λ)): "
                 + self._named(runs, cells, order, exponent)
-                + " (raise t_end and settle: near the threshold the roll settles at a rate 2λ)"
+                + " (raise t_end and settle: near the threshold a roll settles or decays at a "
+                "rate of the order of |λ|)"
             )
         if short.any():
             halves = (f"each half of t = {settle:g}..{t_end:g} s lasts {self.window:.4g} s"
@@ -412,17 +417,22 @@ class _Check:
 def _upright_exponents(lin: Linearisation, check: _Check, settled: NDArray[np.bool_],
                        ratio: FloatArray, amplitude: FloatArray,
                        dt: float) -> FloatArray:  # fmt: skip
-    """λ (1/s) of each run that passed the halves from a motion (max|x| > 0), where upright is
-    unstable; NaN elsewhere (runs laid out disturbance-major over the amplitude-major cells).
+    """λ (1/s) of each run that passed the halves from a motion, where upright is unstable, or
+    stable with a roll above steady_rtol of the disturbance (a slow decay just below the
+    threshold passes the halves as well as a slow growth above it; a run decayed to within
+    steady_rtol of upright is steady at rest); NaN elsewhere (runs laid out disturbance-major
+    over the amplitude-major cells).
     """
     exponent = np.full(settled.size, np.nan)
+    rolling = np.maximum(check.first, check.second) > check.rtol * check.disturbance
     runs = np.flatnonzero(settled & (check.first > 0))
     if runs.size == 0:
         return exponent
     cells, which = np.unique(runs % (amplitude.size * ratio.size), return_inverse=True)
     rows, columns = np.divmod(cells, ratio.size)
     lam, unstable = upright_exponents(lin, ratio[columns], amplitude[rows], dt)
-    exponent[runs] = np.where(unstable, lam, np.nan)[which.ravel()]
+    tested = np.where(unstable, lam, np.where(lam < 0, lam, np.nan))[which.ravel()]
+    exponent[runs] = np.where(unstable[which.ravel()] | rolling[runs], tested, np.nan)
     return exponent
 
 
@@ -465,7 +475,10 @@ def parametric_roll(
     d ln A/dt = λ - β·A² (the normal form of the instability near its threshold). Just above
     the threshold λ is small and a roll growing at it changes by less than ``steady_rtol``
     over any short window: this test still refuses it (σ ≈ λ), and accepts it once settled
-    (σ ≈ 0; it settles at a rate of about 2λ). σ is measured from the two maxima, so within
+    (σ ≈ 0; it settles at a rate of about 2λ). The same test applies where upright is stable
+    (λ < 0) and max |x| is above ``steady_rtol`` of the disturbance: just below the threshold a
+    roll decaying at about λ passes the halves as well (σ/λ ≈ 1: refused), while a steady roll
+    of a subcritical branch does not change (σ ≈ 0). σ is measured from the two maxima, so within
     about (the period)/(the half) of itself, and to the rounding of max |x| at the step times
     ((ω·dt)²/8 of it): very near the threshold a settled roll may need a longer window to
     pass. With a wave moment the forced roll dilutes σ (a parametric roll still small beside
@@ -497,7 +510,8 @@ def parametric_roll(
     steady_rtol : float
         The tolerance of the steadiness check (-), > 0: the change of max |x| between the two
         halves of the measured part, relative to the larger or to the disturbance, and (where
-        upright is unstable) Landau's distance |√(1 - σ/λ) - 1| from the steady amplitude.
+        upright is unstable, or stable with a roll above it of the disturbance) Landau's
+        distance |√(1 - σ/λ) - 1| from the steady amplitude.
     threads : int, optional
         Threads of the kernel.
     progress : bool, optional
