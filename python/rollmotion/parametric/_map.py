@@ -431,8 +431,8 @@ def _upright_exponents(lin: Linearisation, check: _Check, settled: NDArray[np.bo
     cells, which = np.unique(runs % (amplitude.size * ratio.size), return_inverse=True)
     rows, columns = np.divmod(cells, ratio.size)
     lam, unstable = upright_exponents(lin, ratio[columns], amplitude[rows], dt)
-    tested = np.where(unstable, lam, np.where(lam < 0, lam, np.nan))[which.ravel()]
-    exponent[runs] = np.where(unstable[which.ravel()] | rolling[runs], tested, np.nan)
+    lam, unstable = lam[which.ravel()], unstable[which.ravel()]
+    exponent[runs] = np.where(unstable | (rolling[runs] & (lam < 0)), lam, np.nan)
     return exponent
 
 

@@ -63,7 +63,7 @@ def unstable_bands(model: RollModel, lo: float, hi: float) -> tuple[list[Band], 
     the number of frequencies looked at, and the largest |ρ| found (at most 1 where none);
     only the part within ``LOWEST``..``HIGHEST``·ω0 is looked at (none: ([], 0, 0.0)).
     """
-    from ..parametric import stability_chart
+    from ..parametric import linearisation, stability_chart
 
     par = model.parametric
     assert par is not None
@@ -71,10 +71,8 @@ def unstable_bands(model: RollModel, lo: float, hi: float) -> tuple[list[Band], 
     if not w0 > 0:  # R0'(0) <= 0: no tongues about an upright state that is not stable
         return [], 0, 0.0
     amplitude = abs(float(par.amplitude))
-    k0 = w0 * w0
-    r1 = getattr(par, "restoring", None)
-    k1 = k0 if r1 is None else float(r1.moment(np.array([1e-6]))[0] / 1e-6)
-    h = amplitude * abs(k1) / k0
+    lin = linearisation(model)  # the chart's own k0, k1 and d1
+    h = amplitude * abs(lin.k1_per_amplitude) / lin.k0
     lo, hi = max(lo, LOWEST * w0), min(hi, HIGHEST * w0)
     if not lo < hi:
         return [], 0, 0.0
@@ -87,8 +85,7 @@ def unstable_bands(model: RollModel, lo: float, hi: float) -> tuple[list[Band], 
         return np.asarray(chart.multipliers[0, :, 0])
 
     rho = largest(grid)
-    d1 = float(model.damping.linear)
-    grid, rho, refined = _refine(grid, rho, d1, largest)
+    grid, rho, refined = _refine(grid, rho, lin.d1, largest)
     bands = [_edges(band, largest) for band in _bands(grid, rho)]
     return bands, count + refined + _SUB * _ROUNDS * 2 * len(bands), float(np.max(np.abs(rho)))
 

@@ -468,7 +468,8 @@ def repeat_peak(
     every = int(min(duration / dtau, 2.0**62)) + 1
     lags = min(every, max(2, REPEAT_WORK // max(n, 64)))  # few components: the per-lag work counts
     block = max(1, min(_LAG_BLOCK, math.isqrt(lags - 1) + 1))
-    chunk = max(1, min(n, _OFFSET_VALUES // block))
+    # components at a time: offsets within _OFFSET_VALUES, products within _PRODUCT_VALUES
+    chunk = max(1, min(n, _OFFSET_VALUES // block, _PRODUCT_VALUES // block))
     parts = [slice(c, min(c + chunk, n)) for c in range(0, n, chunk)]
     offset_lags = np.arange(block) * dtau
 
@@ -485,17 +486,14 @@ def repeat_peak(
         rho = np.zeros((b1 - b0, block))
         for part in parts:
             cos_offsets, sin_offsets = kept if kept is not None else offsets(part)
-            # products of M·K·block < _PRODUCT_VALUES: K components at a time
-            k = max(1, min(part.stop - part.start, _PRODUCT_VALUES // block))
-            starts = max(1, _PRODUCT_VALUES // (k * block))
-            for c in range(0, part.stop - part.start, k):
-                wp = w[part][c : c + k]
-                wt = weights[part][c : c + k]
-                co, so = cos_offsets[c : c + k], sin_offsets[c : c + k]
-                for j0 in range(b0, b1, starts):
-                    j1 = min(j0 + starts, b1)
-                    phase = np.multiply.outer(np.arange(j0, j1) * (block * dtau), wp)
-                    rho[j0 - b0 : j1 - b0] += (np.cos(phase) * wt) @ co - (np.sin(phase) * wt) @ so
+            wp, wt = w[part], weights[part]
+            starts = max(1, _PRODUCT_VALUES // (len(wp) * block))  # M·K·block < the threshold
+            for j0 in range(b0, b1, starts):
+                j1 = min(j0 + starts, b1)
+                phase = np.multiply.outer(np.arange(j0, j1) * (block * dtau), wp)
+                rho[j0 - b0 : j1 - b0] += (np.cos(phase) * wt) @ cos_offsets - (
+                    np.sin(phase) * wt
+                ) @ sin_offsets
         base = b0 * block
         flat = rho.ravel()[: lags - base]
         if first < 0:
