@@ -6,6 +6,10 @@ records that do not repeat, bad input."""
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
+import textwrap
 
 import numpy as np
 import pytest
@@ -100,6 +104,55 @@ def test_components_beyond_the_address_space_are_a_memory_error():
     with pytest.raises(MemoryError, match=r"components = 1125899906842624: .* not be allocated"):
         rm.waves.draw_components(excitation(), seed=1, index=0, components=2**50,
                                  max_bytes=2**64 - 1)  # fmt: skip
+
+
+def _in_a_child(body: str) -> str:
+    """Runs ``body`` in a fresh interpreter (it changes the process's limits or gets SIGINT)."""
+    code = "import resource, os, signal, threading, rollmotion as rm\n" + textwrap.dedent(body)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120, env=os.environ | {"OPENBLAS_NUM_THREADS": "1"})  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="RLIMIT_AS is Linux's")
+def test_components_refused_by_the_allocator_write_nothing_first():
+    # three arrays of 0.96 GB under a 2.5 GB address space: the third is refused. The first two
+    # were written before (peak 1.86 GB); now all are reserved first and nothing is touched
+    out = _in_a_child("""
+        sea = rm.waves.beam_sea(rm.waves.jonswap(4.0, 10.0, 3.3),
+                                rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25)))
+        resource.setrlimit(resource.RLIMIT_AS, (2_500_000_000, 2_500_000_000))
+        try:
+            rm.waves.realisations(sea, seed=1, first=0, count=120_000, components=1000,
+                                  max_bytes=2**62)
+        except MemoryError as err:
+            print(err)
+        print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+    """)
+    message, peak_kib = out.splitlines()
+    assert message.startswith("count = 120000, components = 1000: the components (9.6000e8 bytes")
+    assert int(peak_kib) < 400_000
+
+
+def test_drawing_components_stops_at_ctrl_c():
+    # 4e7 components (0.96 GB, about 2 s) with SIGINT after 0.1 s: the draw releases the
+    # interpreter and checks for signals between blocks of 2**20 components, so it stops early
+    # (before, it held the interpreter and filled everything)
+    out = _in_a_child("""
+        sea = rm.waves.beam_sea(rm.waves.jonswap(4.0, 10.0, 3.3),
+                                rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25)))
+        threading.Timer(0.1, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        try:
+            rm.waves.realisations(sea, seed=1, first=0, count=400_000, components=100)
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted")
+        print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+    """)
+    status, peak_kib = out.splitlines()
+    assert status == "interrupted"
+    assert int(peak_kib) < 700_000
 
 
 def test_fixed_by_seed_and_index_alone():

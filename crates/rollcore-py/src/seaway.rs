@@ -22,6 +22,9 @@ pub struct CoreSeaway {
     pub inner: Seaway,
 }
 
+/// Components drawn between two checks for Ctrl-C in [`CoreSeaway::components`].
+const COMPONENTS_PER_BLOCK: usize = 1 << 20;
+
 /// (amplitude, frequency, phase), each an array of shape (count, N).
 type ComponentArrays<'py> = (
     Bound<'py, PyArray2<f64>>,
@@ -57,7 +60,7 @@ impl CoreSeaway {
     }
 
     /// The components of realisations `first..first + count`: arrays (count, N) of amplitude,
-    /// frequency and phase.
+    /// frequency and phase, drawn with the interpreter released and interruptible between blocks.
     fn components<'py>(
         &self,
         py: Python<'py>,
@@ -65,17 +68,27 @@ impl CoreSeaway {
         count: usize,
     ) -> PyResult<ComponentArrays<'py>> {
         let n = self.inner.components();
-        let mut a = zeros(count, n)?;
-        let mut w = zeros(count, n)?;
-        let mut p = zeros(count, n)?;
+        // All four buffers are reserved before any is written: a refusal then costs no memory.
+        let mut a = reserved(count, n)?;
+        let mut w = reserved(count, n)?;
+        let mut p = reserved(count, n)?;
         let mut one = Vec::new();
         one.try_reserve_exact(n).map_err(|_| out_of_memory(1, n))?;
         one.resize(n, rollcore::seaway::Component::default());
-        for j in 0..count {
-            self.inner.realisation_into(first + j as u64, &mut one);
-            for (k, c) in one.iter().enumerate() {
-                (a[j * n + k], w[j * n + k], p[j * n + k]) = (c.amplitude, c.frequency, c.phase);
-            }
+        let block = (COMPONENTS_PER_BLOCK / n.max(1)).max(1);
+        let mut j = 0;
+        while j < count {
+            let rows = block.min(count - j);
+            py.detach(|| {
+                for row in j..j + rows {
+                    self.inner.realisation_into(first + row as u64, &mut one);
+                    a.extend(one.iter().map(|c| c.amplitude));
+                    w.extend(one.iter().map(|c| c.frequency));
+                    p.extend(one.iter().map(|c| c.phase));
+                }
+            });
+            py.check_signals()?;
+            j += rows;
         }
         let shape = |v: Vec<f64>| -> PyResult<Bound<'py, PyArray2<f64>>> {
             numpy::PyArray1::from_vec(py, v).reshape([count, n])
@@ -237,9 +250,11 @@ pub fn seaway_sweep_py<'py>(
     Ok(out)
 }
 
-/// `count · n` zeros, or a `MemoryError` naming the sizes when the machine cannot hold them (a
-/// plain `vec!` would abort the interpreter).
-fn zeros(count: usize, n: usize) -> PyResult<Vec<f64>> {
+/// An empty vector with room for `count · n` values, or a `MemoryError` naming the sizes when the
+/// allocator refuses them (a plain `vec!` would abort the interpreter). Under the operating
+/// system's overcommit a granted reservation can still fail when written; the caller's
+/// `max_bytes` is the bound that holds everywhere.
+fn reserved(count: usize, n: usize) -> PyResult<Vec<f64>> {
     let len = count
         .checked_mul(n)
         .ok_or_else(|| out_of_memory(count, n))?;
@@ -247,7 +262,6 @@ fn zeros(count: usize, n: usize) -> PyResult<Vec<f64>> {
     values
         .try_reserve_exact(len)
         .map_err(|_| out_of_memory(count, n))?;
-    values.resize(len, 0.0);
     Ok(values)
 }
 

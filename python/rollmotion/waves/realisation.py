@@ -234,6 +234,16 @@ def realisations(
     OutputTooLargeError
         Arrays beyond ``max_bytes``, refused before anything is allocated; the message names
         ``count`` and ``components`` and gives the size.
+    MemoryError
+        Arrays within ``max_bytes`` that the allocator refuses; all three are reserved before
+        any is written, so a refusal costs no memory. Under the operating system's overcommit a
+        granted reservation can still run out when written: ``max_bytes`` is the bound that
+        holds everywhere.
+
+    Notes
+    -----
+    The components are drawn with the interpreter released, and Ctrl-C stops the draw between
+    blocks of 2²⁰ components.
     """
     excitation = _check_excitation(excitation)
     n = DEFAULT_COMPONENTS if components is None else positive_int("components", components)
@@ -286,6 +296,8 @@ def draw_components(
     OutputTooLargeError
         Arrays beyond ``max_bytes`` (N above 89 million by default), refused before anything is
         allocated.
+    MemoryError
+        Arrays within ``max_bytes`` that the allocator refuses (see :func:`realisations`).
     """
     a, w, p = realisations(excitation, seed=seed, first=index_value(index), count=1,
                            components=components, amplitudes=amplitudes,
