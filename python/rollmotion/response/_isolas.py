@@ -4,6 +4,20 @@ explain is solved on the full balance and, where it is new, the branch through i
 (an isola, which continuation from the range's ends never reaches: damping weak at
 intermediate speeds, or an asymmetric restoring, make them).
 
+The frequencies looked at are a geometric grid over the range and the frequencies where the
+first-harmonic balance's ridge dips below zero away from the main resonance. With the
+equivalent stiffness k(A) and damping d(A, W) of ``_describing``, the balance
+
+.. math::
+
+    F(A, W) = A\\,\\bigl|k(A) - W^2 + i\\,W\\,d(A, W)\\bigr| - M
+
+is smallest over W near W_r(A)^2 = k(A) - d^2/2 (exactly there for a d independent of W). A
+closed curve F = 0 (a first-harmonic isola) encloses amplitudes where F(A, W_r(A)) < 0 apart
+from the small ones of the main resonance, so each local minimum of F(A, W_r(A)) along A that
+is below zero gives the frequency W_r of a response the grid may step over, however narrow the
+isola is in W (it is found where its amplitudes span about one step of the amplitude grid).
+
 Everything here works in the base frequency ω of the balance.
 """
 
@@ -17,9 +31,9 @@ from numpy.typing import NDArray
 from ._assemble import solutions_at
 from ._balance import Balance
 from ._continuation import newton_at
-from ._describing import response_guesses
+from ._describing import _PHASES, SEARCHED, response_guesses
 
-__all__ = ["GRID", "find_isolas"]
+__all__ = ["GRID", "find_isolas", "ridge_frequencies"]
 
 FloatArray = NDArray[np.float64]
 Branches = list[list[FloatArray]]
@@ -30,6 +44,50 @@ GRID = 96
 _EXPLAINED = 0.15
 #: Newton iterations from a first-harmonic guess.
 _ITERATIONS = 10
+#: Amplitudes (geometric, up to the searched limit) on which the ridge F(A, W_r(A)) is sampled.
+_RIDGE = 480
+
+
+def ridge_frequencies(balance: Balance, lo: float, hi: float, top: float) -> FloatArray:
+    """The base frequencies ω in (lo, hi) (rad/s) of the local minima along A of the
+    first-harmonic ridge F(A, W_r(A)) that are below zero, at amplitudes A up to
+    ``SEARCHED``·``top`` rad (W = p·ω, p the wave moment's harmonic); the minimum's position
+    is refined by a parabola through its neighbours. Empty without a wave moment.
+    """
+    terms = balance.terms
+    m = abs(terms.forcing_amplitude)
+    p = terms.forcing_harmonic
+    if m == 0.0 or not top > 0:
+        return np.empty(0)
+    c1 = abs(float(terms.restoring_slope(np.zeros(1))[0]))
+    wave = p * hi
+    d1 = abs(float(terms.damping_slope(np.zeros(1))[0]))
+    smallest = 0.05 * m / (c1 + wave * wave + d1 * wave + 1e-300)
+    amplitude = np.geomspace(min(smallest, 0.5 * SEARCHED * top), SEARCHED * top, _RIDGE)
+    theta = 2.0 * np.pi * (np.arange(_PHASES) + 0.5) / _PHASES
+    cos, sin = np.cos(theta), np.sin(theta)
+
+    def damping(w: FloatArray) -> FloatArray:
+        speed = (amplitude * w)[:, None]
+        return np.asarray(2.0 * np.mean(terms.damping(speed * sin) * sin, axis=1) / speed[:, 0])
+
+    with np.errstate(all="ignore"):  # beyond a table, overflowing or k <= 0: no ridge there
+        stiffness = 2.0 * np.mean(terms.restoring(amplitude[:, None] * cos) * cos, axis=1)
+        stiffness /= amplitude
+        w = np.sqrt(stiffness)
+        w = np.sqrt(stiffness - 0.5 * damping(w) ** 2)
+        f = amplitude * np.abs(stiffness - w * w + 1j * w * damping(w)) - m
+    j = np.arange(1, len(f) - 1)
+    before, here, after = f[j - 1], f[j], f[j + 1]
+    with np.errstate(invalid="ignore"):
+        local = (here <= before) & (here < after) & np.isfinite(before + here + after)
+    j, before, here, after = j[local], before[local], here[local], after[local]
+    curvature = before - 2.0 * here + after
+    with np.errstate(all="ignore"):
+        shift = np.where(curvature > 0, 0.5 * (before - after) / curvature, 0.0)
+        lowest = here - 0.125 * (after - before) ** 2 / np.where(curvature > 0, curvature, np.inf)
+    at = np.interp(j[lowest < 0.0] + shift[lowest < 0.0], np.arange(len(w)), w) / p
+    return np.asarray(at[np.isfinite(at) & (at > lo) & (at < hi)])
 
 
 def _crossings(balance: Balance, branches: Branches, w: FloatArray) -> list[list[float]]:
@@ -59,14 +117,16 @@ def find_isolas(
 ) -> None:
     """Adds to ``found`` the branches through the responses at ``GRID`` frequencies inside the
     range ``band = (lo, hi, top)`` (base frequencies, rad/s; responses up to max |x| = top rad)
-    that the first-harmonic balance has and the traced branches do not explain
+    and at its ``ridge_frequencies``, that the first-harmonic balance has and the traced
+    branches do not explain
     (``along(c, ω)`` follows the branch through a solution). Where Newton's method does not
     converge from such a response nothing is said: the first-harmonic balance is a few per
     cent off near the folds, where it has responses the full balance has not.
     """
     branches, folds = found
     lo, hi, top = band
-    w = np.geomspace(lo, hi, GRID + 2)[1:-1]
+    w = np.unique(np.concatenate([np.geomspace(lo, hi, GRID + 2)[1:-1],
+                                  ridge_frequencies(balance, lo, hi, top)]))  # fmt: skip
     guesses = response_guesses(balance, w, top)
     crossed = _crossings(balance, branches, w)
     for k, (wk, roots) in enumerate(zip(w, guesses)):
