@@ -376,3 +376,70 @@ def test_slow_decay_just_below_the_threshold_is_not_steady() -> None:
         rest = rm.parametric_roll(GROWING_SHIP, [2.0], [0.02], t_end=1500.0, dt=0.05,
                                   settle=1400.0)  # fmt: skip
     assert rest.steady[0, 0] and rest.steady_amplitude[0, 0] < 1e-4
+
+
+# --- Landau's test with quadratic damping (review 19, F6): A/A* = 1 - σ/λ, not √(1 - σ/λ) ---
+QUADRATIC_SHIP = rm.RollModel(rm.Damping(linear=0.005, quadratic=0.1), rm.Restoring(c1=0.25))
+
+
+def _dop853_periodic_roll(a: float, we: float, y0: list[float], t_settle: float) -> float:
+    """max |x| (rad) of the stable roll at two encounter periods of
+    x'' + 0.005x' + 0.1|x'|x' + 0.25(1 + a cos(we·t))x = 0: DOP853 (rtol 1e-10) from y0 to
+    t_settle, then the fixed point of the period map (DOP853 at rtol 1e-12, scipy's fsolve),
+    its extremes at the events x' = 0."""
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import fsolve
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        x, v = y
+        return [v, -0.005 * v - 0.1 * abs(v) * v - 0.25 * x * (1 + a * math.cos(we * t))]
+
+    opts = {"method": "DOP853", "rtol": 1e-12, "atol": 1e-14}
+    period = 4 * math.pi / we
+    t0 = math.ceil(t_settle / period) * period
+    start = solve_ivp(rhs, (0.0, t0), y0, method="DOP853", rtol=1e-10, atol=1e-13).y[:, -1]
+
+    def gap(y: np.ndarray) -> np.ndarray:
+        return solve_ivp(rhs, (0.0, period), y, **opts).y[:, -1] - y
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # "not making good progress" at 1e-14
+        orbit = fsolve(gap, start, xtol=1e-12)
+    assert np.max(np.abs(gap(orbit))) < 1e-12
+    extremes = solve_ivp(rhs, (0.0, period), orbit, events=lambda t, y: float(y[1]), **opts)
+    return float(np.max(np.abs(extremes.y_events[0][:, 0])))
+
+
+def test_landau_with_quadratic_damping_refuses_a_roll_still_growing_beyond_rtol() -> None:
+    # λ = 1.25e-3 1/s; at 4400..4900 s the roll grows at σ = 0.017·λ: 1.6 % below A*, which the
+    # cubic law's √(1 - σ/λ) put at 0.8 % (passed, without a warning)
+    star = _dop853_periodic_roll(0.03, 1.0, [0.01, 0.0], 3000.0)
+    assert star == pytest.approx(0.058903, abs=1e-6)
+    with pytest.warns(rm.ConvergenceWarning, match=r"1 of 1 runs changed by less than "
+                      r"steady_rtol between the halves, but near the threshold .*: "
+                      r"r = 2, a = 0\.03, x0 = 0\.01 rad: .*σ/λ = 0\.01\d"):  # fmt: skip
+        m = rm.parametric_roll(QUADRATIC_SHIP, [2.0], [0.03], x0=0.01, t_end=4900.0, dt=0.05,
+                               settle=4400.0)  # fmt: skip
+    assert not m.steady[0, 0]
+    assert m.steady_amplitude[0, 0] < 0.99 * star  # more than steady_rtol off: rightly refused
+    # a long map settles on it (RK4 at the step times: within (ω·dt)²/8·A* = 2e-5 rad)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        long = rm.parametric_roll(QUADRATIC_SHIP, [2.0], [0.03], x0=0.01, t_end=30000.0,
+                                  dt=0.05, settle=29500.0)  # fmt: skip
+    assert long.steady[0, 0]
+    assert long.steady_amplitude[0, 0] == pytest.approx(star, abs=2e-5)
+
+
+def test_landau_refuses_a_decay_towards_the_steady_roll_beyond_rtol() -> None:
+    # from 0.3 rad the roll decays towards A*; max|x| is at the start of the first half, where
+    # it is 1.33 % above A*, while |σ/λ| = 0.8 % (the mean rate over a half of λh = 1.1)
+    star = _dop853_periodic_roll(0.088, 0.98, [0.3, 0.0], 1000.0)
+    assert star == pytest.approx(0.108157, abs=1e-6)
+    with pytest.warns(rm.ConvergenceWarning, match=r"1 of 1 runs changed by less than "
+                      r"steady_rtol between the halves, but near the threshold .*: "
+                      r"r = 1\.96, a = 0\.088, x0 = 0\.3 rad: .*σ/λ = -0\.008\d"):  # fmt: skip
+        m = rm.parametric_roll(QUADRATIC_SHIP, [1.96], [0.088], x0=0.3, t_end=3000.0, dt=0.05,
+                               settle=2000.0)  # fmt: skip
+    assert not m.steady[0, 0]
+    assert m.steady_amplitude[0, 0] > 1.01 * star

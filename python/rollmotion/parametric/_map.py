@@ -70,10 +70,14 @@ class ParametricRollMap:
         √(x0² + (v0/ω0)²) (so a motion that dies out counts as settled once its change is
         that small), and, where upright is unstable (Floquet exponent λ > 0 of the linearised
         cell, as :func:`rollmotion.stability_chart`), the rate σ = ln(second/first)/(the
-        second half) at which max |x| still changes gives |√(1 - σ/λ) - 1| <= ``steady_rtol``
-        (Landau's amplitude equation d ln A/dt = λ - β·A², steady at A*² = λ/β, puts max |x|
-        at A = A*·√(1 - σ/λ): a roll that grows slowly, just above the threshold, grows at
-        about λ and is not steady however small its change over the window; so, where upright
+        second half h) at which max |x| still changes gives |σ/λ| <= ``steady_rtol``, or
+        |σ/λ|·λh/(1 - e^(-λh)) where it decays towards the steady roll (Landau's amplitude
+        equation d ln A/dt = λ - β·A^n, steady at A*^n = λ/β, puts max |x| at
+        A = A*·(1 - σ/λ)^(1/n), within |σ/λ| of A* for any saturation n >= 1: n = 1 for
+        quadratic damping, where the bound is reached, n = 2 for a cubic restoring; a decay's
+        max |x| is at the start of the first half, farther off; a roll that grows slowly,
+        just above the threshold, grows at about λ and is not steady however small its
+        change over the window; so, where upright
         is stable and max |x| is above ``steady_rtol`` of the disturbance, is a roll decaying
         at about λ < 0, just below the threshold); False where it
         changed more (still growing or decaying: the amplitude is a transient), where each
@@ -325,14 +329,26 @@ class _Check:
             return np.asarray(np.log(self.second / self.first) / (self.times[2] - self.times[1]))
 
     def landau(self, exponent: FloatArray) -> FloatArray:
-        """A/A* = √(1 - σ/λ): max|x| over the steady amplitude by Landau's amplitude equation
-        d ln A/dt = λ - β·A² (the normal form of the instability, A*² = λ/β); 0 where σ/λ >= 1
-        (changing as fast as the linearised upright: growing where it is unstable, decaying
-        where it is stable, with no steady roll to settle on), 1 where λ is NaN (not tested).
+        """A bound on the distance |A/A* - 1| of max|x| from the steady amplitude A* by
+        Landau's amplitude equation d ln A/dt = λ - β·A^n (the normal form of the instability,
+        A*^n = λ/β), whatever saturates the growth (n >= 1): |σ/λ|, and, where upright is
+        unstable and max|x| decays towards A* (σ/λ < 0), |σ/λ|·λh/(1 - e^(-λh)), h the second
+        half. A/A* = (1 - σ/λ)^(1/n) at the rate σ, and |(1 - s)^(1/n) - 1| <= |s| for
+        n >= 1, with equality at n = 1 (quadratic damping d2·|v|·v, or a GZ table's x·|x|
+        term; n = 2 for a cubic restoring or damping). Near A* the distance relaxes as
+        e^(-nλt): σ is the mean rate from the start of one half to the start of the other,
+        max|x| of a decay is at the start of the first half, and so it is λh/(1 - e^(-nλh))
+        times farther than σ/λ says (of a growth, at the end of the second half: nearer).
+        >= 1 where max|x| changes as fast as the linearised upright (growing where it is
+        unstable, decaying where it is stable, with no steady roll to settle on); 0 where λ is
+        NaN (not tested).
         """
-        with np.errstate(invalid="ignore", divide="ignore"):
-            ratio = np.sqrt(np.maximum(1.0 - self.growth / exponent, 0.0))
-        return np.asarray(np.where(np.isnan(exponent) | (exponent == 0), 1.0, ratio))
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            ratio = self.growth / exponent
+            lag = exponent * (self.times[2] - self.times[1])
+            window = np.where((exponent > 0) & (ratio < 0), lag / -np.expm1(-lag), 1.0)
+            distance = np.abs(ratio) * window
+        return np.asarray(np.where(np.isnan(exponent) | (exponent == 0), 0.0, distance))
 
     def _named(self, runs: NDArray[np.intp], cells: tuple[FloatArray, ...],
                order: FloatArray, extra: FloatArray | None = None) -> str:  # fmt: skip
@@ -386,7 +402,7 @@ class _Check:
             )
         if slow.any():
             runs = np.flatnonzero(slow)
-            order = np.abs(self.landau(exponent) - 1.0)
+            order = self.landau(exponent)
             parts.append(
                 f"{runs.size} of {total} runs changed by less than steady_rtol between the "
                 "halves, but near the threshold (upright unstable, Floquet exponent λ > 0, or "
@@ -394,7 +410,8 @@ class _Check:
                 f"still changes at a rate σ = ln(max|x| over {middle:g}..{t_end:g} s / over "
                 f"{settle:g}..{middle:g} s)/{t_end - middle:.4g} s that puts it more than "
                 "steady_rtol from the steady amplitude A* by Landau's amplitude equation "
-                "d ln A/dt = λ - β·A² (A/A* = √(1 - σ/λ)): "
+                "d ln A/dt = λ - β·A^n (|A/A* - 1| <= |σ/λ| for n >= 1, = for quadratic "
+                "damping; a decay towards A* λh/(1 - e^(-λh)) times that, h the half): "
                 + self._named(runs, cells, order, exponent)
                 + " (raise t_end and settle: near the threshold a roll settles or decays at a "
                 "rate of the order of |λ|)"
@@ -470,9 +487,15 @@ def parametric_roll(
     the wave periods. Where upright is unstable (the Floquet exponent λ of the cell's
     linearisation, from the monodromies of :func:`rollmotion.stability_chart` at a relative
     error of about 1e-8 per period, > 0), the growth rate σ = ln(second/first)/(the second
-    half) of max |x| must also be small beside λ: |√(1 - σ/λ) - 1| <= ``steady_rtol``, the
-    distance of max |x| from the steady amplitude by Landau's amplitude equation
-    d ln A/dt = λ - β·A² (the normal form of the instability near its threshold). Just above
+    half h) of max |x| must also be small beside λ: |σ/λ| <= ``steady_rtol``, a bound on the
+    distance of max |x| from the steady amplitude A* by Landau's amplitude equation
+    d ln A/dt = λ - β·A^n (the normal form of the instability near its threshold), which puts
+    max |x| at A*·(1 - σ/λ)^(1/n): the bound holds for every n >= 1 and is reached at n = 1,
+    the saturation by quadratic damping d2·|v|·v (a cubic restoring or damping has n = 2,
+    A/A* ≈ 1 - σ/(2λ), and the test then asks for twice the accuracy). A roll decaying
+    towards A* (σ/λ < 0) has its max |x| at the start of the first half, where it was
+    λh/(1 - e^(-λh)) times farther off (it relaxes as e^(-nλt)): the distance is |σ/λ| times
+    that. Just above
     the threshold λ is small and a roll growing at it changes by less than ``steady_rtol``
     over any short window: this test still refuses it (σ ≈ λ), and accepts it once settled
     (σ ≈ 0; it settles at a rate of about 2λ). The same test applies where upright is stable
@@ -510,8 +533,9 @@ def parametric_roll(
     steady_rtol : float
         The tolerance of the steadiness check (-), > 0: the change of max |x| between the two
         halves of the measured part, relative to the larger or to the disturbance, and (where
-        upright is unstable, or stable with a roll above it of the disturbance) Landau's
-        distance |√(1 - σ/λ) - 1| from the steady amplitude.
+        upright is unstable, or stable with a roll above it of the disturbance) the bound
+        |σ/λ| (times λh/(1 - e^(-λh)) for a decay towards it) on the distance from the steady
+        amplitude by Landau's amplitude equation.
     threads : int, optional
         Threads of the kernel.
     progress : bool, optional
@@ -590,7 +614,7 @@ def parametric_roll(
     completed = status == 0
     settled = check.settled(completed)
     exponent = _upright_exponents(lin, check, settled, ratio, amp, dt)
-    steady = settled & (np.abs(check.landau(exponent) - 1.0) <= rtol)
+    steady = settled & (check.landau(exponent) <= rtol)
     check.warn(completed, settled, steady, exponent, (r.ravel(), a.ravel(), x0s[d].ravel()))
     amplitude_out = np.where(completed, np.maximum(first, second), np.nan)
     change = np.where(completed, second - first, np.nan)
