@@ -72,7 +72,7 @@ def test_simulate_status_goes_into_the_csv_as_the_api_writes_it(tmp_path):
     result = run("simulate", *upset, "--status", "--out", str(out))
     assert result.returncode == 0, result.stderr
     assert out.read_text() == traj.to_csv_text(status=True)
-    assert out.read_text().splitlines()[1] == "# status: capsized (|x| passed capsize_angle)"
+    assert out.read_text().splitlines()[2] == "# status: capsized (|x| passed capsize_angle)"
     np.testing.assert_array_equal(pd.read_csv(out, comment="#")["x"].to_numpy(), traj.x)
     assert "status capsized at t = 2.99321 s" in result.stderr
     # to standard output: the same text, and the status on stderr as without --status

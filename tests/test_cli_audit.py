@@ -235,6 +235,17 @@ def test_simulate_to_stdout_reports_a_run_that_stopped(options, c3, x0, v0, angl
     assert f"wrote {tmp_path / 't.csv'}: {line} (" in written.stderr
 
 
+def test_simulate_names_the_option_to_check_when_the_state_overflows():
+    # review 19, F17: the command line said "check dt" (the API's word) instead of its option
+    args = ["simulate", "--c1", "1", "--c3", "1", "--x0", "1e100", "--t-end", "10", "--dt", "0.1"]
+    result = run(*args)
+    assert result.returncode == 0, result.stderr
+    assert result.stderr.rstrip().endswith("(the state overflowed; check --dt and the model)")
+    # the file's line is Trajectory.to_csv's, as in Python
+    line = "# status: non_finite (the state overflowed; check dt and the model)"
+    assert line in run(*args, "--status").stdout.splitlines()
+
+
 def test_simulate_to_stdout_reports_leaving_the_gz_table(tmp_path):
     (tmp_path / "gz.csv").write_text("angle,gz\n0,0\n20,0.38\n40,0.6\n60,0.3\n80,-0.2\n")
     (tmp_path / "gz.toml").write_text(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import math
 import warnings
 
@@ -194,20 +195,30 @@ def test_csv_with_status_says_how_the_run_ended(tmp_path):
     path = tmp_path / "traj.csv"
     traj.to_csv(path, status=True)
     lines = path.read_text().splitlines()
-    assert lines[:3] == ["t,x,v,a,restoring,damping",
+    # review 19, F17: a units line as rollmotion's tables write it (Table.to_csv), and t_status
+    # a plain number (its unit, s, in the units line)
+    units = {"t": "s", "x": "rad", "v": "rad/s", "a": "rad/s^2", "restoring": "rad/s^2",
+             "damping": "rad/s^2", "t_status": "s"}  # fmt: skip
+    assert lines[:4] == ["t,x,v,a,restoring,damping",
+                         "# units: " + ", ".join(f"{n} {u}" for n, u in units.items()),
                          "# status: capsized (|x| passed capsize_angle)",
-                         f"# t_status: {traj.t_status!r} s"]  # fmt: skip
-    assert float(lines[2].split()[2]) == traj.t_status  # the shortest exact float
+                         f"# t_status: {traj.t_status!r}"]  # fmt: skip
+    table = rm.Table.from_columns("", {n: np.zeros(1) for n in units}, units=units).to_csv()
+    assert table.splitlines()[2] == lines[1]  # the tables' convention, to the character
+    assert float(lines[3].split(": ")[1]) == traj.t_status  # the shortest exact float
     frame = pd.read_csv(path, comment="#")
     assert len(frame) == len(traj) == 301
+    assert list(frame.columns) == list(traj.columns()) and (frame.dtypes == np.float64).all()
     for name, column in traj.columns().items():
-        np.testing.assert_array_equal(frame[name].to_numpy(), column)
+        np.testing.assert_array_equal(frame[name].to_numpy(), column)  # bit for bit
     data = np.genfromtxt(path, delimiter=",", names=True)  # skips the # lines too
     np.testing.assert_array_equal(data["v"], traj.v)
     assert traj.to_csv_text(status=True) == path.read_text()
-    assert traj.to_pandas().attrs == {"status": "capsized", "t_status": traj.t_status}
+    assert traj.to_pandas().attrs == {"status": "capsized", "t_status": traj.t_status,
+                                      "units": units}  # fmt: skip
+    assert dict(importlib.import_module("rollmotion.simulate").UNITS) == units
     done = rm.simulate(UPSET, 0.1, 0.0, t_end=1.0, dt=0.01)
-    assert done.status_lines() == ["# status: completed", "# t_status: 1.0 s"]
+    assert done.status_lines() == ["# status: completed", "# t_status: 1.0"]
     with pytest.raises(rm.InvalidArgumentError, match="status = 'yes'"):
         traj.to_csv(path, status="yes")  # type: ignore[arg-type]
 

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import enum
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -18,10 +20,15 @@ from .models import RollModel
 if TYPE_CHECKING:
     import pandas
 
-__all__ = ["DEFAULT_MAX_BYTES", "Status", "Trajectory", "simulate"]
+__all__ = ["DEFAULT_MAX_BYTES", "UNITS", "Status", "Trajectory", "simulate"]
 
 #: The default limit of one output, 2 GiB.
 DEFAULT_MAX_BYTES: int = _rollcore.DEFAULT_MAX_BYTES
+#: The units of a :class:`Trajectory`'s columns and of its ``t_status``, as its CSV's
+#: ``# units:`` line gives them (moments per unit roll inertia).
+UNITS: Mapping[str, str] = MappingProxyType({"t": "s", "x": "rad", "v": "rad/s", "a": "rad/s^2",
+                                             "restoring": "rad/s^2", "damping": "rad/s^2",
+                                             "t_status": "s"})  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
@@ -101,12 +108,12 @@ class Trajectory:
         }
 
     def status_lines(self) -> list[str]:
-        """How the run ended, as the ``#`` lines :meth:`to_csv_text` writes with ``status``:
-        ``# status: capsized (|x| passed capsize_angle)`` and ``# t_status: 41.25 s`` (the
-        shortest exact float).
+        """How the run ended, as the ``#`` lines :meth:`to_csv_text` writes with ``status``
+        after the units line: ``# status: capsized (|x| passed capsize_angle)`` and
+        ``# t_status: 41.25`` (s, in the units line; the shortest exact float).
         """
         return [f"# status: {self.status.value}{_STOPPED_WHY.get(self.status.value, '')}",
-                f"# t_status: {self.t_status!r} s"]  # fmt: skip
+                f"# t_status: {self.t_status!r}"]  # fmt: skip
 
     def to_csv_text(self, *, status: bool = False) -> str:
         """The trajectory as CSV text, every float in its shortest exact form.
@@ -114,11 +121,17 @@ class Trajectory:
         Parameters
         ----------
         status : bool
-            Also say how the run ended (``status``, ``t_status``), in two ``#`` lines
-            after the header row (see :meth:`status_lines`), as rollmotion's tables do: read it
-            with ``pandas.read_csv(path, comment="#")`` or ``numpy.genfromtxt(path,
-            delimiter=",", names=True)``. Off by default, so that ``pandas.read_csv(path)``
-            reads the file as it always did.
+            Also give the units and say how the run ended, in ``#`` lines after the header
+            row, as rollmotion's tables do (:meth:`rollmotion.Table.to_csv`)::
+
+                t,x,v,a,restoring,damping
+                # units: t s, x rad, v rad/s, a rad/s^2, ..., damping rad/s^2, t_status s
+                # status: capsized (|x| passed capsize_angle)
+                # t_status: 6.667398860008179
+
+            (see :meth:`status_lines`): read it with ``pandas.read_csv(path, comment="#")``
+            or ``numpy.genfromtxt(path, delimiter=",", names=True)``. Off by default, so that
+            ``pandas.read_csv(path)`` reads the file as it always did.
 
         Returns
         -------
@@ -132,7 +145,10 @@ class Trajectory:
         from ._validation import flag
 
         columns = self.columns()
-        lines = [",".join(columns), *(self.status_lines() if flag("status", status) else [])]
+        lines = [",".join(columns)]
+        if flag("status", status):
+            units = ", ".join(f"{name} {unit}" for name, unit in UNITS.items())
+            lines += [f"# units: {units}", *self.status_lines()]
         lines += [",".join(map(repr, row)) for row in zip(*(c.tolist() for c in columns.values()))]
         return "\n".join(lines) + "\n"
 
@@ -145,7 +161,7 @@ class Trajectory:
             The file to write, in a folder that exists; it gets the mode of a file opened for
             writing (an existing file keeps its mode, a new one ``0o666 & ~umask``).
         status : bool
-            Also write how the run ended, in two ``#`` lines after the header (see
+            Also write the units and how the run ended, in ``#`` lines after the header (see
             :meth:`to_csv_text`; read with ``pandas.read_csv(path, comment="#")``).
 
         Raises
@@ -164,13 +180,13 @@ class Trajectory:
 
     def to_pandas(self) -> pandas.DataFrame:
         """A DataFrame indexed by t (needs pandas); ``attrs`` hold ``status`` (its value, a
-        str) and ``t_status`` (s).
+        str), ``t_status`` (s) and ``units`` (:data:`rollmotion.simulate.UNITS`, as a table's).
         """
         from ._optional import require
 
         pd = require("pandas", "pandas")
         frame = pd.DataFrame(self.columns()).set_index("t")
-        frame.attrs.update(status=self.status.value, t_status=self.t_status)
+        frame.attrs.update(status=self.status.value, t_status=self.t_status, units=dict(UNITS))
         return frame
 
 

@@ -27,8 +27,8 @@ def add(sub: Any) -> None:
         p.add_argument(f"--{name.replace('_', '-')}", dest=name, type=kind, help=shown)
     p.add_argument("--out", type=Path, help="CSV file to write (default: standard output)")
     p.add_argument("--status", action="store_true",
-                   help="also write how the run ended (status, t_status) in two '#' lines after "
-                   "the header, as Trajectory.to_csv(status=True) (read with "
+                   help="also write the units and how the run ended (status, t_status in s) "
+                   "in '#' lines after the header, as Trajectory.to_csv(status=True) (read with "
                    "pandas.read_csv(path, comment='#'))")  # fmt: skip
     p.set_defaults(run=_simulate)
 
@@ -42,8 +42,10 @@ def _simulate(args: argparse.Namespace) -> int:
     model = model_from(args, config)
     x0, v0 = run.pop("x0"), run.pop("v0")
     traj = simulate(model, x0, v0, **run)
+    # the reasons of Trajectory's status line, with the options a command line sets
+    why = {**_STOPPED_WHY, "non_finite": " (the state overflowed; check --dt and the model)"}
     status = (f"{len(traj)} points, status {traj.status.value} at t = {traj.t_status:g} s"
-              f"{_STOPPED_WHY.get(traj.status.value, '')}")  # fmt: skip
+              f"{why.get(traj.status.value, '')}")  # fmt: skip
     if args.out is None:
         sys.stdout.write(traj.to_csv_text(status=args.status))
         if traj.status is not Status.COMPLETED:  # said on stderr too, with or without --status
