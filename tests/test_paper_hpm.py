@@ -80,6 +80,32 @@ def test_order_error_table_converges() -> None:
     assert table["ex1_paper"][0] == pytest.approx(5.5e-4, rel=0.05)
 
 
+@pytest.mark.parametrize(("orders", "index", "order"), [((10,), 0, 10), ((12,), 0, 12),
+                                                      ((2, 8), 1, 8)])  # fmt: skip
+def test_order_error_table_refuses_orders_above_7_at_once_naming_orders(
+    orders: tuple[int, ...], index: int, order: int
+) -> None:
+    # review: (10,) ran for minutes (the |v|v columns rebuild an order-10 series at each of 40
+    # stages) and (12,) failed late with an error naming `order`, which the caller never passed
+    import time
+
+    start = time.perf_counter()
+    with pytest.raises(rm.InvalidArgumentError, match=rf"^orders\[{index}\] = {order}: must be "
+                       rf"<= 7 in order_error_table .* rm\.paper\.hpm_series\(example, "
+                       rf"order={order}, stage=\.\.\.\)"):  # fmt: skip
+        paper.order_error_table(orders=orders)
+    assert time.perf_counter() - start < 1.0  # refused before any series is built
+
+
+def test_an_order_above_the_table_is_one_hpm_series_against_the_reference() -> None:
+    # what the error advises, for the one column still converging at order 7 (1.8e-10 rad):
+    # Example 2, paper damping, stages of 0.25 s, against the shared DOP853 reference (rtol
+    # 1e-13): order 10 reaches 1.5e-13 rad, the reference's own accuracy, in well under a second
+    ref = _reference("example2_square")
+    s = paper.hpm_series(paper.example2("paper"), order=10, stage=0.25, rtol=np.inf)
+    assert np.max(np.abs(s.x(ref["t"]) - ref["x"])) < 1e-12
+
+
 def test_figures_are_written(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     written = paper.figures(tmp_path, orders=(2,))

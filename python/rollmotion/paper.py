@@ -347,6 +347,12 @@ MULTISTAGE_STEP: dict[str, float] = {"example1": 2.5, "example2": 0.25}
 #: about 0.3 s per 1e4 s of Example 1.
 MAX_REFERENCE_TIME = 1e4
 _MAX_ORDER: int = _rollcore.HPM_MAX_ORDER
+#: The highest order :func:`order_error_table` builds. Its |v|·v columns rebuild the series at
+#: every one of 40 stages, and each order more takes about twice as long (on one core: orders
+#: 1-6 together 8 s, order 7 about 15 s, 8 about 35 s, 10 about 2 min; 12 passes the core's
+#: MAX_PRODUCTS), while from order 6 on those columns stay at the floor of the Fourier series of
+#: |v|·v (2e-7 and 5e-8 rad for Example 1, 1.4e-7 rad multistage for Example 2).
+_TABLE_MAX_ORDER = 7
 
 
 def hpm_series(example: Example, order: int = 2, stage: float | None = None,
@@ -470,7 +476,10 @@ def order_error_table(orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6), points: int 
     Parameters
     ----------
     orders : tuple of int
-        The orders, each from 1 to the highest the core accepts (12).
+        The orders, each from 1 to 7: each order more takes about twice as long (order 7
+        about 15 s), while from order 6 on the physical columns stay at the floor of the
+        Fourier series of |v|·v (1e-7 rad); for a higher order, build one series with
+        :func:`hpm_series` and compare it with :func:`reference_solution`.
     points : int
         Uniform times over each decay, from 2.
 
@@ -484,7 +493,17 @@ def order_error_table(orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6), points: int 
     InvalidArgumentError
         An order or ``points`` out of range.
     """
-    orders = integers("orders", orders, low=1, high=_MAX_ORDER)
+    orders = integers("orders", orders, low=1)
+    for i, order in enumerate(orders):
+        if order > _TABLE_MAX_ORDER:
+            raise InvalidArgumentError(
+                f"orders[{i}] = {order}: must be <= {_TABLE_MAX_ORDER} in order_error_table (its "
+                "|v|·v columns rebuild the series at each of 40 stages, and each order more "
+                "takes about twice as long: order 7 about 15 s, order 10 about 2 min; from "
+                "order 6 on they stay at the floor of the Fourier series of |v|·v, 1e-7 rad): "
+                f"for one series of order {order}, use rm.paper.hpm_series(example, "
+                f"order={order}, stage=...) against rm.paper.reference_solution"
+            )
     points = integer("points", points, low=2, high=10**7)
     cols: dict[str, NDArray[np.float64]] = {"order": np.array(orders, dtype=np.float64)}
     for make in (example1, example2):
