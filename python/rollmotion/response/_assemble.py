@@ -82,7 +82,7 @@ def assemble(
     a1, b1 = full[:, 1], full[:, 2]
     phase = np.mod(np.arctan2(b1, a1) + balance.terms.forcing_phase + np.pi / 2, 2 * np.pi)
     amplitude = np.maximum(np.abs(x_max), np.abs(x_min))
-    folds = _folds(fold_index, w, amplitude, mu, found, landed, sweep)
+    folds = _folds(fold_index, w, amplitude, mu, found, landed, sweep, (stable, labels))
     return FrequencyResponse(
         frequency=w * sweep,
         amplitude=amplitude,
@@ -216,6 +216,7 @@ def _folds(
     sides: list[Side | None],
     landed: list[list[float]],
     sweep_harmonic: int,
+    points: tuple[NDArray[np.bool_], NDArray[np.int64]],
 ) -> tuple[Fold, ...]:
     """Each fold (a point of the curve) with its kind, the sweep that reaches it and its
     multiplier nearest +1, all from the fold itself, whatever the spacing of the points
@@ -232,14 +233,20 @@ def _folds(
     where there is one; elsewhere (none, or several) the node's side decides: below the
     saddle's (the lower branch of an S) "jump-up", above it "jump-down". No stable branch
     ending there: "none". The sweep: "up" where the frequency is a maximum along the curve
-    (both sides below it), else "down".
+    (both sides below it), else "down". Where the points just off the fold were not found
+    (``sides`` None), both come from the fold's neighbouring points on its branch (``points``:
+    the curve's stability and branch labels): the sweep from their frequencies, the kind from
+    their stability and max |x| (the stable one's branch ends there: "jump-down" where it is
+    above the unstable one, else "jump-up").
     """
     folds = []
     for j, side, lands in zip(index, sides, landed):
         nearest = int(np.argmin(np.abs(mu[j] - 1.0)))
         at_fold = float(mu[j][nearest].real)
-        kind, sweep = "none", "up"
-        if side is not None:
+        if side is None:
+            kind, sweep = _from_neighbours(j, w, amplitude, *points)
+        else:
+            kind = "none"
             through = []  # (μ through the fold, the other one's modulus + its error) per side
             for values, err in zip(side.multipliers, side.error):
                 k = int(np.argmin(np.abs(values - at_fold)))
@@ -257,3 +264,22 @@ def _folds(
         folds.append(Fold(float(w[j] * sweep_harmonic), float(amplitude[j]), kind, sweep,
                           at_fold))  # fmt: skip
     return tuple(folds)
+
+
+def _from_neighbours(
+    j: int,
+    w: FloatArray,
+    amplitude: FloatArray,
+    stable: NDArray[np.bool_],
+    labels: NDArray[np.int64],
+) -> tuple[str, str]:
+    """A fold's kind and sweep from the points before and after it on its branch (a refined
+    fold lies between two points of its branch, but for one whose last point was dropped).
+    """
+    before = j - 1 if j > 0 and labels[j - 1] == labels[j] else j
+    after = j + 1 if j + 1 < len(w) and labels[j + 1] == labels[j] else j
+    sweep = "up" if w[before] + w[after] <= 2.0 * w[j] else "down"
+    if stable[before] == stable[after]:
+        return "none", sweep
+    node, saddle = (before, after) if stable[before] else (after, before)
+    return ("jump-down" if amplitude[node] > amplitude[saddle] else "jump-up"), sweep

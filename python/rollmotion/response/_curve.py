@@ -67,7 +67,10 @@ def frequency_response(
     followed as well, as a second branch (``branch``). At each end of the range every response
     of the first-harmonic (describing function) balance below 0.9 of the amplitude limit is
     solved on the full balance, and each one that no branch ends at starts a branch of its own
-    (a range that ends inside a hysteresis band has three responses there); at 96 frequencies
+    (a range that ends inside a hysteresis band has three responses there); next to a fold,
+    where the first-harmonic balance miscounts them, the branches near the end are followed a
+    short way beyond it (one that turns back there brings the response it lacks; one that turns
+    before the end shows that an estimate has none); at 96 frequencies
     inside the range, a first-harmonic response that no branch explains starts the branch
     through it (an isola, followed round: where Newton's method does not converge from the
     first-harmonic estimate an isola is not found, and ``start`` is needed). Folds are refined
@@ -124,14 +127,16 @@ def frequency_response(
         A bad argument (named with its value: ``tol`` <= 0, ``strict`` or ``continuation``
         not a bool, ...), a model without forcing and no ``amplitude``.
     ConvergenceError
-        No periodic solution found at the start; with ``strict``, any convergence warning.
+        No periodic solution found at the start (from the linear response, nor, at the lower
+        end of a range, from the first-harmonic balance's); with ``strict``, any convergence
+        warning.
 
     Warns
     -----
     ConvergenceWarning
         The corrector failed before the end of the range (the curve stops there), an end of
-        the range where fewer responses were found than the first-harmonic balance has (named),
-        the
+        the range where fewer responses were found than the first-harmonic balance has, or an
+        even number of them (one missing: its branch turns beyond the end; named), the
         truncation estimate exceeds ``tol``, or ``max_points`` was reached; part of the range
         that no branch reaches (named: give ``start`` there); a fold whose multiplier nearest
         +1 is off 1 by more than 1e-3 (not a true fold, or an inaccurate orbit); orbits whose
@@ -150,7 +155,9 @@ def frequency_response(
     Every point's residual is below 1e-10 of the balancing terms. The Floquet multipliers are
     accurate to about 1e-10 (``floquet_error`` gives each estimate). Folds are where a
     multiplier passes +1; their kind (jump-up or jump-down) is where a sweep leaving the stable
-    side lands (``Fold``).
+    side lands (``Fold``). The responses are those of the period of the balance: subharmonic
+    and period-doubled ones (whose period is a multiple of it) are outside it and not in the
+    curve; :func:`rollmotion.response_sweep` finds them by time integration.
     """
     lo, hi, requested = _frequencies(frequency, continuation)
     harmonics = positive_int("harmonics", harmonics)

@@ -21,6 +21,7 @@ from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError,
 from ._balance import Balance, orbit_extremes
 from ._continuation import Arc, Continuation, newton_at
 from ._describing import response_guesses
+from ._ends import count_at, ends_at, pair_ends, probe
 from ._isolas import find_isolas
 
 __all__ = [
@@ -70,6 +71,28 @@ def _start_solution(balance: Balance, w: float, guess: FloatArray | None) -> Flo
             "further from resonance, or give start=(W, x0, v0) near a steady state"
         )
     return c
+
+
+def _first_solution(balance: Balance, limits: Limits) -> FloatArray:
+    """The response at the range's lower end from the linear one, or, where Newton's method
+    fails from it (the end lies just past a fold, where the linear response is far from any),
+    from the roots of the first-harmonic balance there (``response_guesses``), simple ones
+    first, smallest first.
+    """
+    w = limits.lo
+    c, ok, _ = newton_at(balance.residual, balance.scale, balance.linear_guess(w), w)
+    if ok:
+        return c
+    roots = response_guesses(balance, np.array([w]), min(limits.capsize, limits.table))[0]
+    for guess, _ in sorted(roots, key=lambda root: not root[1]):
+        c, ok, _ = newton_at(balance.residual, balance.scale, guess, w)
+        if ok and not limit_reason(balance, c, limits):
+            return c
+    raise ConvergenceError(
+        f"no periodic response found at W = {_swept(balance, w):.6g} rad/s from the linear "
+        "response or the first-harmonic balance's: start the range further from resonance, "
+        "or give start=(W, x0, v0) near a steady state"
+    )
 
 
 def _guess_from_state(balance: Balance, w: float, x0: float, v0: float) -> FloatArray:
@@ -230,11 +253,10 @@ def follow(
     """
     lo, hi = limits.lo, limits.hi
     if start is None:
-        w0, guess = lo, None
+        w0, c0 = lo, _first_solution(balance, limits)
     else:
         w0, x0, v0 = start
-        guess = _guess_from_state(balance, w0, x0, v0)
-    c0 = _start_solution(balance, w0, guess)
+        c0 = _start_solution(balance, w0, _guess_from_state(balance, w0, x0, v0))
     reference = max(_peak(balance, c0), _resonant_amplitude(balance, limits.capsize))
     trace = tracer(balance, max(reference, 1e-9), lo, hi)
     stop = _stop(balance, limits)
@@ -387,51 +409,79 @@ def _cover_ends(
     first-harmonic balance there (``response_guesses``) Newton's method on the full balance,
     and from each solution that no branch ends at, a branch followed into the range (added to
     ``found``). A range that ends inside a hysteresis band has two or three responses there,
-    of which the curve from the other end reaches one. Where fewer responses were found at an
-    end than the first-harmonic balance has and Newton's method failed from one of its roots,
-    a ``ConvergenceWarning`` names the frequency.
+    of which the curve from the other end reaches one.
+
+    Next to a fold the first-harmonic balance misjudges the count (``_ends``): where Newton's
+    method fails from one of its roots, the branch through a response near the end of about
+    that size is followed towards the end (it crosses the end: a response there; it turns
+    before it: the estimate was the first-harmonic balance's alone); where an even number of
+    responses was found at an end whose branches all end at the range's ends, each is followed
+    outwards, and one that comes back through a fold gives the missing response. A
+    ``ConvergenceWarning`` names an end where neither settles it.
     """
     branches, folds = found
     ends = (limits.lo, limits.hi)
-    guesses = response_guesses(balance, np.array(ends), min(limits.capsize, limits.table))
-    for w, direction, roots in zip(ends, (1.0, -1.0), guesses):
+    top = min(limits.capsize, limits.table)
+    inward = {limits.lo: 1.0, limits.hi: -1.0}
+
+    def add(c: FloatArray, w: float) -> bool:
+        """A branch into the range from the solution (c, w) at an end, unless it lies past a
+        limit or a branch ends there already; whether one was added.
+        """
+        if limit_reason(balance, c, limits) or ends_at(branches, c, w) is not None:
+            return False
+        z0 = np.append(c, math.log(w))
+        t0 = np.zeros(balance.size + 1)
+        t0[-1] = inward[w]
+        arc = trace.run(z0, trace.tangent(z0, t0), stop=stop, max_points=max_points)
+        _finish(balance, arc, w, limits, issues)
+        if len(arc.z) < 2:
+            return False
+        branches.append(arc.z)
+        folds.append(arc.folds)
+        return True
+
+    # beyond the range: ln ω on its own scale, whatever the range's width
+    outside = tracer(balance, float(trace.scale[0]), 1.0, math.e)
+
+    def limit(c: FloatArray) -> str:
+        return limit_reason(balance, c, limits)
+
+    missed = []
+    for w in ends:
+        # each end on its own grid of amplitudes (it depends on the frequencies given), which
+        # resolves a near-double root as the probes' grids do
+        roots = response_guesses(balance, np.array([w]), top)[0]
         failed: list[FloatArray] = []
+        doubles: list[FloatArray] = []  # near-double roots: a fold of the first-harmonic balance
         for guess, simple in roots:
             c, ok, _ = newton_at(balance.residual, balance.scale, guess, w, _GUESS_ITERATIONS)
-            if not ok:
-                if simple:
-                    failed.append(guess)
-                continue
-            if limit_reason(balance, c, limits) or _ends_at(branches, c, w) is not None:
-                continue
-            z0 = np.append(c, math.log(w))
-            t0 = np.zeros(balance.size + 1)
-            t0[-1] = direction
-            arc = trace.run(z0, trace.tangent(z0, t0), stop=stop, max_points=max_points)
-            _finish(balance, arc, w, limits, issues)
-            if len(arc.z) > 1:
-                branches.append(arc.z)
-                folds.append(arc.folds)
-        known = sum(1 for b in branches for p in (b[0], b[-1]) if p[-1] == w)
+            if ok:
+                add(c, w)
+            else:
+                (failed if simple else doubles).append(guess)
         simple_roots = sum(1 for _, simple in roots if simple)
+        if not (failed and count_at(branches, w) < simple_roots):
+            failed = []
+        failed = probe(balance, outside, limit, w, failed, doubles, add, top, _GUESS_ITERATIONS)
+        missed.append((w, simple_roots, failed))
+    even = pair_ends(balance, outside, limit, inward, branches, add)
+    for w, simple_roots, failed in missed:
+        known = count_at(branches, w)
+        at = f"at {_named(balance)} = {_swept(balance, w):.6g} rad/s (an end of the range)"
         if failed and known < simple_roots:
-            sizes = ", ".join(f"{float(np.max(np.abs(balance.basis @ g))):.3g}" for g in failed)
+            sizes = ", ".join(f"{_peak(balance, g):.3g}" for g in failed)
             issues.append((ConvergenceWarning,
-                           f"at {_named(balance)} = {_swept(balance, w):.6g} rad/s (an end of "
-                           f"the range) the first-harmonic balance has {simple_roots} responses "
-                           f"but {known} were found: Newton's method failed from the estimate "
-                           f"of about {sizes} rad; give start=(W, x0, v0) near that response to "
+                           f"{at} the first-harmonic balance has {simple_roots} responses but "
+                           f"{known} were found: Newton's method failed from the estimate of "
+                           f"about {sizes} rad; give start=(W, x0, v0) near that response to "
                            "follow its branch"))  # fmt: skip
-
-
-def _ends_at(branches: list[list[FloatArray]], c: FloatArray, w: float) -> int | None:
-    """The branch that starts or ends at the solution (c, w), or None."""
-    size = float(np.max(np.abs(c)))
-    for number, points in enumerate(branches):
-        for p in (points[0], points[-1]) if points else ():
-            if p[-1] == w and float(np.max(np.abs(p[:-1] - c))) <= 1e-7 * size + 1e-300:
-                return number
-    return None
+        elif w in even:
+            issues.append((ConvergenceWarning,
+                           f"{at} {known} responses were found, an even number where the "
+                           "branches that cross a frequency are odd in number: one is missing "
+                           "(its branch turns beyond the end); widen the range past the turn, "
+                           "or give start=(W, x0, v0) near that response"))  # fmt: skip
 
 
 def _report_coverage(
@@ -530,15 +580,37 @@ def report_end(balance: Balance, arc: Arc, limits: Limits, issues: Issues) -> No
 
 
 def land(balance: Balance, arc: Arc, lo: float, hi: float) -> None:
-    """Moves a last point beyond the range onto its end (solved there, from the chord)."""
+    """Moves a last point beyond the range onto its end: solved there from the chord (from
+    the fold where the last step rounds one inside the range). Where the solution lies across
+    a fold from where the chord starts (the sign of det ∂g/∂c changed: the step rounded a fold
+    just beyond the end, and Newton's method landed on its other side), it is solved again
+    from the last point inside by natural continuation in eight steps.
+    """
     if arc.end != "range" or len(arc.z) < 2:
         return
     a, b = arc.z[-2], arc.z[-1]
+    inside_fold = bool(arc.folds) and arc.folds[-1][0] == len(arc.z) - 2
+    if inside_fold:
+        a = arc.folds[-1][1]
     edge = lo if b[-1] < lo else hi
     s = (edge - a[-1]) / (b[-1] - a[-1])
     guess = a[:-1] + s * (b[:-1] - a[:-1])
     c, ok, _ = newton_at(balance.residual, balance.scale, guess, edge)
+    # the side of the fold the end lies on: b's past a fold inside the range, else a's
+    side = b if inside_fold else a
+    if ok and _orientation(balance, c, edge) != _orientation(balance, side[:-1], float(side[-1])):
+        c = a[:-1]
+        for w in np.geomspace(float(a[-1]), edge, 9)[1:]:
+            c, ok, _ = newton_at(balance.residual, balance.scale, c, float(w))
+            if not ok:
+                break
     if ok:
         arc.z[-1] = np.append(c, edge)
     else:
         arc.z.pop()
+
+
+def _orientation(balance: Balance, c: FloatArray, w: float) -> float:
+    """The sign of det ∂g/∂c at (c, w): it changes at a fold."""
+    _, jac, _ = balance.residual(c, w)
+    return float(np.linalg.slogdet(jac)[0])
