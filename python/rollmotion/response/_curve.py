@@ -70,10 +70,12 @@ def frequency_response(
     (a range that ends inside a hysteresis band has three responses there); next to a fold,
     where the first-harmonic balance miscounts them, the branches near the end are followed a
     short way beyond it (one that turns back there brings the response it lacks; one that turns
-    before the end shows that an estimate has none); at 96 frequencies
-    inside the range, a first-harmonic response that no branch explains starts the branch
-    through it (an isola, followed round: where Newton's method does not converge from the
-    first-harmonic estimate an isola is not found, and ``start`` is needed). Folds are refined
+    before the end shows that an estimate has none); at 96 frequencies inside the range, and
+    at the frequencies where the first-harmonic ridge (the least of its response equation over
+    W at each amplitude) dips below zero (an isola of any width), a first-harmonic response
+    that no branch explains starts the branch through it (an isola, followed round: where
+    Newton's method does not converge from the first-harmonic estimate an isola is not found,
+    and ``start`` is needed). Folds are refined
     to the point; every point's stability comes from its Floquet multipliers, computed in the
     Rust core from the reconstructed orbit. Without a wave moment (parametric roll alone) the
     branches start from the upright state's branch points in the range, within half and
