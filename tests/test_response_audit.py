@@ -16,7 +16,7 @@ from scipy.optimize import brentq
 from scipy.special import ellipk
 
 import rollmotion as rm
-from rollmotion.response import _curve, _trace_parametric
+from rollmotion.response import _trace_parametric
 
 # the audit's hardening Duffing: resonance near 1.4 rad/s, folds at 1.2616 and 1.5556 rad/s
 DUFFING = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1.0, c3=0.5),
@@ -219,8 +219,7 @@ def test_a_range_inside_the_tongue_is_not_said_to_be_stable():
 def test_without_the_search_beyond_the_range_the_warnings_say_unstable(monkeypatch):
     """Where the tongue edges beyond the range are not found, the warning says what the upright
     state's Floquet multipliers say: unstable (and that the rolling branches were missed)."""
-    for module in (_trace_parametric, _curve):
-        monkeypatch.setattr(module, "BEYOND", 1.0 + 1e-12)
+    monkeypatch.setattr(_trace_parametric, "BEYOND", 1.0 + 1e-12)
     monkeypatch.setattr(_trace_parametric, "TONGUE_WINDOW", 0.0)  # nor the tongue's own
     with pytest.warns(rm.ConvergenceWarning, match=r"upright state is unstable over We = "
                       r"0\.95\.\.1\.05 rad/s \(\|μ\| = 1\.\d+ > 1"):  # fmt: skip

@@ -236,10 +236,14 @@ HARD_MATHIEU = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=1.0, c3=1.0
 def test_a_branch_from_a_tongue_far_below_the_range_is_found():
     """The scan for tongue edges covered lo/2..2·hi = 2.2..9.6 rad/s only: the curve over
     4.4..4.8 rad/s was empty, said 'no parametric roll found', where DOP853 at 4.6 rad/s has
-    two attractors, upright and a roll of 2.7547 rad at twice the encounter period."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
+    two attractors, upright and a roll of 2.7547 rad at twice the encounter period. (A third,
+    of 5.7551 rad at the encounter period, grows in the second tongue: it is named, not traced;
+    see tests/test_response_tongues.py.)"""
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
         curve = rm.frequency_response(HARD_MATHIEU, (4.4, 4.8), harmonics=15)
+    said = [str(w.message) for w in record]
+    assert len(said) == 1 and "the tongue of order n = 2" in said[0], said
     assert 1.84 < curve.bifurcations[0] < 1.85 and 2.14 < curve.bifurcations[1] < 2.15
     assert curve.frequency.min() == 4.4 and curve.frequency.max() == 4.8
     here = curve.at(4.6)

@@ -15,8 +15,7 @@ from ._balance import Balance, model_terms
 from ._result import FrequencyResponse
 from ._stability import DEFAULT_STEPS
 from ._trace import Issues, Limits, follow, natural, start_argument
-from ._trace_parametric import BEYOND, ParametricBranches, follow_parametric
-from ._upright import HIGHEST, LOWEST, Band, unstable_bands
+from ._trace_parametric import follow_parametric
 
 __all__ = ["MAX_HARMONICS", "frequency_response", "positive_tolerance"]
 
@@ -247,9 +246,8 @@ def _trace(
         branches = [natural(balance, requested / sweep, issues)]
         folds_z: list[list[tuple[int, FloatArray]]] = [[]]
     elif parametric_only and start is None:
-        found = follow_parametric(balance, limits, max_points, issues)
+        found = follow_parametric(model, balance, limits, max_points, issues)
         branches, folds_z, bifurcations = found.branches, found.folds, found.points
-        _check_upright(model, balance, limits, found, issues)
     else:
         begin = None
         if start is not None:
@@ -283,85 +281,6 @@ def _check_result(result: FrequencyResponse, issues: Issues) -> None:
                            f"{fold.multiplier:.6g} nearest +1, where a fold has 1 (|μ - 1| > "
                            f"{FOLD_MULTIPLIER_TOL:g}): it is not a true fold (a jump between "
                            "branches?) or its orbit is inaccurate (raise harmonics)"))  # fmt: skip
-
-
-def _check_upright(
-    model: RollModel,
-    balance: Balance,
-    limits: Limits,
-    found: ParametricBranches,
-    issues: Issues,
-) -> None:
-    """What parametric branches may be missing, from the upright state's Floquet multipliers on
-    a grid over the range (``unstable_bands``): none in the range at all, the range starting
-    (ending) inside an instability tongue whose edge beyond it was not found, or a band where
-    the upright state is unstable that no branch point found accounts for (a tongue of even
-    order, whose rolling the odd-harmonic balance does not represent, or one too narrow for
-    the scan of branch points).
-    """
-    sweep = balance.terms.sweep
-    lo, hi = limits.lo * sweep, limits.hi * sweep
-    near, far = lo / BEYOND, hi * BEYOND
-    bands, looked, top = unstable_bands(model, lo, hi)
-    named = ", ".join(f"{b.lo:.6g}..{b.hi:.6g}" for b in bands)
-    grid = f"{looked} frequencies"
-    scanned = ", ".join(f"{a * sweep:.6g}..{b * sweep:.6g}" for a, b in found.windows)
-    if not found.branches:
-        if not looked:
-            issues.append((ConvergenceWarning,
-                           f"no branch of rolling from a tongue edge within We = {scanned} "
-                           f"rad/s enters We = {lo:.6g}..{hi:.6g} rad/s, and the upright "
-                           "state's stability is not checked there (only within "
-                           f"{LOWEST:g}..{HIGHEST:g}·ω0, where R0'(0) > 0): an empty "
-                           "curve"))  # fmt: skip
-        elif not bands:
-            issues.append((ConvergenceWarning,
-                           f"the upright state is stable over We = {lo:.6g}..{hi:.6g} rad/s "
-                           f"(|μ| <= {top:.6g} < 1 over an encounter period at {grid}) and no "
-                           f"branch of rolling from a tongue edge within We = {scanned} rad/s "
-                           "enters it: no parametric roll found in this range "
-                           "(an empty curve)"))  # fmt: skip
-        else:
-            issues.append((ConvergenceWarning,
-                           f"the upright state is unstable over We = {named} rad/s (|μ| = "
-                           f"{max(b.largest for b in bands):.6g} > 1: inside an instability "
-                           "tongue), but no branch of rolling from its edges (looked for within "
-                           f"We = {scanned} rad/s) enters the range: an empty "
-                           "curve; widen the range, or give start=(We, x0, v0) near a rolling "
-                           "state (e.g. from rm.parametric_roll)" + _even_note(bands)))  # fmt: skip
-        return
-    points = [p * sweep for p in found.points]
-    for band in bands:
-        at_lo, at_hi = band.lo <= lo, band.hi >= hi
-        for end, at, beyond, side in ((lo, at_lo, found.below, "below"),
-                                      (hi, at_hi, found.above, "above")):  # fmt: skip
-            if at and not beyond and not band.even:
-                edge = f"{near:.6g}..{lo:.6g}" if side == "below" else f"{hi:.6g}..{far:.6g}"
-                issues.append((ConvergenceWarning,
-                               f"the upright state is unstable at We = {end:.6g} rad/s (|μ| = "
-                               f"{band.largest:.6g}: the range's end lies inside an instability "
-                               f"tongue) and no tongue edge was found {side} it (within We = "
-                               f"{edge} rad/s): rolling branches that leave from there were not "
-                               "traced; widen the range, or give start=(We, x0, v0) near a "
-                               "rolling state"))  # fmt: skip
-        inside = any(band.outer[0] <= p <= band.outer[1] for p in points)
-        if band.even or not (inside or (at_lo and found.below) or (at_hi and found.above)):
-            issues.append((ConvergenceWarning,
-                           f"the upright state is unstable over We = {band.lo:.6g}..{band.hi:.6g}"
-                           f" rad/s (|μ| up to {band.largest:.6g} over an encounter period, at "
-                           f"{grid}), where no branch point of the balance was found: its "
-                           "rolling is missing from the curve" + _even_note([band])))  # fmt: skip
-
-
-def _even_note(bands: list[Band]) -> str:
-    """What the warning adds for a tongue of even order (ρ > 1)."""
-    if not any(b.even for b in bands):
-        return ""
-    return (
-        " (a tongue of even order, near We = 2·ω0/n for n = 2, 4, ...: the motion that grows "
-        "there has the encounter period, which the balance in odd harmonics of We/2 does not "
-        "represent; simulate it, e.g. with rm.parametric_roll)"
-    )
 
 
 def _frequencies(frequency: ArrayLike, continuation: bool) -> tuple[float, float, FloatArray]:

@@ -1,7 +1,11 @@
 """Tracing the branches of parametric roll without a wave moment: from each branch point of the
 upright state (an edge of an instability tongue) in the range, and from those found within a
 factor ``BEYOND`` outside it, whose branches may lean into the range (a range that starts inside
-a tongue has its stable branch leave from an edge below it). Every branch is cut to the range.
+a tongue has its stable branch leave from an edge below it), near the principal tongue, and
+near every tongue of odd order n = 3, 5, ... (up to the balance's harmonics) where the upright
+state is unstable and whose rolling may reach the range along the backbone (We ≈ 2·ω(A)/n).
+Every branch is cut to the range. Then the upright state's multipliers say what the branches
+may miss (``check_upright``).
 
 Everything here works in the base frequency ω of the balance (half the encounter frequency).
 """
@@ -15,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from ..models import RollModel
 from ._balance import Balance
 from ._branches import branch_points, null_vector, principal_tongue
 from ._continuation import newton_at
@@ -27,8 +32,16 @@ from ._trace import (
     report_end,
     tracer,
 )
+from ._upright import Upright, check_upright, upright
 
-__all__ = ["BEYOND", "TONGUE_WINDOW", "ParametricBranches", "follow_parametric", "searched"]
+__all__ = [
+    "BEYOND",
+    "TONGUE_WINDOW",
+    "ParametricBranches",
+    "follow_parametric",
+    "searched",
+    "tongue_windows",
+]
 
 FloatArray = NDArray[np.float64]
 Folds = list[tuple[int, FloatArray]]
@@ -57,22 +70,41 @@ class ParametricBranches:
 
 
 def follow_parametric(
-    balance: Balance, limits: Limits, max_points: int, issues: Issues
+    model: RollModel, balance: Balance, limits: Limits, max_points: int, issues: Issues
 ) -> ParametricBranches:
     """One branch from each branch point (unless an earlier branch ended there), each until it
     leaves the range (one that starts beyond it: until it moves away from the range), passes the
-    capsize angle or the table's end, or returns upright; cut to the range.
+    capsize angle or the table's end, or returns upright; cut to the range. Then the warnings
+    of ``check_upright``.
     """
     lo, hi = limits.lo, limits.hi
-    windows = searched(balance, lo, hi)
-    scanned = [w for a, b in windows for w in branch_points(balance, a, b)]
+    sweep = balance.terms.sweep
+    state = upright(model, lo * sweep, hi * sweep, min(limits.capsize, limits.table))
+    windows = searched(balance, lo, hi, tongue_windows(balance, state))
+    scanned = _distinct([w for a, b in windows for w in branch_points(balance, a, b)])
     inside = [w for w in scanned if lo <= w <= hi]
     below = sorted(w for w in scanned if w < lo)
     above = sorted(w for w in scanned if w > hi)
     found = ParametricBranches(points=sorted(inside + below + above), below=bool(below),
                                above=bool(above), windows=windows)  # fmt: skip
-    if not found.points:
-        return found
+    if found.points:
+        _trace_all(balance, limits, max_points, issues, found, inside, below, above)
+    check_upright(state, found, sweep, lo * sweep / BEYOND, hi * sweep * BEYOND, issues)
+    return found
+
+
+def _trace_all(
+    balance: Balance,
+    limits: Limits,
+    max_points: int,
+    issues: Issues,
+    found: ParametricBranches,
+    inside: list[float],
+    below: list[float],
+    above: list[float],
+) -> None:
+    """The branches from the branch points, added to ``found``."""
+    lo, hi = limits.lo, limits.hi
     reference = min(0.3, 0.5 * limits.capsize)
     trace = tracer(balance, reference, lo, hi)
     reached: list[float] = []
@@ -101,21 +133,22 @@ def follow_parametric(
                 found.branches.append(points)
                 found.folds.append(folds)
                 edges += [p for p in (points[0], points[-1]) if p[-1] in (lo, hi)]
-    return found
 
 
-def searched(balance: Balance, lo: float, hi: float) -> list[tuple[float, float]]:
-    """The ranges of base frequencies scanned for branch points: lo / BEYOND .. hi·BEYOND, and
-    the principal tongue's neighbourhood (``TONGUE_WINDOW`` of its relative half-width either
+def searched(
+    balance: Balance, lo: float, hi: float, tongues: list[tuple[float, float]] | None = None
+) -> list[tuple[float, float]]:
+    """The ranges of base frequencies scanned for branch points: lo / BEYOND .. hi·BEYOND, the
+    principal tongue's neighbourhood (``TONGUE_WINDOW`` of its relative half-width either
     side, the half-width taken >= 1/16: at least ±0.25 in ln ω) where it lies beyond that: the
     branches from its edges follow the backbone (We ≈ 2·ω(A)) and reach ranges far from the
-    tongue at large amplitudes.
+    tongue at large amplitudes, and the windows ``tongues`` (about the other odd tongues).
     """
     near, far = lo / BEYOND, hi * BEYOND
-    windows = [(near, far)]
+    windows = [(near, far), *(tongues or [])]
     tongue = principal_tongue(balance)
     if tongue is None:
-        return windows
+        return sorted(windows)
     centre, half = tongue
     spread = TONGUE_WINDOW * max(half, 1.0 / 16.0)
     a, b = centre * math.exp(-spread), centre * math.exp(spread)
@@ -123,7 +156,39 @@ def searched(balance: Balance, lo: float, hi: float) -> list[tuple[float, float]
         windows.insert(0, (a, min(b, near)))
     if b > far:
         windows.append((max(a, far), b))
-    return [(x, y) for x, y in windows if x < y]
+    return sorted((x, y) for x, y in windows if x < y)
+
+
+def tongue_windows(balance: Balance, state: Upright) -> list[tuple[float, float]]:
+    """Base frequencies about each band of an odd tongue of order 3 to the balance's highest
+    harmonic (the principal one has ``TONGUE_WINDOW``) where the upright state is unstable and
+    whose rolling may reach the range (``Upright.reaches``) or that lies within lo / BEYOND ..
+    hi·BEYOND: the band widened by its own width either side (at least 1e-3 of itself), so
+    that ``branch_points``' 401 frequencies or more resolve it however narrow it is.
+    """
+    sweep = balance.terms.sweep
+    highest = int(np.max(balance.orders)) if balance.size else 0
+    near, far = state.lo / BEYOND, state.hi * BEYOND
+    windows = []
+    for band in state.bands:
+        if band.even or not 3 <= band.order <= highest:
+            continue
+        if not (state.reaches(band) or (band.hi >= near and band.lo <= far)):
+            continue
+        width = max(math.log(band.hi / band.lo), 1e-3)
+        windows.append((band.lo * math.exp(-width) / sweep, band.hi * math.exp(width) / sweep))
+    return windows
+
+
+def _distinct(points: list[float]) -> list[float]:
+    """The points sorted, those within 1e-9 of themselves of the previous one left out (a
+    branch point found in two overlapping windows).
+    """
+    out: list[float] = []
+    for w in sorted(points):
+        if not out or w - out[-1] > 1e-9 * w:
+            out.append(w)
+    return out
 
 
 def _stop(
