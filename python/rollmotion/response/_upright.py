@@ -14,10 +14,12 @@ T = 2π/We, is smooth in We and swings between the tongues from +1 to -1 (for h 
 the rotation number grows monotonically as We falls, by Sturm's comparison): each tongue is a
 crest of |Δ|, unstable where |Δ| > cosh(d1·T/2) (|tr M| > 1 + det M, det M = e^(-d1·T) by
 Liouville). A tongue of order n is of width ~h^n and may be far narrower than any grid, but its
-crest is as wide as the spacing of the tongues: the multipliers come from rm.stability_chart's
-batch kernel on a geometric grid (0.01 in ln We), and each local maximum of |Δ| is climbed by
-parabolic steps to its top (to 1e-10 in ln We), so that every band whose largest |ρ| exceeds 1
-by more than ~1e-6 is found however narrow (Magnus and Winkler, *Hill's Equation*, 1966, §2.3;
+crest is as wide as the spacing of the tongues, ln(1 + 1/n) in ln We: the multipliers come from
+rm.stability_chart's batch kernel (RK4 steps for an error of 1e-9) on a grid of 8 points to
+that spacing, and each local maximum of |Δ| that may top the threshold is climbed by parabolic
+steps to its top (to 1e-8 in ln We), so that a band is found however narrow it is (d1 =
+0.0005, h = 0.3: the fourth tongue, 0.08 % wide); its edges are the roots of the margin
+|Δ| - cosh(d1·T/2), by regula falsi (Magnus and Winkler, *Hill's Equation*, 1966, §2.3;
 Nayfeh and Mook, *Nonlinear Oscillations*, 1979, §5.7; Kovacic, Rand and Sah, Appl. Mech.
 Rev. 70, 2018).
 
@@ -273,7 +275,7 @@ def _relative_variation(model: RollModel) -> float:
 
 
 def _scan(model: RollModel, lo: float, hi: float) -> tuple[FloatArray, ComplexArray, int]:
-    """ρ on a geometric grid over [lo, hi] with each crest of |Δ| climbed (``_climb``): the
+    """ρ on ``_grid`` over [lo, hi] with each crest of |Δ| climbed (``_climb``): the
     frequencies (sorted), their ρ and their count.
     """
     evaluate = _evaluator(model)
@@ -301,8 +303,8 @@ def _grid(lo: float, hi: float, w0: float) -> FloatArray:
     # evenly spread in the measure ∫du/spacing(u): the points found, stretched to end at hi
     measure = np.linspace(0.0, 1.0, len(points))
     where = (np.asarray(points) - points[0]) / (points[-1] - points[0])
-    return np.exp(math.log(lo) + (end - math.log(lo)) * np.interp(
-        np.linspace(0.0, 1.0, count), measure, where))  # fmt: skip
+    spread = np.interp(np.linspace(0.0, 1.0, count), measure, where)
+    return np.asarray(np.exp(math.log(lo) + (end - math.log(lo)) * spread), dtype=np.float64)
 
 
 def _climb(
@@ -379,7 +381,7 @@ def _may_rise(crest: list[float], row: object, f: FloatArray, d1: float) -> bool
             value = f[0] + d01 * (vertex - u[0]) + second * (vertex - u[0]) * (vertex - u[1])
             top = max(best, float(value))
     c, e, _, _, e0 = crest
-    threshold = math.cosh(d1 * math.pi / math.exp(c))
+    threshold = math.cosh(min(d1 * math.pi / math.exp(c), 700.0))
     return top + _SLACK * (e / e0) ** 2 >= threshold
 
 
@@ -458,21 +460,22 @@ def _edges(bands: list[Band], evaluate: Evaluator, d1: float) -> tuple[list[Band
             new = xb - gb * (xb - xa) / (gb - ga)
             new = np.clip(new, xa, xb)
             gn = margin(new)
-            for j, k in enumerate(np.flatnonzero(going)):
-                if not np.isfinite(gn[j]) or gn[j] == 0.0:
-                    x[k] = new[j]
-                    ok[k] = False
+            for i, e in enumerate(np.flatnonzero(going).tolist()):
+                if not np.isfinite(gn[i]) or gn[i] == 0.0:  # on the edge (or lost): stop there
+                    x[e] = new[i]
+                    ok[e] = False
                     continue
-                keep = 0 if gn[j] * g[k, 1] > 0 else 1  # the end that stays
-                x[k, 1 - keep], g[k, 1 - keep] = new[j], gn[j]
-                if side[k] == keep + 1:
-                    g[k, keep] *= 0.5  # kept twice: halve it (Illinois)
-                side[k] = keep + 1
+                keep = 0 if gn[i] * g[e, 1] > 0 else 1  # the end that stays
+                x[e, 1 - keep], g[e, 1 - keep] = new[i], gn[i]
+                if side[e] == keep + 1:
+                    g[e, keep] *= 0.5  # kept twice: halve it (Illinois)
+                side[e] = keep + 1
         for j, k in enumerate(live):
-            if ok[j] or x[j, 0] == x[j, 1]:
-                edges[k] = float(x[j, 0] - g[j, 0] * (x[j, 1] - x[j, 0]) / (g[j, 1] - g[j, 0]))
-            if not x[j, 0] <= edges[k] <= x[j, 1]:
-                edges[k] = float(x[j, 1] if k % 2 == 0 else x[j, 0])
+            (a, b), (ga, gb) = x[j], g[j]
+            if a == b:
+                edges[k] = float(a)
+            elif ok[j]:  # the secant's root within the last bracket
+                edges[k] = float(min(max(a - ga * (b - a) / (gb - ga), a), b))
     out = [Band(edges[2 * i], edges[2 * i + 1], b.outer, b.largest, b.even, b.order)
            for i, b in enumerate(bands)]  # fmt: skip
     return out, looked
