@@ -148,7 +148,8 @@ def test_a_third_order_tongue_reaches_the_range_from_far_below():
     branch points: 1.4..1.6 rad/s was empty ('no parametric roll found'), where DOP853 has a
     stable roll of 2.668291 rad at 1.5 rad/s with twice the encounter period. Now its branch is
     traced up the backbone into the range: at H = 15 within its truncation estimate (4.5e-4),
-    at H = 25 to DOP853's periodic orbit through the curve's state, to 1e-5."""
+    at H = 25 to DOP853's periodic orbit through the curve's state, to 1e-5. The second
+    tongue's roll at the encounter period beside it is named."""
     curve, said = recorded(lambda: rm.frequency_response(F2, (1.4, 1.6), harmonics=15))
     assert not [m for m in said if "no parametric roll found" in m], said
     low = [b for b in curve.bifurcations if b < 0.7]
@@ -168,6 +169,13 @@ def test_a_third_order_tongue_reaches_the_range_from_far_below():
     stable = float(here.amplitude[here.stable][0])
     assert stable == pytest.approx(amplitude, rel=1e-5)
     assert stable == pytest.approx(2.668291, rel=1e-5)  # the review's DOP853 value
+    # beside it a stable roll at the encounter period, from the second tongue, which the
+    # balance cannot hold: named (DOP853: 1.529148 rad, |μ| = 0.990)
+    named = [m for m in said if "tongue of order n = 2" in m and "missing from the curve" in m]
+    assert len(named) == 1, said
+    drift, amplitude, mu = shot_orbit(0.005, 1.0, 0.4, 1.5, 1.246169, 0.132327, 1)
+    assert drift < 1e-10 and np.max(np.abs(mu)) < 1
+    assert amplitude == pytest.approx(1.529148, rel=1e-6)
 
 
 F5 = mathieu(0.0005, 0.3, 0.3)
