@@ -79,11 +79,14 @@ def frequency_response(
     Rust core from the reconstructed orbit. Without a wave moment (parametric roll alone) the
     branches start from the upright state's branch points in the range, within half and
     twice its ends (a range that starts inside the instability tongue has its stable branch
-    leave from the tongue's edge below it) and near the principal tongue (at We ≈ 2·ω0, whose
-    branches follow the backbone to ranges far from it), cut to the range; the upright
-    state's Floquet multipliers on a grid over the range name any band where it is unstable
-    and no branch accounts for it (a tongue of even order, at We ≈ ω0, whose rolling at the
-    encounter period the odd harmonics of We/2 leave out).
+    leave from the tongue's edge below it), near the principal tongue (at We ≈ 2·ω0) and near
+    every odd tongue n = 3, 5, ... up to H where the upright state is unstable and whose
+    rolling can reach the range along the backbone We ≈ 2·ω(A)/n, cut to the range. The
+    upright state's multipliers (the crest of Hill's discriminant of every tongue, from
+    0.1·ω0 up, however narrow its band) name any band in the range that no branch accounts
+    for, and any tongue of even order (at We ≈ 2·ω0/n, n even) whose rolling at the encounter
+    period, which the odd harmonics of We/2 leave out, may reach the range; a part of the
+    range below 0.1·ω0 is said to be unchecked.
 
     Parameters
     ----------
