@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import warnings
 
 import numpy as np
@@ -443,3 +444,92 @@ def test_landau_refuses_a_decay_towards_the_steady_roll_beyond_rtol() -> None:
                                settle=2000.0)  # fmt: skip
     assert not m.steady[0, 0]
     assert m.steady_amplitude[0, 0] > 1.01 * star
+
+
+# --- where upright is stable, a roll relaxes at its own Floquet exponent, not at λ -----------
+HARDENING_SHIP = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25, c3=0.1))
+SOFTENING_SHIP = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25, c3=-0.1))
+
+
+def _dop853_cubic_orbit(c3: float, a: float, y0: list[float], t0: float) -> tuple[float, ...]:
+    """The periodic roll (period 4π) of x'' + 0.02x' + (0.25x + c3·x³)(1 + a cos t) = 0 that
+    scipy's fsolve finds from y0 at t0 (DOP853 at rtol 1e-12 over the period): |y*| (rad),
+    max|x| over it (rad, at the events x' = 0) and ln(max|μ|)/4π (1/s) of its monodromy (the
+    variational equations, DOP853 at rtol 1e-12)."""
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import fsolve
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        return [y[1], -0.02 * y[1] - (0.25 * y[0] + c3 * y[0] ** 3) * (1 + a * math.cos(t))]
+
+    def variational(t: float, y: np.ndarray) -> np.ndarray:
+        k = -(0.25 + 3 * c3 * y[0] ** 2) * (1 + a * math.cos(t))
+        phi = y[2:].reshape(2, 2)
+        return np.concatenate([rhs(t, y), (np.array([[0.0, 1.0], [k, -0.02]]) @ phi).ravel()])
+
+    opts = {"method": "DOP853", "rtol": 1e-12, "atol": 1e-14}
+    span = (t0, t0 + 4 * math.pi)
+
+    def gap(y: np.ndarray) -> np.ndarray:
+        return solve_ivp(rhs, span, y, **opts).y[:, -1] - y
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # "not making good progress" at 1e-13
+        orbit = fsolve(gap, y0, xtol=1e-13)
+    assert np.max(np.abs(gap(orbit))) < 1e-12
+    extremes = solve_ivp(rhs, span, orbit, events=lambda t, y: float(y[1]), **opts)
+    start = np.concatenate([orbit, np.eye(2).ravel()])
+    monodromy = solve_ivp(variational, span, start, **opts).y[2:, -1].reshape(2, 2)
+    rate = math.log(float(np.max(np.abs(np.linalg.eigvals(monodromy))))) / (4 * math.pi)
+    return float(np.hypot(*orbit)), float(np.max(np.abs(extremes.y_events[0][:, 0]))), rate
+
+
+def test_a_roll_beside_a_stable_upright_is_judged_by_its_own_exponent_not_by_lambda() -> None:
+    # r = 2, a = 0.08, just below the threshold 0.080007: upright stable, λ = -8.7e-7 1/s;
+    # from 0.3 rad the hardening roll relaxes to a steady roll of its own at that roll's
+    # slowest multiplier, 22 times faster than λ, so that |σ/λ| = 0.08 refused it at 200000 s,
+    # 0.3 % from its steady amplitude
+    lam = _dop853_exponent(0.08)
+    assert -9e-7 < lam < -8.4e-7
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        m = rm.parametric_roll(HARDENING_SHIP, [2.0], [0.08], x0=0.3, t_end=200000.0, dt=0.2,
+                               settle=198000.0)  # fmt: skip
+    size, star, rate = _dop853_cubic_orbit(0.1, 0.08, [float(m.x_end[0, 0]),
+                                                       float(m.v_end[0, 0])], 200000.0)  # fmt: skip
+    assert size > 0.05 and star == pytest.approx(0.078597, abs=1e-6)
+    assert rate == pytest.approx(-1.9608e-5, rel=1e-4) and rate / lam > 20
+    assert m.steady[0, 0]
+    assert abs(m.steady_amplitude[0, 0] / star - 1) < 0.004  # steady to steady_rtol = 1 %
+    # still refused, by the same test, where it is more than steady_rtol off: 2.8 % at
+    # 100000 s (the roll's own μ printed, that of the steady roll within 3 %), 12 % at 40000 s
+    with pytest.warns(rm.ConvergenceWarning, match=r"1 of 1 runs changed by less than "
+                      r"steady_rtol between the halves, but near the threshold .*: "
+                      r"r = 2, a = 0\.08, x0 = 0\.3 rad: .*, λ = -8\.7\de-07 1/s and the "
+                      r"roll's own μ = (-\d\.\d+e-05) 1/s \(σ/μ = 0\.0[23]\d*\)"
+                      ) as record:  # fmt: skip
+        later = rm.parametric_roll(HARDENING_SHIP, [2.0], [0.08], x0=0.3, t_end=100000.0,
+                                   dt=0.2, settle=98000.0)  # fmt: skip
+    own = float(re.search(r"own μ = (\S+) 1/s", str(record[0].message)).group(1))
+    assert own == pytest.approx(rate, rel=0.03)
+    assert not later.steady[0, 0] and later.steady_amplitude[0, 0] > 1.02 * star
+    with pytest.warns(rm.ConvergenceWarning, match=r"σ/μ = 0\.1\d"):
+        early = rm.parametric_roll(HARDENING_SHIP, [2.0], [0.08], x0=0.3, t_end=40000.0,
+                                   dt=0.2, settle=38000.0)  # fmt: skip
+    assert not early.steady[0, 0] and early.steady_amplitude[0, 0] > 1.1 * star
+
+
+def test_a_roll_decaying_towards_a_stable_upright_far_from_it_is_not_steady() -> None:
+    # the same cell softening (c3 = -0.1): from 0.3 rad the roll decays towards upright at
+    # 11 times λ (0.9 % between the halves at 40000 s): σ/μ = 0.8, refused; the only periodic
+    # roll shooting finds from its final state is upright, at λ
+    with pytest.warns(rm.ConvergenceWarning, match=r"r = 2, a = 0\.08, x0 = 0\.3 rad: "
+                      r"0\.05492 -> 0\.05443 rad, .*own μ = .* \(σ/μ = 0\.[6-9]\d*\)"):  # fmt: skip
+        m = rm.parametric_roll(SOFTENING_SHIP, [2.0], [0.08], x0=0.3, t_end=40000.0, dt=0.2,
+                               settle=38000.0)  # fmt: skip
+    assert not m.steady[0, 0]
+    assert -0.01 < m.amplitude_change[0, 0] / m.steady_amplitude[0, 0] < 0  # the halves pass
+    size, star, rate = _dop853_cubic_orbit(-0.1, 0.08, [float(m.x_end[0, 0]),
+                                                        float(m.v_end[0, 0])], 40000.0)  # fmt: skip
+    assert size < 1e-9 and star < 1e-9
+    assert rate == pytest.approx(_dop853_exponent(0.08), rel=1e-3)

@@ -9,8 +9,9 @@ A :func:`rollmotion.sweep` over the whole grid (and every initial disturbance) p
 run, with the parametric amplitude a and frequency ωe per trajectory: each leg of each cell is
 bit for bit :func:`rollmotion.simulate` of the model with those values (and the phases advanced
 to the leg's start). The measured part is run in two halves, whose max |x| are compared, and
-where upright is unstable their rate of change is compared with the Floquet exponent of
-upright (Landau's amplitude equation): the self-check of the steady amplitude.
+near the threshold their rate of change is compared with the rate at which the roll relaxes:
+the Floquet exponent of upright where it is unstable (Landau's amplitude equation), the
+roll's own where it is stable: the self-check of the steady amplitude.
 """
 
 from __future__ import annotations
@@ -68,21 +69,27 @@ class ParametricRollMap:
         the second half of ``settle <= t <= t_end`` differs from max |x| over the first half by
         at most ``steady_rtol`` of the largest of the two and of the disturbance
         √(x0² + (v0/ω0)²) (so a motion that dies out counts as settled once its change is
-        that small), and, where upright is unstable (Floquet exponent λ > 0 of the linearised
-        cell, as :func:`rollmotion.stability_chart`), the rate σ = ln(second/first)/(the
-        second half h) at which max |x| still changes gives |σ/λ| <= ``steady_rtol``, or
-        |σ/λ|·λh/(1 - e^(-λh)) where it decays towards the steady roll (Landau's amplitude
+        that small), and, near the threshold, the rate σ = ln(second/first)/(the second half
+        h) at which max |x| still changes puts it within ``steady_rtol`` of the steady
+        amplitude A*: |σ|/κ <= ``steady_rtol``, times κh/(1 - e^(-κh)) where it decays (a
+        decay's max |x| is at the start of the first half, farther off), κ the rate at which
+        the distance relaxes. Where upright is unstable (Floquet exponent λ > 0 of the
+        linearised cell, as :func:`rollmotion.stability_chart`) κ = λ: Landau's amplitude
         equation d ln A/dt = λ - β·A^n, steady at A*^n = λ/β, puts max |x| at
-        A = A*·(1 - σ/λ)^(1/n), within |σ/λ| of A* for any saturation n >= 1: n = 1 for
-        quadratic damping, where the bound is reached, n = 2 for a cubic restoring; a decay's
-        max |x| is at the start of the first half, farther off; a roll that grows slowly,
-        just above the threshold, grows at about λ and is not steady however small its
-        change over the window; so, where upright
-        is stable and max |x| is above ``steady_rtol`` of the disturbance, is a roll decaying
-        at about λ < 0, just below the threshold); False where it
-        changed more (still growing or decaying: the amplitude is a transient), where each
-        half is shorter than the cell's period (the natural period, two encounter periods and
-        the wave periods), or where the run stopped.
+        A = A*·(1 - σ/λ)^(1/n), within |σ/λ| of A* for any saturation n >= 1 (n = 1 for
+        quadratic damping, where the bound is reached, n = 2 for a cubic restoring); a roll
+        that grows slowly, just above the threshold, grows at about λ and is not steady however
+        small its change over the window. Where upright is stable (λ < 0) and max |x| is above
+        ``steady_rtol`` of the disturbance, κ = -μ, μ the roll's own Floquet exponent (the
+        slowest multiplier of the run's period map, at its final state and at the periodic roll
+        one Newton step of shooting puts next to it, the slower of the two; μ = λ near upright;
+        λ with a wave moment): |σ/μ| is the Newton step towards the roll the run settles on,
+        the distance itself where it relaxes towards a periodic roll of its own (whose rate
+        has nothing to do with λ), 1 for a roll decaying at λ, just below the threshold, and
+        at least 1/(n + 1) for one decaying at λ - β·A^n. False where it changed more (still
+        growing or decaying: the amplitude is a transient), where μ >= 0, where each half is
+        shorter than the cell's period (the natural period, two encounter periods and the wave
+        periods), or where the run stopped.
     amplitude_change : ndarray
         max |x| over the second half minus max |x| over the first half (rad): > 0 still
         growing (``steady_amplitude`` too small), < 0 still decaying; NaN where the run stopped.
@@ -328,32 +335,39 @@ class _Check:
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.asarray(np.log(self.second / self.first) / (self.times[2] - self.times[1]))
 
-    def landau(self, exponent: FloatArray) -> FloatArray:
-        """A bound on the distance |A/A* - 1| of max|x| from the steady amplitude A* by
-        Landau's amplitude equation d ln A/dt = λ - β·A^n (the normal form of the instability,
-        A*^n = λ/β), whatever saturates the growth (n >= 1): |σ/λ|, and, where upright is
-        unstable and max|x| decays towards A* (σ/λ < 0), |σ/λ|·λh/(1 - e^(-λh)), h the second
-        half. A/A* = (1 - σ/λ)^(1/n) at the rate σ, and |(1 - s)^(1/n) - 1| <= |s| for
-        n >= 1, with equality at n = 1 (quadratic damping d2·|v|·v, or a GZ table's x·|x|
-        term; n = 2 for a cubic restoring or damping). Near A* the distance relaxes as
-        e^(-nλt): σ is the mean rate from the start of one half to the start of the other,
-        max|x| of a decay is at the start of the first half, and so it is λh/(1 - e^(-nλh))
-        times farther than σ/λ says (of a growth, at the end of the second half: nearer).
-        >= 1 where max|x| changes as fast as the linearised upright (growing where it is
-        unstable, decaying where it is stable, with no steady roll to settle on); 0 where λ is
-        NaN (not tested).
+    def landau(self, exponent: FloatArray, own: FloatArray) -> FloatArray:
+        """A bound on the distance |A/A* - 1| of max|x| from the steady amplitude A*, from the
+        rate σ at which max|x| changes and the rate κ at which the distance relaxes:
+        |σ|/κ, times κh/(1 - e^(-κh)) where max|x| decays (σ < 0: its max|x| is at the start
+        of the first half, h the second half; of a growth, at the end of the second half:
+        nearer). Near A* the distance relaxes as e^(-κt), σ is the mean rate from the start of
+        one half to the start of the other, and A/A* - 1 = σ·h/(e^(-κh) - 1) at the start of
+        a decay.
+
+        Where upright is unstable (λ > 0), κ = λ, by Landau's amplitude equation
+        d ln A/dt = λ - β·A^n (the normal form of the instability, A*^n = λ/β), whatever
+        saturates the growth (n >= 1): A/A* = (1 - σ/λ)^(1/n) at the rate σ, and
+        |(1 - s)^(1/n) - 1| <= |s| for n >= 1, with equality at n = 1 (quadratic damping
+        d2·|v|·v, or a GZ table's x·|x| term; n = 2 for a cubic restoring or damping); the
+        distance relaxes at nλ >= λ. Where upright is stable (λ < 0) the roll relaxes at its
+        own Floquet exponent μ < 0 (``own``, see :func:`_roll_exponents`), κ = -μ: the
+        Newton step σ/μ towards the roll's fixed point, = 1 for a decay towards upright at
+        λ (μ = λ near upright), and at least 1/(n + 1) for a decay at λ - β·A^n (|μ| at
+        most (n + 1)·β·A^n - λ); κ = -λ where μ was not computed (NaN). Not steady (inf)
+        where μ >= 0 (the roll is not near an attracting one); 0 where λ is NaN (not
+        tested).
         """
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            ratio = self.growth / exponent
-            lag = exponent * (self.times[2] - self.times[1])
-            window = np.where((exponent > 0) & (ratio < 0), lag / -np.expm1(-lag), 1.0)
-            distance = np.abs(ratio) * window
+            rate = np.where(exponent > 0, exponent, np.where(np.isnan(own), -exponent, -own))
+            lag = rate * (self.times[2] - self.times[1])
+            window = np.where(self.growth < 0, lag / -np.expm1(-lag), 1.0)
+            distance = np.where(rate > 0, np.abs(self.growth) / rate * window, np.inf)
         return np.asarray(np.where(np.isnan(exponent) | (exponent == 0), 0.0, distance))
 
-    def _named(self, runs: NDArray[np.intp], cells: tuple[FloatArray, ...],
-               order: FloatArray, extra: FloatArray | None = None) -> str:  # fmt: skip
+    def _named(self, runs: NDArray[np.intp], cells: tuple[FloatArray, ...], order: FloatArray,
+               extra: tuple[FloatArray, FloatArray] | None = None) -> str:  # fmt: skip
         """Five of the runs, the largest ``order`` first: r, a, x0 and both maxima (and, with
-        ``extra``, the exponent λ: σ, λ and σ/λ).
+        ``extra`` = (λ, μ), σ, λ and σ/λ, or where μ is known σ, λ, μ and σ/μ).
         """
         worst = runs[np.argsort(-order[runs], kind="stable")]
         shown = []
@@ -361,8 +375,11 @@ class _Check:
             text = (f"r = {cells[0][k]:.4g}, a = {cells[1][k]:.4g}, x0 = {cells[2][k]:.4g} rad: "
                     f"{self.first[k]:.4g} -> {self.second[k]:.4g} rad")  # fmt: skip
             if extra is not None:
-                text += (f", σ = {self.growth[k]:.3g} 1/s, λ = {extra[k]:.3g} 1/s "
-                         f"(σ/λ = {self.growth[k] / extra[k]:.3g})")  # fmt: skip
+                lam, own = extra[0][k], extra[1][k]
+                text += f", σ = {self.growth[k]:.3g} 1/s, λ = {lam:.3g} 1/s "
+                text += (f"(σ/λ = {self.growth[k] / lam:.3g})" if math.isnan(own) else
+                         f"and the roll's own μ = {own:.3g} 1/s "
+                         f"(σ/μ = {self.growth[k] / own:.3g})")  # fmt: skip
             shown.append(text)
         return "; ".join(shown) + (f"; and {worst.size - 5} more" if worst.size > 5 else "")
 
@@ -373,11 +390,12 @@ class _Check:
         return np.divide(change, larger, out=np.zeros_like(change), where=larger > 0)
 
     def warn(self, completed: NDArray[np.bool_], settled: NDArray[np.bool_],
-             steady: NDArray[np.bool_], exponent: FloatArray,
+             steady: NDArray[np.bool_], exponent: FloatArray, own: FloatArray,
              cells: tuple[FloatArray, FloatArray, FloatArray]) -> None:  # fmt: skip
         """One ConvergenceWarning naming the completed runs that did not pass: those still
         growing (their amplitude too small) first, then those still decaying (too large), then
-        those that passed the halves but not Landau's test where upright is unstable.
+        those that passed the halves but not Landau's test (λ the upright's exponent, ``own``
+        the roll's, see :meth:`landau`).
         """
         short = completed & (self.window < self.need)
         changed = completed & ~settled & ~short
@@ -402,19 +420,22 @@ class _Check:
             )
         if slow.any():
             runs = np.flatnonzero(slow)
-            order = self.landau(exponent)
+            order = self.landau(exponent, own)
             parts.append(
                 f"{runs.size} of {total} runs changed by less than steady_rtol between the "
                 "halves, but near the threshold (upright unstable, Floquet exponent λ > 0, or "
                 "stable, λ < 0, with a roll above steady_rtol of the disturbance) max|x| "
                 f"still changes at a rate σ = ln(max|x| over {middle:g}..{t_end:g} s / over "
                 f"{settle:g}..{middle:g} s)/{t_end - middle:.4g} s that puts it more than "
-                "steady_rtol from the steady amplitude A* by Landau's amplitude equation "
-                "d ln A/dt = λ - β·A^n (|A/A* - 1| <= |σ/λ| for n >= 1, = for quadratic "
-                "damping; a decay towards A* λh/(1 - e^(-λh)) times that, h the half): "
-                + self._named(runs, cells, order, exponent)
+                "steady_rtol from the steady amplitude A*: where upright is unstable by "
+                "Landau's amplitude equation d ln A/dt = λ - β·A^n (|A/A* - 1| <= |σ/λ| for "
+                "n >= 1, = for quadratic damping), where it is stable by the roll's own "
+                "Floquet exponent μ (|A/A* - 1| = σ/μ, a Newton step; λ where μ is not "
+                "computed); a decay towards A* κh/(1 - e^(-κh)) times that, κ = λ or -μ, h "
+                "the half): "
+                + self._named(runs, cells, order, (exponent, own))
                 + " (raise t_end and settle: near the threshold a roll settles or decays at a "
-                "rate of the order of |λ|)"
+                "rate of the order of |λ|, or of its own |μ|)"
             )
         if short.any():
             halves = (f"each half of t = {settle:g}..{t_end:g} s lasts {self.window:.4g} s"
@@ -451,6 +472,102 @@ def _upright_exponents(lin: Linearisation, check: _Check, settled: NDArray[np.bo
     lam, unstable = lam[which.ravel()], unstable[which.ravel()]
     exponent[runs] = np.where(unstable | (rolling[runs] & (lam < 0)), lam, np.nan)
     return exponent
+
+
+def _period_map(base: RollModel, x: FloatArray, v: FloatArray, dx: FloatArray,
+                params: dict[str, FloatArray], period: float, natural_frequency: float,
+                common: dict[str, Any]
+                ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:  # fmt: skip
+    """φ_P - y and M = ∂φ_P/∂y by central differences (δx = ``dx``, δv = ω0·δx): one sweep of 5
+    trajectories per state y = (x, v) over ``period`` (s). Returns (M as (2, 2, n), φ_P - y as
+    (2, n), whether all 5 completed).
+    """
+    from .._sweep import sweep
+
+    n, dv = x.size, natural_frequency * dx
+    run = sweep(base, np.concatenate([x + dx, x - dx, x, x, x]),
+                np.concatenate([v, v, v + dv, v - dv, v]), t_end=period,
+                params={name: np.tile(value, 5) for name, value in params.items()},
+                dt=common["dt"], threads=common["threads"], progress=False)  # fmt: skip
+    xs, vs = run.x_end.reshape(5, n), run.v_end.reshape(5, n)
+    m = np.array([[(xs[0] - xs[1]) / (2 * dx), (xs[2] - xs[3]) / (2 * dv)],
+                  [(vs[0] - vs[1]) / (2 * dx), (vs[2] - vs[3]) / (2 * dv)]])  # fmt: skip
+    ok = np.all(run.status.reshape(5, n) == 0, axis=0) & np.all(np.isfinite(m), axis=(0, 1))
+    return m, np.array([xs[4] - x, vs[4] - v]), ok
+
+
+def _largest_exponent(m: FloatArray, period: float) -> FloatArray:
+    """ln(max|eig M|)/P (1/s) of 2 x 2 matrices M (2, 2, n)."""
+    half, det = (m[0, 0] + m[1, 1]) / 2, m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
+    disc = half * half - det
+    with np.errstate(invalid="ignore", divide="ignore"):
+        largest = np.where(disc >= 0, np.abs(half) + np.sqrt(np.abs(disc)), np.sqrt(np.abs(det)))
+        return np.asarray(np.log(largest) / period)
+
+
+def _roll_exponents(base: RollModel, natural_frequency: float, exponent: FloatArray,
+                    check: _Check, x_end: FloatArray, v_end: FloatArray,
+                    lanes: dict[str, FloatArray],
+                    common: dict[str, Any]) -> FloatArray:  # fmt: skip
+    """The roll's own Floquet exponent μ (1/s) of each run tested where upright is stable
+    (λ < 0): the larger of its period map's at the final state and at the fixed point one
+    Newton step of shooting predicts from it.
+
+    .. math::
+
+        \\mu(y) = \\frac{\\ln \\max |\\operatorname{eig} M(y)|}{P}, \\quad
+        M = \\frac{\\partial \\varphi_P}{\\partial y}, \\quad
+        y_1 = y + (I - M(y))^{-1} (\\varphi_P(y) - y), \\quad
+        \\mu = \\max(\\mu(y_{end}), \\mu(y_1))
+
+    φ_P is the run's own RK4 (at the map's dt) over P, the smallest multiple of two encounter
+    periods 4π/ωe (the period of a parametric roll, and a period of the equation) that spans
+    the natural period 2π/ω0 (the natural period where a = 0, the equation then autonomous),
+    from y = (x, v) at t_end; M by central differences, δx = 1e-6·max|x|, δv = ω0·δx (one
+    :func:`rollmotion.sweep` of 5 trajectories per run, per distinct P and per point): M
+    within about 1e-9, μ within 1e-10 1/s. Near a periodic roll μ is its slowest multiplier's,
+    the rate at which max|x| relaxes towards it; near upright μ = λ. The distance relaxes at
+    a rate between μ(y_end) and μ(y*) (a slow flow whose slope changes monotonically on the
+    way), and μ(y_1) is μ(y*) to second order in the distance: the larger μ, the slower, is the
+    conservative one. NaN elsewhere: with a wave moment (the equation is not periodic: λ is
+    used), where a perturbed run stopped, or where y_1 is not finite or not within 10 times
+    max|x| (the Newton step was no guide).
+    """
+    own = np.full(exponent.size, np.nan)
+    runs = np.flatnonzero(exponent < 0)
+    if runs.size == 0 or base.forcing is not None:
+        return own
+    we, amp = lanes["parametric_frequency"][runs], lanes["parametric_amplitude"][runs]
+    natural = 2 * math.pi / natural_frequency
+    orbit = 4 * math.pi / we
+    period = np.where(amp > 0, orbit * np.ceil(natural / orbit), natural)
+    pe = base.parametric.phase if base.parametric is not None else 0.0
+    t_end = check.times[2]
+    for p in np.unique(period):
+        k = runs[period == p]
+        scale = np.maximum(check.first[k], check.second[k])
+        params = {name: value[k] for name, value in lanes.items()}
+        params["parametric_phase"] = np.fmod(pe + params["parametric_frequency"] * t_end,
+                                             2 * math.pi)  # fmt: skip
+        y = np.array([x_end[k], v_end[k]])
+        m, gap, ok = _period_map(base, y[0], y[1], 1e-6 * scale, params, float(p),
+                                 natural_frequency, common)  # fmt: skip
+        # y1 = y + (I - M)^-1 (φ_P(y) - y)
+        a, b, c, d = 1 - m[0, 0], -m[0, 1], -m[1, 0], 1 - m[1, 1]
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            det = a * d - b * c
+            y1 = y + np.array([d * gap[0] - b * gap[1], a * gap[1] - c * gap[0]]) / det
+            near = np.hypot(y1[0], y1[1] / natural_frequency) <= 10 * scale
+        ok &= np.all(np.isfinite(y1), axis=0) & near
+        mu = np.where(ok, _largest_exponent(m, float(p)), np.nan)
+        if ok.any():
+            j = np.flatnonzero(ok)
+            m1, _, ok1 = _period_map(base, y1[0, j], y1[1, j], 1e-6 * scale[j],
+                                     {name: value[j] for name, value in params.items()},
+                                     float(p), natural_frequency, common)  # fmt: skip
+            mu[j] = np.where(ok1, np.maximum(mu[j], _largest_exponent(m1, float(p))), np.nan)
+        own[k] = mu
+    return own
 
 
 def parametric_roll(
@@ -498,12 +615,29 @@ def parametric_roll(
     that. Just above
     the threshold λ is small and a roll growing at it changes by less than ``steady_rtol``
     over any short window: this test still refuses it (σ ≈ λ), and accepts it once settled
-    (σ ≈ 0; it settles at a rate of about 2λ). The same test applies where upright is stable
-    (λ < 0) and max |x| is above ``steady_rtol`` of the disturbance: just below the threshold a
-    roll decaying at about λ passes the halves as well (σ/λ ≈ 1: refused), while a steady roll
-    of a subcritical branch does not change (σ ≈ 0). σ is measured from the two maxima, so within
-    about (the period)/(the half) of itself, and to the rounding of max |x| at the step times
-    ((ω·dt)²/8 of it): very near the threshold a settled roll may need a longer window to
+    (σ ≈ 0; it settles at a rate of about 2λ). Where upright is stable (λ < 0) and max |x| is
+    above ``steady_rtol`` of the disturbance, a roll relaxes at its own Floquet exponent μ, not
+    at λ (a roll far from upright, on a branch beside the stable upright, relaxes at its own
+    orbit's slowest multiplier: 22 times faster than λ = -8.7e-7 1/s at r = 2, a = 0.08 with
+    c3 = +0.1, where |σ/λ| refused a roll 0.3 % from its steady amplitude): the test asks
+    |σ/μ| <= ``steady_rtol`` (times |μ|h/(1 - e^(-|μ|h)) for a decay), the Newton step
+    towards the roll the run settles on. μ = ln(max|eig M|)/P, M the derivative of the run's
+    own period map (RK4 at ``dt`` over P, the smallest multiple of two encounter periods
+    spanning the natural period, by central differences: within about 1e-10 1/s), the larger
+    of μ at the final state and at the fixed point one Newton step of shooting predicts from
+    it (the distance relaxes at a rate between μ at the run's state and μ at the steady
+    roll, where it changes monotonically on the way, and the predicted point's is the
+    latter to second order in the distance: the slower bounds the distance). Near upright
+    μ = λ: just below the
+    threshold a roll decaying at about λ passes the halves as well (σ/μ ≈ 1: refused); a
+    roll decaying towards upright at λ - β·A^n has σ/μ >= 1/(n + 1) (refused);
+    a steady roll of a subcritical branch does not change (σ ≈ 0). With a wave moment (the
+    equation is not periodic) λ stands for μ. σ is measured from the two maxima, so within
+    about (the period)/(the half) of itself, and from |x| at the step times, each maximum low
+    by up to (ω·dt)²/8 of itself and by a different amount in each half: the distance has a
+    floor of about (ω·dt)²/(8κh), κ = λ or -μ, and a roll settled but relaxing at
+    κ < (ω·dt)²/(8h·``steady_rtol``) (7.8e-6 1/s at ω = 0.5 rad/s, dt = 0.05 s, h = 1000 s)
+    may be refused: very near the threshold it needs a longer window or a smaller ``dt`` to
     pass. With a wave moment the forced roll dilutes σ (a parametric roll still small beside
     the forced one may pass). The runs that fail are named in one ConvergenceWarning.
 
@@ -533,9 +667,10 @@ def parametric_roll(
     steady_rtol : float
         The tolerance of the steadiness check (-), > 0: the change of max |x| between the two
         halves of the measured part, relative to the larger or to the disturbance, and (where
-        upright is unstable, or stable with a roll above it of the disturbance) the bound
-        |σ/λ| (times λh/(1 - e^(-λh)) for a decay towards it) on the distance from the steady
-        amplitude by Landau's amplitude equation.
+        upright is unstable, or stable with a roll above it of the disturbance) the distance
+        from the steady amplitude |σ|/κ (times κh/(1 - e^(-κh)) for a decay towards it), κ = λ
+        by Landau's amplitude equation, or -μ, the roll's own exponent, where upright is
+        stable.
     threads : int, optional
         Threads of the kernel.
     progress : bool, optional
@@ -557,7 +692,8 @@ def parametric_roll(
     ConvergenceWarning
         Runs that completed but did not pass the steadiness check (their number, the worst
         five with max |x| over both halves; for those that failed only the test against the
-        Floquet exponent, also σ, λ and σ/λ), and runs whose halves are too short to check.
+        Floquet exponent, also σ, λ and σ/λ, or σ, λ, μ and σ/μ), and runs whose halves are
+        too short to check.
 
     Examples
     --------
@@ -614,8 +750,11 @@ def parametric_roll(
     completed = status == 0
     settled = check.settled(completed)
     exponent = _upright_exponents(lin, check, settled, ratio, amp, dt)
-    steady = settled & (check.landau(exponent) <= rtol)
-    check.warn(completed, settled, steady, exponent, (r.ravel(), a.ravel(), x0s[d].ravel()))
+    own = _roll_exponents(base, lin.natural_frequency, exponent, check, x_end, v_end, lanes,
+                          common)  # fmt: skip
+    steady = settled & (check.landau(exponent, own) <= rtol)
+    check.warn(completed, settled, steady, exponent, own,
+               (r.ravel(), a.ravel(), x0s[d].ravel()))  # fmt: skip
     amplitude_out = np.where(completed, np.maximum(first, second), np.nan)
     change = np.where(completed, second - first, np.nan)
 
