@@ -533,3 +533,37 @@ def test_a_roll_decaying_towards_a_stable_upright_far_from_it_is_not_steady() ->
                                                         float(m.v_end[0, 0])], 40000.0)  # fmt: skip
     assert size < 1e-9 and star < 1e-9
     assert rate == pytest.approx(_dop853_exponent(0.08), rel=1e-3)
+
+
+def test_a_quadratically_damped_decay_is_judged_by_its_own_rate_not_by_lambda() -> None:
+    # r = 2, a = 0.08 with d2 = 0.1 (|v|v): from 0.01 rad at 40000 s the roll (1e-3 rad) still
+    # decays towards upright, at the rate d2·|v| adds (25 times |λ|), 2.2 % between the halves but
+    # 0.23 % of the disturbance (the halves pass): its own μ is that rate (σ/μ = 1.06: refused;
+    # |σ/λ| = 26 refused it as well)
+    ship = rm.RollModel(rm.Damping(linear=0.02, quadratic=0.1), rm.Restoring(c1=0.25))
+    with pytest.warns(rm.ConvergenceWarning, match=r"1 of 1 runs changed by less than "
+                      r"steady_rtol between the halves, but near the threshold .*: "
+                      r"r = 2, a = 0\.08, x0 = 0\.01 rad: .*, λ = -8\.7\de-07 1/s and the "
+                      r"roll's own μ = (-\d\.\d+e-05) 1/s \(σ/μ = 1\.\d+\)"
+                      ) as record:  # fmt: skip
+        m = rm.parametric_roll(ship, [2.0], [0.08], x0=0.01, t_end=40000.0, dt=0.2,
+                               settle=38000.0)  # fmt: skip
+    assert not m.steady[0, 0]
+    assert 0 < -m.amplitude_change[0, 0] < 0.01 * 0.01  # the halves pass
+    own = float(re.search(r"own μ = (\S+) 1/s", str(record[0].message)).group(1))
+    # DOP853 from the map's final state: max|x| goes on decaying, at the roll's own rate
+    from scipy.integrate import solve_ivp
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        damping = 0.02 * y[1] + 0.1 * abs(y[1]) * y[1]
+        return [y[1], -damping - 0.25 * (1 + 0.08 * math.cos(t)) * y[0]]
+
+    y0 = [float(m.x_end[0, 0]), float(m.v_end[0, 0])]
+    run = solve_ivp(rhs, (40000.0, 42000.0), y0, method="DOP853", rtol=1e-11, atol=1e-14,
+                    events=lambda t, y: float(y[1]))  # fmt: skip
+    t, peaks = run.t_events[0], np.abs(run.y_events[0][:, 0])
+    first, second = float(np.max(peaks[t < 41000.0])), float(np.max(peaks[t >= 41000.0]))
+    rate = math.log(second / first) / 1000.0
+    assert rate == pytest.approx(-2.15e-5, rel=0.02) and rate / _dop853_exponent(0.08) > 20
+    assert own == pytest.approx(rate, rel=0.05)
+    assert m.steady_amplitude[0, 0] > 1.04 * second  # and it is no steady roll

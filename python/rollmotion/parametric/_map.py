@@ -83,13 +83,13 @@ class ParametricRollMap:
         ``steady_rtol`` of the disturbance, κ = -μ, μ the roll's own Floquet exponent (the
         slowest multiplier of the run's period map, at its final state and at the periodic roll
         one Newton step of shooting puts next to it, the slower of the two; μ = λ near upright;
-        λ with a wave moment): |σ/μ| is the Newton step towards the roll the run settles on,
-        the distance itself where it relaxes towards a periodic roll of its own (whose rate
-        has nothing to do with λ), 1 for a roll decaying at λ, just below the threshold, and
-        at least 1/(n + 1) for one decaying at λ - β·A^n. False where it changed more (still
-        growing or decaying: the amplitude is a transient), where μ >= 0, where each half is
-        shorter than the cell's period (the natural period, two encounter periods and the wave
-        periods), or where the run stopped.
+        with a wave moment, |σ/λ| <= ``steady_rtol``): |σ/μ| is the Newton step towards the
+        roll the run settles on, the distance itself where it relaxes towards a periodic roll
+        of its own (whose rate has nothing to do with λ), 1 for a roll decaying at λ, just
+        below the threshold, and at least 1/(n + 1) for one decaying at λ - β·A^n. False
+        where it changed more (still growing or decaying: the amplitude is a transient), where
+        μ >= 0, where each half is shorter than the cell's period (the natural period, two
+        encounter periods and the wave periods), or where the run stopped.
     amplitude_change : ndarray
         max |x| over the second half minus max |x| over the first half (rad): > 0 still
         growing (``steady_amplitude`` too small), < 0 still decaying; NaN where the run stopped.
@@ -353,14 +353,17 @@ class _Check:
         own Floquet exponent μ < 0 (``own``, see :func:`_roll_exponents`), κ = -μ: the
         Newton step σ/μ towards the roll's fixed point, = 1 for a decay towards upright at
         λ (μ = λ near upright), and at least 1/(n + 1) for a decay at λ - β·A^n (|μ| at
-        most (n + 1)·β·A^n - λ); κ = -λ where μ was not computed (NaN). Not steady (inf)
-        where μ >= 0 (the roll is not near an attracting one); 0 where λ is NaN (not
-        tested).
+        most (n + 1)·β·A^n - λ). Where μ was not computed (NaN: with a wave moment, or
+        where the Newton step was no guide) |σ/λ| alone, with no window factor: max|x| is
+        not known to relax at -λ (a forced roll beats with the transient, so that max|x|
+        over a half need not be at its start). Not steady (inf) where μ >= 0 (the roll is not
+        near an attracting one); 0 where λ is NaN (not tested).
         """
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             rate = np.where(exponent > 0, exponent, np.where(np.isnan(own), -exponent, -own))
             lag = rate * (self.times[2] - self.times[1])
-            window = np.where(self.growth < 0, lag / -np.expm1(-lag), 1.0)
+            relaxes = (exponent > 0) | ~np.isnan(own)
+            window = np.where(relaxes & (self.growth < 0), lag / -np.expm1(-lag), 1.0)
             distance = np.where(rate > 0, np.abs(self.growth) / rate * window, np.inf)
         return np.asarray(np.where(np.isnan(exponent) | (exponent == 0), 0.0, distance))
 
@@ -632,7 +635,7 @@ def parametric_roll(
     threshold a roll decaying at about λ passes the halves as well (σ/μ ≈ 1: refused); a
     roll decaying towards upright at λ - β·A^n has σ/μ >= 1/(n + 1) (refused);
     a steady roll of a subcritical branch does not change (σ ≈ 0). With a wave moment (the
-    equation is not periodic) λ stands for μ. σ is measured from the two maxima, so within
+    equation is not periodic) the test stays |σ/λ|. σ is measured from the two maxima, so within
     about (the period)/(the half) of itself, and from |x| at the step times, each maximum low
     by up to (ω·dt)²/8 of itself and by a different amount in each half: the distance has a
     floor of about (ω·dt)²/(8κh), κ = λ or -μ, and a roll settled but relaxing at
