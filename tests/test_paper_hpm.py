@@ -80,21 +80,25 @@ def test_order_error_table_converges() -> None:
     assert table["ex1_paper"][0] == pytest.approx(5.5e-4, rel=0.05)
 
 
-@pytest.mark.parametrize(("orders", "index", "order"), [((10,), 0, 10), ((12,), 0, 12),
-                                                      ((2, 8), 1, 8)])  # fmt: skip
+@pytest.mark.parametrize(
+    ("orders", "index", "order"),
+    [((10,), 0, 10), ((12,), 0, 12), ((2, 8), 1, 8), ([10**30], 0, 10**30)],
+)
 def test_order_error_table_refuses_orders_above_7_at_once_naming_orders(
-    orders: tuple[int, ...], index: int, order: int
+    orders: tuple[int, ...], index: int, order: int, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # review: (10,) ran for minutes (the |v|v columns rebuild an order-10 series at each of 40
-    # stages) and (12,) failed late with an error naming `order`, which the caller never passed
-    import time
+    # stages) and (12,) failed late with an error naming `order`, which the caller never passed;
+    # 10**30 was told the core's limit 2**64 - 1 instead of the table's 7
+    def no_series(*args: object, **kwargs: object) -> None:
+        raise AssertionError("a series was built before the orders were checked")
 
-    start = time.perf_counter()
+    monkeypatch.setattr(paper, "hpm_series", no_series)
+    monkeypatch.setattr(paper, "reference_solution", no_series)
     with pytest.raises(rm.InvalidArgumentError, match=rf"^orders\[{index}\] = {order}: must be "
                        rf"<= 7 in order_error_table .* rm\.paper\.hpm_series\(example, "
                        rf"order={order}, stage=\.\.\.\)"):  # fmt: skip
         paper.order_error_table(orders=orders)
-    assert time.perf_counter() - start < 1.0  # refused before any series is built
 
 
 def test_an_order_above_the_table_is_one_hpm_series_against_the_reference() -> None:

@@ -239,6 +239,17 @@ def test_tongues_of_high_order_are_named_and_the_part_not_looked_at_is_said():
     assert not [m for m in said if "stable over We = 0.05" in m], said
 
 
+def test_a_range_wholly_below_the_checked_part_says_so_when_branches_are_found():
+    """review 20 F2: over 0.06..0.095 rad/s (all below 0.1·ω0) with h = 1.5 the curve has
+    branches, and it said nothing about the upright state not being checked there."""
+    curve, said = recorded(
+        lambda: rm.frequency_response(mathieu(0.02, 0.3, 1.5), (0.06, 0.095), harmonics=25)
+    )
+    assert len(curve) > 0
+    below = [m for m in said if "not checked over We = 0.06..0.095 rad/s, the whole range" in m]
+    assert len(below) == 1 and "below 0.1·ω0 = 0.1 rad/s" in below[0], said
+
+
 def test_the_backbone_is_the_exact_duffing_frequency():
     """ω(A) of x'' + x + ε·x³ = 0: π·√(1 + ε·A²) / (2·K(m)), m = ε·A² / (2·(1 + ε·A²)), over
     0 < A < 2.5 rad; the least is ω0 = 1 (hardening)."""

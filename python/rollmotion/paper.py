@@ -8,6 +8,7 @@ documentation and the docstrings below).
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -493,9 +494,12 @@ def order_error_table(orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6), points: int 
     InvalidArgumentError
         An order or ``points`` out of range.
     """
-    orders = integers("orders", orders, low=1)
-    for i, order in enumerate(orders):
-        if order > _TABLE_MAX_ORDER:
+    if isinstance(orders, (list, tuple)):
+        orders = tuple(orders)
+    # The order limit is checked first, so that a huge order is told the table's limit, not the
+    # core's 2**64 - 1.
+    for i, order in enumerate(orders if isinstance(orders, tuple) else ()):
+        if isinstance(order, numbers.Integral) and order > _TABLE_MAX_ORDER:
             raise InvalidArgumentError(
                 f"orders[{i}] = {order}: must be <= {_TABLE_MAX_ORDER} in order_error_table (its "
                 "|v|·v columns rebuild the series at each of 40 stages, and each order more "
@@ -504,6 +508,7 @@ def order_error_table(orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6), points: int 
                 f"for one series of order {order}, use rm.paper.hpm_series(example, "
                 f"order={order}, stage=...) against rm.paper.reference_solution"
             )
+    orders = integers("orders", orders, low=1, high=_TABLE_MAX_ORDER)
     points = integer("points", points, low=2, high=10**7)
     cols: dict[str, NDArray[np.float64]] = {"order": np.array(orders, dtype=np.float64)}
     for make in (example1, example2):

@@ -68,7 +68,7 @@ impl CoreSeaway {
         count: usize,
     ) -> PyResult<ComponentArrays<'py>> {
         let n = self.inner.components();
-        // All four buffers are reserved before any is written: a refusal then costs no memory.
+        // All three arrays are reserved before any is written: a refusal then costs no memory.
         let mut a = reserved(count, n)?;
         let mut w = reserved(count, n)?;
         let mut p = reserved(count, n)?;

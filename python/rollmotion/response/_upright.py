@@ -577,10 +577,12 @@ def check_upright(
                            f"{_beyond(state, beyond)}: such rolling is missing from the curve; "
                            "simulate it (e.g. rm.parametric_roll, or rm.simulate from a large "
                            "roll)"))  # fmt: skip
-    if unchecked is not None and checked_lo < hi:
+    # With no branch and nothing checked, the empty-curve warning above already says so.
+    if unchecked is not None and (checked_lo < hi or found.branches):
+        part = "the whole range, all" if not checked_lo < hi else "the part of the range"
         issues.append((ConvergenceWarning,
                        f"the upright state's stability is not checked over We = "
-                       f"{unchecked[0]:.6g}..{unchecked[1]:.6g} rad/s, the part of the range "
+                       f"{unchecked[0]:.6g}..{unchecked[1]:.6g} rad/s, {part} "
                        f"below {LOWEST:g}·ω0 = {LOWEST * w0:.6g} rad/s (tongues of order above "
                        f"{round(2.0 / LOWEST)}): a band of parametric roll there that the "
                        "balance does not represent (a tongue of even order, or one of order "
