@@ -106,9 +106,20 @@ def test_components_beyond_the_address_space_are_a_memory_error():
                                  max_bytes=2**64 - 1)  # fmt: skip
 
 
+# The child's peak resident memory (KiB): VmHWM of its own address space. Not ru_maxrss,
+# which Linux carries over exec from the parent's address space, so a child of a large pytest
+# process reported the parent's peak (809164 KiB in both tests below after the full suite).
+_PEAK_KIB = """
+def peak_kib():
+    with open("/proc/self/status") as status:
+        return next(int(line.split()[1]) for line in status if line.startswith("VmHWM:"))
+"""
+
+
 def _in_a_child(body: str) -> str:
     """Runs ``body`` in a fresh interpreter (it changes the process's limits or gets SIGINT)."""
-    code = "import resource, os, signal, threading, rollmotion as rm\n" + textwrap.dedent(body)
+    code = ("import resource, os, signal, threading, rollmotion as rm\n" + _PEAK_KIB
+            + textwrap.dedent(body))  # fmt: skip
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120, env=os.environ | {"OPENBLAS_NUM_THREADS": "1"})  # fmt: skip
     assert done.returncode == 0, done.stderr
@@ -128,13 +139,14 @@ def test_components_refused_by_the_allocator_write_nothing_first():
                                   max_bytes=2**62)
         except MemoryError as err:
             print(err)
-        print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+        print(peak_kib())
     """)
     message, peak_kib = out.splitlines()
     assert message.startswith("count = 120000, components = 1000: the components (9.6000e8 bytes")
     assert int(peak_kib) < 400_000
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc/self/status")
 def test_drawing_components_stops_at_ctrl_c():
     # 4e7 components (0.96 GB, about 2 s) with SIGINT after 0.1 s: the draw releases the
     # interpreter and checks for signals between blocks of 2**20 components, so it stops early
@@ -148,7 +160,7 @@ def test_drawing_components_stops_at_ctrl_c():
             print("finished")
         except KeyboardInterrupt:
             print("interrupted")
-        print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+        print(peak_kib())
     """)
     status, peak_kib = out.splitlines()
     assert status == "interrupted"
