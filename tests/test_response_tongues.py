@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -265,3 +266,117 @@ def test_the_backbone_is_the_exact_duffing_frequency():
     m = -a * a / (2 * (1 - a * a))
     exact = math.pi * math.sqrt(1 - a * a) / (2 * ellipk(m))
     assert high == 1.0 and low == pytest.approx(exact, rel=1e-6)
+
+
+def damped(d1, d2, c3, h):
+    """``mathieu`` with |v|·v damping d2 (1/rad)."""
+    return rm.RollModel(rm.Damping(linear=d1, quadratic=d2), rm.Restoring(c1=1.0, c3=c3),
+                        parametric=rm.Parametric(h, 1.0))  # fmt: skip
+
+
+def settled(d1, d2, c3, h, frequencies, rolls, periods):
+    """DOP853 (rtol 1e-9) of x'' + d1·x' + d2·|x'|·x' + (x + c3·x³)·(1 + h·cos(We·t)) = 0 from
+    every (We, x0) pair at once, from (x0, 0): max |x| over the last 4 encounter periods, one
+    row a frequency (time in encounter periods s = We·t/2π)."""
+    we = np.repeat(np.asarray(frequencies, dtype=float), len(rolls))
+    x0 = np.tile(np.asarray(rolls, dtype=float), len(frequencies))
+    scale = 2 * math.pi / we
+
+    def rhs(s, y):
+        x, v = y[: we.size], y[we.size :]
+        mod = 1 + h * np.cos(2 * math.pi * s)
+        acceleration = -d1 * v - d2 * np.abs(v) * v - (x + c3 * x**3) * mod
+        return np.concatenate([scale * v, scale * acceleration])
+
+    end = np.linspace(periods - 4, periods, 401)
+    out = solve_ivp(rhs, (0, periods), np.concatenate([x0, np.zeros_like(x0)]), method="DOP853",
+                    rtol=1e-9, atol=1e-12, t_eval=end)  # fmt: skip
+    return np.max(np.abs(out.y[: we.size]), axis=1).reshape(len(frequencies), len(rolls))
+
+
+def followed(d1, d2, c3, h, start, step, x0, periods=150):
+    """DOP853 continuation of a tongue's rolling at the encounter period from We = ``start`` by
+    ``step`` (each run from the last one's end state), until it dies (max |x| < 0.01 over the
+    last 2 periods): the largest amplitude held and the frequency where it died."""
+    y, we, largest = np.array([x0, 0.0]), start, 0.0
+    while True:
+        period = 2 * math.pi / we
+
+        def rhs(t, s, we=we):
+            x, v = s
+            return [v, -d1 * v - d2 * abs(v) * v - (x + c3 * x**3) * (1 + h * math.cos(we * t))]
+
+        end = np.linspace((periods - 2) * period, periods * period, 201)
+        out = solve_ivp(rhs, (0, periods * period), y, method="DOP853", rtol=1e-9, atol=1e-12,
+                        t_eval=end)  # fmt: skip
+        amplitude = float(np.max(np.abs(out.y[0])))
+        if amplitude < 1e-2:
+            return largest, we
+        largest, y, we = max(largest, amplitude), out.y[:, -1], we + step
+
+
+def reaching(said):
+    return [m for m in said if "may reach" in m or "such rolling is missing" in m]
+
+
+BOUNDED = [(0.3, 0.4, (1.2, 1.4)), (0.3, 0.4, (1.5, 2.5)), (0.3, 0.8, (1.5, 2.5)),
+           (-0.3, 0.4, (0.6, 0.8))]  # fmt: skip
+
+
+@pytest.mark.parametrize(("c3", "h", "band"), BOUNDED)
+def test_quadratic_damping_bounds_an_even_tongues_reach(c3, h, band):
+    """review (false warning): with |v|·v damping 0.3 the second tongue's rolling cannot grow
+    to the amplitudes where the backbone would bring it into the range, and the curve said
+    it 'may reach' the range (or 'such rolling is missing from the curve'). Now the backbone is
+    followed only up to the amplitude where the equivalent damping closes the tongue (3 times
+    over): no such warning, and no other one about the upright state."""
+    _, said = recorded(lambda: rm.frequency_response(damped(0.02, 0.3, c3, h), band, harmonics=9))
+    assert not reaching(said), said
+    state = _upright.upright(damped(0.02, 0.3, c3, h), *band, 10.0)
+    second = [b for b in state.bands if b.order == 2]
+    assert len(second) == 1 and second[0].bound is not None
+    assert not state.reaches(second[0])
+
+
+def test_the_bounded_tongues_have_no_rolling_in_the_range():
+    """DOP853 of the cases above: the second tongue's rolling, followed up (hardening) or down
+    (softening) from the tongue, dies at 1.005 (h = 0.4), 1.03 (h = 0.8) and 0.965 rad/s
+    (softening), outside 1.2..1.4, 1.5..2.5 and 0.6..0.8, at no more than 0.09, 0.71 and 0.09
+    rad; and from rolls of 0.5 to 4 rad (softening: 0.3 to 1.4, below the angle of vanishing
+    stability 1.83 rad) at the upright state's stable frequencies of the ranges every motion
+    decays to upright (the encounter-period rolling of the unfixed warning is not there)."""
+    largest, end = followed(0.02, 0.3, 0.3, 0.4, 0.985, 0.005, 0.1)
+    assert end < 1.02 and 0.08 < largest < 0.1
+    largest, end = followed(0.02, 0.3, 0.3, 0.8, 0.95, 0.01, 0.3)
+    assert end < 1.05 and 0.6 < largest < 0.75
+    largest, end = followed(0.02, 0.3, -0.3, 0.4, 0.995, -0.005, 0.1)
+    assert end > 0.95 and 0.08 < largest < 0.1
+    hard = settled(0.02, 0.3, 0.3, 0.4, [1.2, 1.3, 1.4, 1.55], [0.5, 1.0, 2.0, 4.0], 150)
+    assert np.all(hard < 1e-3), hard
+    soft = settled(0.02, 0.3, -0.3, 0.4, [0.6, 0.7, 0.8], [0.3, 0.6, 1.0, 1.4], 150)
+    assert np.all(soft < 1e-3), soft
+
+
+def test_light_quadratic_damping_still_names_the_tongue_whose_rolling_reaches_the_range():
+    """With d2 = 0.02 the bound holds the second tongue's rolling below 7.2 rad, and the
+    hardening still carries it into 1.02..1.1: still named, and DOP853 rolls there at the
+    encounter period (0.9214 rad at 1.05 rad/s from 0.6 and 0.9 rad; followed up from the
+    tongue it holds to 1.11 rad/s, up to 1.185 rad)."""
+    model = damped(0.02, 0.02, 0.3, 0.4)
+    curve, said = recorded(lambda: rm.frequency_response(model, (1.02, 1.1), harmonics=9))
+    assert len(curve) == 0
+    named = [m for m in reaching(said) if "tongue of order n = 2" in m]
+    assert len(named) == 1, said
+    rolls = settled(0.02, 0.02, 0.3, 0.4, [1.05], [0.6, 0.9], 300)
+    np.testing.assert_allclose(rolls, 0.9214, rtol=1e-3)
+
+
+def test_the_light_damping_bound_is_taken_and_still_reaches():
+    """The case above is bounded (not left unbounded by chance), and the bound reaches the
+    range; with linear damping alone (the suite's MATHIEU) there is no bound."""
+    state = _upright.upright(damped(0.02, 0.02, 0.3, 0.4), 1.02, 1.1, 10.0)
+    second = [b for b in state.bands if b.order == 2]
+    assert len(second) == 1 and second[0].bound is not None and state.reaches(second[0])
+    assert second[0].bound[1] < state.reach(replace(second[0], bound=None))[1]
+    state = _upright.upright(MATHIEU, 1.02, 1.1, 10.0)
+    assert [b.bound for b in state.bands if b.order == 2] == [None]

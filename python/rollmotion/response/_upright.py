@@ -32,14 +32,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ConvergenceWarning
-from ..models import RollModel
+from ..models import Parametric, RollModel
 
 if TYPE_CHECKING:
     from ._trace import Issues
@@ -88,6 +88,10 @@ _NEIGHBOURHOOD = 0.1
 _BENDS, _STILL = 1e-6, 0.02
 #: Amplitudes of the backbone sampled, and the quadrature's nodes.
 _AMPLITUDES, _NODES = 24, 24
+#: The safety factor on a tongue's closing damping in bounding its rolling's amplitude: no
+#: rolling above the amplitude where the equivalent damping's bound is this many times the
+#: closing damping (see ``_damped_bound``; the linearisation alone is 1.1-1.3 times short).
+_CLOSING = 3.0
 
 
 @dataclass(frozen=True)
@@ -105,6 +109,9 @@ class Band:
     largest: float
     even: bool
     order: int = 0
+    #: The encounter frequencies (rad/s) its rolling may reach where the damping that grows
+    #: with the amplitude bounds it (``_damped_bound``); None: not bounded.
+    bound: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -131,7 +138,7 @@ class Upright:
     def within(self) -> list[Band]:
         """The bands that overlap the range, cut to it."""
         return [
-            Band(max(b.lo, self.lo), min(b.hi, self.hi), b.outer, b.largest, b.even, b.order)
+            replace(b, lo=max(b.lo, self.lo), hi=min(b.hi, self.hi))
             for b in self.bands
             if b.hi >= self.lo and b.lo <= self.hi
         ]
@@ -139,13 +146,17 @@ class Upright:
     def reach(self, band: Band) -> tuple[float, float]:
         """The encounter frequencies (rad/s) the rolling from ``band`` may reach: its edges
         moved along the backbone (by ω(A)/ω0 for A up to the amplitude limit), and by the
-        margin on the side it bends to (``_STILL`` on the other).
+        margin on the side it bends to (``_STILL`` on the other); within ``band.bound`` where
+        the damping bounds the rolling's amplitude.
         """
         low, high = self.backbone
         w0 = self.natural_frequency
         down = self.margin if low < w0 * (1 - _BENDS) else _STILL
         up = self.margin if high > w0 * (1 + _BENDS) else _STILL
-        return band.lo * low / w0 * math.exp(-down), band.hi * high / w0 * math.exp(up)
+        a, b = band.lo * low / w0 * math.exp(-down), band.hi * high / w0 * math.exp(up)
+        if band.bound is not None:  # both hold: the rolling is within each
+            a, b = max(a, band.bound[0]), min(b, band.bound[1])
+        return a, b
 
     def reaches(self, band: Band) -> bool:
         """Whether the rolling from ``band`` may reach the range."""
@@ -187,7 +198,9 @@ def upright(model: RollModel, lo: float, hi: float, amplitude: float) -> Upright
     inside = (grid >= lo) & (grid <= hi)
     top = float(np.max(np.abs(rho[inside]))) if inside.any() else 0.0
     bands, more = _edges(_bands(grid, rho, w0), _evaluator(model), _damping(model))
-    return Upright(lo, hi, bands, looked + more, top, (a, b), w0, (low, high), amplitude, margin)
+    state = Upright(lo, hi, bands, looked + more, top, (a, b), w0, (low, high), amplitude, margin)
+    bounded, extra = _damped_bound(model, state)
+    return replace(state, bands=bounded, looked=state.looked + extra)
 
 
 def unstable_bands(model: RollModel, lo: float, hi: float) -> tuple[list[Band], int, float]:
@@ -426,6 +439,92 @@ def _backbone(model: RollModel, amplitude: float) -> tuple[float, float, float]:
     return low, high, variation
 
 
+def _damped_bound(model: RollModel, state: Upright) -> tuple[list[Band], int]:
+    """For x'' + d1·x' + d2·|x'|·x' + d3·x'³ + R0(x)·(1 + h·cos(We·t)) = 0: the bands beyond
+    the range, of order n >= 2, whose rolling ``Upright.reach`` would bring into it, each with
+    the frequencies its rolling may reach (``Band.bound``) where the damping that grows with
+    the amplitude bounds that amplitude; and the number of frequencies looked at.
+
+    The rolling of amplitude A in tongue n is, by equivalent linearisation, the neutral motion of
+    x'' + d_eq(A)·x' + ω(A)²·(1 + h·cos(We·t))·x = 0 (the Mathieu form: the modulation stays h
+    at any amplitude), d_eq = d1 + (8/(3π))·d2·ω·A + (3/4)·d3·ω²·A². In τ = ω(A)·t that is the
+    equation about upright with the relative damping ζ(A) = d_eq/ω(A) and We/ω(A): its tongue
+    n closes where ζ(A) reaches the upright state's ζc = dc/ω0, cosh(dc·T/2) = |Δ| at the crest:
+    dc = d1 + (We/π)·ln|ρ| (We at most the band's upper edge, |ρ| the crest's top). As
+    ζ(A) >= (8/(3π))·d2·A + (3/4)·d3·ω_min·A² (d1/ω >= 0 left out, ω_min the backbone's least),
+    no rolling is of an amplitude above A*, where that bound is ζ* = ``_CLOSING``·ζc: the
+    factor for what the linearisation leaves out (in the second tongue, h = 0.4..1, |v|·v:
+    DOP853's largest roll is 1.1-1.3 times the amplitude where ζ(A) = ζc, and 0.18-0.39 of A*).
+
+    Up to A*, the rolling lies in the tongue of the frozen equation moved by ω(A)/ω0: with
+    y = e^(ζτ/2)·x, y'' + (1 - ζ²/4)·(1 + h'·cos(ν·τ))·y = 0, h' = h/(1 - ζ²/4), unstable only
+    where that undamped equation is (|Δ| > 1), which for ζ <= ζ* lies within the undamped
+    tongue of h/(1 - ζ*²/4) (tongues widen with h) scaled by √(1 - ζ²/4), down to at most
+    √(1 - ζ*²/4); widened by ``_STILL`` either side for the rest.
+
+    Not bounded: a separate R1 (the modulation's share changes with the amplitude), damping
+    that is negative or not dissipative (square), ζ* >= 1, an undamped tongue not bracketed by
+    the midpoints (in ln We) to its neighbours' centres, or A* beyond the amplitude limit.
+    """
+    w0 = state.natural_frequency
+    damping, par = model.damping, model.parametric
+    d1, d2, d3 = float(damping.linear), float(damping.quadratic), float(damping.cubic)
+    if (
+        par is None
+        or par.restoring is not None
+        or min(d1, d2, d3) < 0.0
+        or float(damping.square) != 0.0
+        or not (d2 > 0.0 or d3 > 0.0)
+    ):
+        return state.bands, 0
+    p, q = 8.0 / (3.0 * math.pi) * d2, 0.75 * d3 * state.backbone[0]
+    tops = {}  # band -> (A*, ζ*)
+    for k, b in enumerate(state.bands):
+        if b.order < 2 or not (b.hi < state.lo or b.lo > state.hi) or not state.reaches(b):
+            continue
+        target = _CLOSING * (d1 + b.hi / math.pi * math.log(max(b.largest, 1.0))) / w0
+        # A*: p·A + q·A² = ζ*
+        if q > 0.0:
+            top = (-p + math.sqrt(p * p + 4.0 * q * target)) / (2.0 * q)
+        else:  # v³ damping with ω_min = 0 (a backbone to the angle of vanishing stability)
+            top = target / p if p > 0.0 else math.inf
+        if math.isfinite(top) and top < state.amplitude and target < 1.0:
+            tops[k] = (top, target)
+    if not tops:
+        return state.bands, 0
+    bands = list(state.bands)
+    looked = 0
+    for k, (top, target) in tops.items():
+        band = bands[k]
+        frozen = RollModel(
+            restoring=model.restoring,
+            parametric=Parametric(float(par.amplitude) / (1.0 - 0.25 * target**2), par.frequency),
+        )
+        evaluate = _evaluator(frozen)
+        # the undamped tongue of h/(1 - ζ*²/4): the roots of |Δ| - 1 about the band's centre,
+        # between the midpoints (in ln We) to its neighbours' centres 2·ω0/(n ± 1)
+        n = band.order
+        centre = math.sqrt(band.lo * band.hi)
+        below, above = 2.0 * w0 / math.sqrt(n * (n + 1.0)), 2.0 * w0 / math.sqrt(n * (n - 1.0))
+        _, disc = evaluate(np.array([below, centre, above]))
+        looked += 3
+        fa, fc, fb = np.abs(disc)
+        if not (below < band.lo and above > band.hi and fa < 1.0 < fc and fb < 1.0):
+            continue
+        guess = Band(centre, centre, (below, above), 0.0, False)
+        (tongue,), more = _edges([guess], evaluate, 0.0)
+        looked += more
+        # an edge regula falsi did not move off the centre: the midpoint beyond it
+        edge_lo = min(tongue.lo if tongue.lo < centre else below, band.lo)
+        edge_hi = max(tongue.hi if tongue.hi > centre else above, band.hi)
+        low, high, _ = _backbone(model, top / 0.99)  # sampled up to 0.99 of what it is given
+        shift = math.sqrt(1.0 - 0.25 * target * target)
+        bound = (edge_lo * low / w0 * shift * math.exp(-_STILL),
+                 edge_hi * high / w0 * math.exp(_STILL))  # fmt: skip
+        bands[k] = replace(band, bound=bound)
+    return bands, looked
+
+
 def _edges(bands: list[Band], evaluate: Evaluator, d1: float) -> tuple[list[Band], int]:
     """The bands with their ends moved onto the edges of instability between the stable and
     unstable frequencies looked at: the root of the smooth margin |Δ| - cosh(d1·T/2) (> 0
@@ -476,8 +575,7 @@ def _edges(bands: list[Band], evaluate: Evaluator, d1: float) -> tuple[list[Band
                 edges[k] = float(a)
             elif ok[j]:  # the secant's root within the last bracket
                 edges[k] = float(min(max(a - ga * (b - a) / (gb - ga), a), b))
-    out = [Band(edges[2 * i], edges[2 * i + 1], b.outer, b.largest, b.even, b.order)
-           for i, b in enumerate(bands)]  # fmt: skip
+    out = [replace(b, lo=edges[2 * i], hi=edges[2 * i + 1]) for i, b in enumerate(bands)]
     return out, looked
 
 
