@@ -441,7 +441,7 @@ def _backbone(model: RollModel, amplitude: float) -> tuple[float, float, float]:
 
 def _damped_bound(model: RollModel, state: Upright) -> tuple[list[Band], int]:
     """For x'' + d1·x' + d2·|x'|·x' + d3·x'³ + R0(x)·(1 + h·cos(We·t)) = 0: the bands beyond
-    the range, of order n >= 2, whose rolling ``Upright.reach`` would bring into it, each with
+    the range, of even order n, whose rolling ``Upright.reach`` would bring into it, each with
     the frequencies its rolling may reach (``Band.bound``) where the damping that grows with
     the amplitude bounds that amplitude; and the number of frequencies looked at.
 
@@ -480,7 +480,9 @@ def _damped_bound(model: RollModel, state: Upright) -> tuple[list[Band], int]:
     p, q = 8.0 / (3.0 * math.pi) * d2, 0.75 * d3 * state.backbone[0]
     tops = {}  # band -> (A*, ζ*)
     for k, b in enumerate(state.bands):
-        if b.order < 2 or not (b.hi < state.lo or b.lo > state.hi) or not state.reaches(b):
+        # Even tongues only: the factor _CLOSING is measured on the second tongue, and an odd
+        # tongue's rolling is looked for by tracing its branches, where a bound saves time only.
+        if not b.even or not (b.hi < state.lo or b.lo > state.hi) or not state.reaches(b):
             continue
         target = _CLOSING * (d1 + b.hi / math.pi * math.log(max(b.largest, 1.0))) / w0
         # A*: p·A + q·A² = ζ*
