@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from ._assemble import solutions_at
 from ._balance import Balance
 from ._continuation import newton_at
-from ._describing import _PHASES, SEARCHED, response_guesses
+from ._describing import _PHASES, SEARCHED, parabola_vertex, response_guesses
 
 __all__ = ["GRID", "find_isolas", "ridge_frequencies"]
 
@@ -82,10 +82,7 @@ def ridge_frequencies(balance: Balance, lo: float, hi: float, top: float) -> Flo
     with np.errstate(invalid="ignore"):
         local = (here <= before) & (here < after) & np.isfinite(before + here + after)
     j, before, here, after = j[local], before[local], here[local], after[local]
-    curvature = before - 2.0 * here + after
-    with np.errstate(all="ignore"):
-        shift = np.where(curvature > 0, 0.5 * (before - after) / curvature, 0.0)
-        lowest = here - 0.125 * (after - before) ** 2 / np.where(curvature > 0, curvature, np.inf)
+    shift, lowest = parabola_vertex(before, here, after)
     at = np.interp(j[lowest < 0.0] + shift[lowest < 0.0], np.arange(len(w)), w) / p
     return np.asarray(at[np.isfinite(at) & (at > lo) & (at < hi)])
 
