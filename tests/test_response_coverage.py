@@ -84,11 +84,12 @@ def test_a_range_that_ends_inside_the_hysteresis_band_has_every_response_there(b
 
 def test_an_end_whose_responses_are_not_all_found_is_named(monkeypatch):
     """Where Newton's method fails from the first-harmonic estimates of the responses at an end
-    (one iteration allowed here), the end is named rather than the missing branches passed over
-    in silence."""
-    from rollmotion.response import _trace
+    (one iteration allowed here) and the corrector at the estimate's amplitude fails too
+    (made to here), the end is named rather than the missing branches passed over in silence."""
+    from rollmotion.response import _ends, _trace
 
     monkeypatch.setattr(_trace, "_GUESS_ITERATIONS", 1)
+    monkeypatch.setattr(_ends, "at_amplitude", lambda *args: None)
     with pytest.warns(rm.ConvergenceWarning, match=r"at W = 1\.4 rad/s \(an end of the range\) "
                       r"the first-harmonic balance has 3 responses but 1 were found"):  # fmt: skip
         rm.frequency_response(HARDENING, (0.5, 1.4))

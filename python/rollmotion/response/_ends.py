@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +39,7 @@ from ._describing import response_guesses
 __all__ = [
     "EXCURSION",
     "PROBES",
+    "at_amplitude",
     "count_at",
     "ends_at",
     "follow_to",
@@ -152,7 +153,7 @@ def probe(
     for guess in failed + doubles:
         size = peak(balance, guess)
         if not any(low <= size <= high for low, high in spans):
-            span = _settle(balance, outside, limit, w_end, size, roots, add, iterations)
+            span = _settle(balance, outside, limit, w_end, guess, roots, add, iterations)
             if span is not None:
                 spans.append(span)
             elif any(guess is g for g in failed):
@@ -165,25 +166,40 @@ def _settle(
     outside: Continuation,
     limit: Callable[[FloatArray], str],
     w_end: float,
-    size: float,
+    estimate: FloatArray,
     near: list[tuple[float, list[tuple[FloatArray, bool]]]],
     add: Callable[[FloatArray, float], bool],
     iterations: int,
 ) -> tuple[float, float] | None:
-    """The span of max |x| (widened by ``_SIZE``) of a branch followed from near the end
-    towards it that crosses it or turns before it (``probe``), or None where none was found.
+    """The span of max |x| (widened by ``_SIZE``) of a branch followed towards the end that
+    crosses it or turns before it (``probe``), or None where none was found. The branch is
+    started from the solution at the estimate's own amplitude (``at_amplitude``), else from a
+    root of about its size at a frequency of ``near``, solved there by Newton's method.
     """
-    for w, roots in near:
-        sizes = [peak(balance, g) for g, _ in roots]
-        order = sorted(range(len(roots)), key=lambda k: abs(sizes[k] - size))
-        if not order or abs(sizes[order[0]] - size) > _SIZE * size:
+    size = peak(balance, estimate)
+
+    def starts() -> Iterator[tuple[FloatArray, float]]:
+        found = at_amplitude(balance, outside, estimate, w_end)
+        if found is not None:
+            yield found
+        for w, roots in near:
+            sizes = [peak(balance, g) for g, _ in roots]
+            order = sorted(range(len(roots)), key=lambda k: abs(sizes[k] - size))
+            if not order or abs(sizes[order[0]] - size) > _SIZE * size:
+                continue
+            guess = roots[order[0]][0]
+            c, ok, _ = newton_at(balance.residual, balance.scale, guess, float(w), iterations)
+            if ok:
+                yield c, float(w)
+
+    for c, w in starts():
+        if limit(c):
             continue
-        guess = roots[order[0]][0]
-        c, ok, _ = newton_at(balance.residual, balance.scale, guess, float(w), iterations)
-        if not ok or limit(c):
-            continue
+        if w == w_end:
+            add(c, w_end)
+            return (1.0 - _SIZE) * peak(balance, c), (1.0 + _SIZE) * peak(balance, c)
         heading = 1.0 if w_end > w else -1.0
-        reason, solution, arc = follow_to(balance, outside, limit, c, float(w), w_end, heading)
+        reason, solution, arc = follow_to(balance, outside, limit, c, w, w_end, heading)
         if reason == "crossed" and solution is not None:
             add(solution, w_end)
         elif not (reason == "away" and arc.folds):
@@ -191,6 +207,34 @@ def _settle(
         peaks = [peak(balance, z[:-1]) for z in arc.z]
         return (1.0 - _SIZE) * min(peaks), (1.0 + _SIZE) * max(peaks)
     return None
+
+
+def at_amplitude(
+    balance: Balance, outside: Continuation, estimate: FloatArray, w_end: float
+) -> tuple[FloatArray, float] | None:
+    """The solution (c, ω) of the full balance on the hyperplane through the estimate c_e
+    normal to it, with ω free.
+
+    .. math::
+
+        g(c, ω) = 0, \\qquad c · c_e = c_e · c_e,
+
+    It is solved by the continuation's corrector from (c_e, ω_end) (in (c, ln ω)). Next to a
+    fold Newton's method at fixed ω converges slowly or not at all from a first-harmonic
+    estimate (∂g/∂c is nearly singular there, the estimate a per cent or so off in amplitude
+    and frequency); at a fixed amplitude the fold is a regular point, so the corrector lands on
+    the branch the estimate stands for, at a frequency near ω_end. None where it fails or lands
+    further than ``EXCURSION`` from ω_end.
+    """
+    z0 = np.append(estimate, math.log(w_end))
+    t = np.append(estimate / outside.scale[:-1], 0.0)
+    norm = float(np.linalg.norm(t))
+    if not norm > 0.0:
+        return None
+    z, _, _ = outside.correct(z0, t / norm, 0.0)
+    if z is None or not abs(float(z[-1]) - z0[-1]) < math.log(EXCURSION):
+        return None
+    return np.asarray(z[:-1]), math.exp(float(z[-1]))
 
 
 def pair_ends(
