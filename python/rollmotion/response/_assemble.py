@@ -16,7 +16,7 @@ from ._continuation import Continuation, newton_at
 from ._result import Fold, FrequencyResponse
 from ._stability import DEFAULT_STEPS, multipliers
 
-__all__ = ["assemble", "responses_at", "solutions_at"]
+__all__ = ["assemble", "orientation", "responses_at", "solutions_at"]
 
 FloatArray = NDArray[np.float64]
 #: The scaled arclength from a fold to the two points that classify it (``fold_sides``).
@@ -119,9 +119,17 @@ def responses_at(curve: FrequencyResponse, frequency: float) -> FrequencyRespons
 def solutions_at(
     balance: Balance, z: FloatArray, branch: NDArray[np.int64], w: float
 ) -> list[FloatArray]:
-    """The solutions (c, w) at base frequency w on the curve of points z (rows (c, ω), in
-    branches ``branch``): where a segment spans w, its chord's point corrected by Newton's
-    method there, each solution once.
+    """The solutions (c, w) of g(c, w) = 0 at base frequency w on the curve of points z (rows
+    (c, ω), in branches ``branch``): where a segment spans w, its chord's point corrected by
+    Newton's method there, each solution once.
+
+    Next to a fold the chord's point may lie nearer the other side of the fold than its own
+    (3e-5 of ω below a fold the upper response and the saddle are 0.07 % apart, the chord's
+    point between them) and Newton's method lands there, so that one response is found twice
+    and the other not at all. A solution is kept where det ∂g/∂c has the sign it has at both
+    ends of the segment (it changes at a fold); elsewhere (a segment that ends at a fold, where
+    the sign is undecided) the solution is the segment's own, found along the curve between
+    its ends (``_along``).
     """
     points: list[FloatArray] = []
     for i in range(len(z) - 1):
@@ -135,9 +143,65 @@ def solutions_at(
             continue  # the next segment starts there
         s = (w - a[-1]) / (b[-1] - a[-1])
         c, ok, _ = newton_at(balance.residual, balance.scale, a[:-1] + s * (b[:-1] - a[:-1]), w)
+        if w not in (a[-1], b[-1]):
+            sides = {orientation(balance, p[:-1], float(p[-1])) for p in (a, b)}
+            if not ok or len(sides) > 1 or orientation(balance, c, w) not in sides:
+                c, ok = _along(balance, a, b, w)
         if ok and not any(np.allclose(c, p[:-1], rtol=1e-9, atol=1e-12) for p in points):
             points.append(np.append(c, w))
     return points
+
+
+def orientation(balance: Balance, c: FloatArray, w: float) -> float:
+    """The sign of det ∂g/∂c at (c, w): it changes at a fold."""
+    _, jac, _ = balance.residual(c, w)
+    return float(np.linalg.slogdet(jac)[0])
+
+
+def _along(balance: Balance, a: FloatArray, b: FloatArray, w: float) -> tuple[FloatArray, bool]:
+    """The solution at base frequency w on the curve between its points a and b (z = (c, ω),
+    ω spanning w), from the curve's points on the hyperplanes normal to the chord.
+
+    .. math::
+
+        g(c, ω) = 0, \\qquad t · (z - a) = s \\quad (t = (b - a)/|b - a|, scaled),
+
+    (the continuation's corrector), with s such that ω(s) = w by the Illinois method on
+    [0, |b - a|], then Newton's method at w from there (on the segment's own side of any fold
+    at its end, however near w is to it). (c, False) where the corrector fails.
+    """
+    peak = max(float(np.max(np.abs(balance.basis @ a[:-1]))), 1e-300)
+    scale = np.append(np.full(balance.size, peak), max(abs(float(a[-1])), 1e-300))
+    corrector = Continuation(balance.residual, balance.scale, scale, step=FOLD_SIDE,
+                             min_step=FOLD_SIDE, max_step=FOLD_SIDE)  # fmt: skip
+    chord = (b - a) / scale
+    length = float(np.linalg.norm(chord))
+    t = chord / length
+    lo, hi = 0.0, length
+    f_lo, f_hi = float(a[-1]) - w, float(b[-1]) - w
+    best, side = (a if abs(f_lo) < abs(f_hi) else b), 0
+    for _ in range(60):
+        s = hi - f_hi * (hi - lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
+        if not lo < s < hi:
+            s = 0.5 * (lo + hi)
+        point, _, _ = corrector.correct(a, t, s)
+        if point is None:
+            return best[:-1], False
+        best, f = point, float(point[-1]) - w
+        if abs(f) <= 1e-12 * abs(w) or hi - lo <= 1e-14 * length:
+            break
+        if np.sign(f) == np.sign(f_lo):
+            lo, f_lo = s, f
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = s, f
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+    c, ok, _ = newton_at(balance.residual, balance.scale, best[:-1], w)
+    return c, ok
 
 
 def _beyond(pair: tuple[FloatArray, FloatArray], zf: FloatArray) -> float:

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from .._validation import finite_float
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
+from ._assemble import orientation
 from ._balance import Balance, orbit_extremes
 from ._continuation import Arc, Continuation, newton_at
 from ._describing import response_guesses
@@ -598,7 +599,7 @@ def land(balance: Balance, arc: Arc, lo: float, hi: float) -> None:
     c, ok, _ = newton_at(balance.residual, balance.scale, guess, edge)
     # the side of the fold the end lies on: b's past a fold inside the range, else a's
     side = b if inside_fold else a
-    if ok and _orientation(balance, c, edge) != _orientation(balance, side[:-1], float(side[-1])):
+    if ok and orientation(balance, c, edge) != orientation(balance, side[:-1], float(side[-1])):
         c = a[:-1]
         for w in np.geomspace(float(a[-1]), edge, 9)[1:]:
             c, ok, _ = newton_at(balance.residual, balance.scale, c, float(w))
@@ -608,9 +609,3 @@ def land(balance: Balance, arc: Arc, lo: float, hi: float) -> None:
         arc.z[-1] = np.append(c, edge)
     else:
         arc.z.pop()
-
-
-def _orientation(balance: Balance, c: FloatArray, w: float) -> float:
-    """The sign of det ∂g/∂c at (c, w): it changes at a fold."""
-    _, jac, _ = balance.residual(c, w)
-    return float(np.linalg.slogdet(jac)[0])
