@@ -162,34 +162,35 @@ def _close_pairs(
         y0, y2 = np.where(keep, new_y0, y0), np.where(keep, new_y2, y2)
     double = ~crossed & (y1 <= _NEAR_DOUBLE * m)
     double_rows, double_at = rows[double], np.exp(x1[double])
-    rows, s, w = rows[crossed], s[crossed], w[crossed]
+    rows, w = rows[crossed], w[crossed]
     left, right, at = left[crossed], right[crossed], at[crossed]
-    roots = np.stack([_illinois(model, w, m, s, left, at), _illinois(model, w, m, s, right, at)],
-                     axis=1)  # fmt: skip
-    return rows, np.exp(roots), double_rows, double_at
+    # both roots of each pair in one call: (left, at) and (at, right)
+    roots = _illinois(model, np.tile(w, 2), m, np.concatenate([left, at]),
+                      np.concatenate([at, right]))  # fmt: skip
+    return rows, np.exp(roots.reshape(2, -1).T), double_rows, double_at
 
 
 def _illinois(
-    model: _FirstHarmonic, w: FloatArray, m: float, s: FloatArray, a: FloatArray, b: FloatArray
+    model: _FirstHarmonic, w: FloatArray, m: float, a: FloatArray, b: FloatArray
 ) -> FloatArray:
-    """The root in ln A of F(·, w) on each bracket [a, b] (s·F > 0 at one end, <= 0 at the
-    other), by the Illinois variant of regula falsi, to about 1e-12 of ln A.
+    """The root in ln A of F(·, w) on each bracket [a, b] (F of opposite signs at its ends, or
+    0 at one), by the Illinois variant of regula falsi, to 1e-10 in ln A (the first-harmonic
+    balance itself is a few per cent off the response).
     """
-    fa = s * model.residual(np.exp(a), w, m)
-    fb = s * model.residual(np.exp(b), w, m)
-    side = np.zeros(len(a))
+    fa = model.residual(np.exp(a), w, m)
+    fb = model.residual(np.exp(b), w, m)
     for _ in range(_ROOT_STEPS):
         with np.errstate(all="ignore"):
-            c = np.where(fa != fb, b - fb * (b - a) / (fb - fa), 0.5 * (a + b))
-        c = np.where(np.isfinite(c) & (c > np.minimum(a, b)) & (c < np.maximum(a, b)), c,
+            c = b - fb * (b - a) / (fb - fa)
+        c = np.where(np.isfinite(c) & (c >= np.minimum(a, b)) & (c <= np.maximum(a, b)), c,
                      0.5 * (a + b))  # fmt: skip
-        fc = s * model.residual(np.exp(c), w, m)
-        same = np.sign(fc) == np.sign(fb)
-        # same side as b: b moves, and a's value is halved when b moved twice in a row
-        a, fa = np.where(same, a, b), np.where(same, np.where(side == 1, 0.5 * fa, fa), fb)
+        fc = model.residual(np.exp(c), w, m)
+        # the root between b and c: a takes b's place; else a stays, its value halved
+        # (Illinois), so that it moves too
+        across = fc * fb < 0.0
+        a, fa = np.where(across, b, a), np.where(across, fb, 0.5 * fa)
         b, fb = c, fc
-        side = np.where(same, 1, -1)
-        if np.all(np.abs(b - a) <= 1e-12 * np.maximum(np.abs(b), 1.0)):
+        if np.all((np.abs(b - a) <= 1e-10) | (fb == 0.0)):
             break
     return np.asarray(b)
 

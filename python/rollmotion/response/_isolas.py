@@ -44,6 +44,9 @@ GRID = 96
 _EXPLAINED = 0.15
 #: Newton iterations from a first-harmonic guess.
 _ITERATIONS = 10
+#: The share of a fold's frequency within which the first-harmonic balance's fold may lie
+#: (about 1 % off for |v|·v damping, a few tenths of a per cent for linear).
+_NEAR_FOLD = 0.02
 #: Amplitudes (geometric, up to the searched limit) on which the ridge F(A, W_r(A)) is sampled.
 _RIDGE = 480
 
@@ -118,7 +121,9 @@ def find_isolas(
     branches do not explain
     (``along(c, ω)`` follows the branch through a solution). Where Newton's method does not
     converge from such a response nothing is said: the first-harmonic balance is a few per
-    cent off near the folds, where it has responses the full balance has not.
+    cent off near the folds, where it has responses the full balance has not. For the same
+    reason a response within ``_NEAR_FOLD`` in frequency and ``_EXPLAINED`` in size of a traced
+    fold is taken for the first-harmonic balance's own pair beyond that fold and not solved.
     """
     branches, folds = found
     lo, hi, top = band
@@ -130,9 +135,14 @@ def find_isolas(
         simple = [g for g, is_simple in roots if is_simple]
         if len(simple) <= len(crossed[k]):
             continue
+        fold_points = [(float(z[-1]), float(np.max(np.abs(balance.basis @ z[:-1]))))
+                 for branch_folds in folds for _, z in branch_folds]  # fmt: skip
         for guess in simple:
             size = float(np.max(np.abs(balance.basis @ guess)))
             if any(abs(size - a) <= _EXPLAINED * max(size, a) for a in crossed[k]):
+                continue
+            if any(abs(wk - wf) <= _NEAR_FOLD * wf and abs(size - a) <= _EXPLAINED * max(size, a)
+                   for wf, a in fold_points):  # fmt: skip
                 continue
             c, ok, _ = newton_at(balance.residual, balance.scale, guess, float(wk), _ITERATIONS)
             peak = float(np.max(np.abs(balance.basis @ c))) if ok else np.inf
