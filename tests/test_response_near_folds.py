@@ -102,13 +102,13 @@ def check_against_dop853(name: str, here: rm.FrequencyResponse, w: float) -> lis
 @pytest.mark.parametrize(
     "name, model, lo",
     [("linear", LINEAR, lo) for lo in (1.535, 1.538, 1.54, 1.542, 1.545)]
-    + [("quadratic", QUADRATIC, lo) for lo in (1.535, 1.54, 1.545, 1.55, 1.555, 1.56)],
+    + [("quadratic", QUADRATIC, lo) for lo in (1.535, 1.54, 1.545, 1.55, 1.555, 1.56, 1.5629)],
 )
 def test_a_range_that_starts_just_below_the_jump_down_fold_has_the_upper_branch(name, model, lo):
     """The start of the range has three responses (the lower, the saddle, the upper) and the
     curve the fold where the upper branch ends; before, only the lower response (linear
-    damping at every lo here, |v|·v at 1.54..1.55 and 1.56; |v|·v at 1.535 and 1.555 were
-    right before, and stay so)."""
+    damping at every lo here, |v|·v at 1.54..1.55, 1.56 and 1.5629, 1.3e-5 below its fold;
+    |v|·v at 1.535 and 1.555 were right before, and stay so)."""
     curve = curve_of(model, (lo, 2.5))
     here = curve.at(lo)
     assert len(here) == 3
