@@ -3,14 +3,17 @@ followed a short way beyond the end (or from a frequency near it) until it comes
 or turns away.
 
 Next to a fold the first-harmonic balance (``response_guesses``) is a few tenths of a per cent
-off in frequency. Where a range ends between its fold and the true one, it has either two
+(linear damping) to about 1 % (|v|·v damping) off in frequency. Where a range ends between its
+fold and the true one, it has either two
 responses there that the full balance has not (Newton's method fails from them: their branch
 turns just beyond the end) or lacks two that it has (the branch through a response found at the
 end turns just beyond it and comes back). Both are settled by following the branch in ω:
 
-- from a response near the end, at ω_end·(1 ± δ) for δ in ``PROBES``, towards the end: it
-  crosses the end (a response there, which Newton's method missed) or turns back before it (none
-  there: the estimate was the first-harmonic balance's own);
+- from a response near the end, towards the end: the solution at the estimate's own amplitude
+  with ω free (``at_amplitude``; Newton's method at fixed ω is slow or fails next to a fold),
+  else one at ω_end·(1 ± δ) for δ in ``PROBES``. The branch crosses the end (a response there,
+  which Newton's method missed) or turns back before it (none there: the estimate was the
+  first-harmonic balance's own);
 - from a response at the end, outwards: it comes back to the end through a fold (a response
   there, the fold's other side) or leaves ``EXCURSION`` of ω_end, reaches the amplitude limit, or
   stops.
@@ -53,7 +56,8 @@ FloatArray = NDArray[np.float64]
 #: Beyond an end of the range a branch is followed until ω is this factor past it.
 EXCURSION = 1.25
 #: The shares δ of ω_end at which a response that Newton's method missed at the end is sought,
-#: on both sides (the true fold lies within about 0.5 % of the first-harmonic one).
+#: on both sides (the true fold lies within about 0.5 % of the first-harmonic one with linear
+#: damping, 1 % with |v|·v: 1.5629 against 1.5473 rad/s for x'' + 0.02·|x'|·x' + x + 0.5·x³).
 PROBES = (1e-3, 4e-3, 1.6e-2)
 #: The most points of one run beyond an end.
 POINTS = 40
@@ -138,7 +142,8 @@ def probe(
     """The estimates of ``failed`` (simple first-harmonic roots at the end w_end from which
     Newton's method failed) that nothing near the end explains; those of ``doubles``
     (near-double ones: the end lies next to the first-harmonic balance's fold, the true one may
-    lie on its other side) are looked into as well. For each, at the frequencies of
+    lie on its other side) are looked into as well. For each, the solution at its own
+    amplitude with ω free (``at_amplitude``), else, at the frequencies of
     ``probe_frequencies``, the nearest root of about its size (within ``_SIZE``) solved on the
     full balance, and its branch followed towards the end (``follow_to``): where it crosses
     the end, the response there starts a branch (``add``); where it turns before, there is none.
