@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from ._assemble import solutions_at
 from ._balance import Balance
 from ._continuation import newton_at
-from ._describing import _PHASES, SEARCHED, response_guesses
+from ._describing import _PHASES, SEARCHED, parabola_vertex, response_guesses
 
 __all__ = ["GRID", "find_isolas", "ridge_frequencies"]
 
@@ -44,6 +44,9 @@ GRID = 96
 _EXPLAINED = 0.15
 #: Newton iterations from a first-harmonic guess.
 _ITERATIONS = 10
+#: The share of a fold's frequency within which the first-harmonic balance's fold may lie
+#: (about 1 % off for |v|·v damping, a few tenths of a per cent for linear).
+_NEAR_FOLD = 0.02
 #: Amplitudes (geometric, up to the searched limit) on which the ridge F(A, W_r(A)) is sampled.
 _RIDGE = 480
 
@@ -82,10 +85,7 @@ def ridge_frequencies(balance: Balance, lo: float, hi: float, top: float) -> Flo
     with np.errstate(invalid="ignore"):
         local = (here <= before) & (here < after) & np.isfinite(before + here + after)
     j, before, here, after = j[local], before[local], here[local], after[local]
-    curvature = before - 2.0 * here + after
-    with np.errstate(all="ignore"):
-        shift = np.where(curvature > 0, 0.5 * (before - after) / curvature, 0.0)
-        lowest = here - 0.125 * (after - before) ** 2 / np.where(curvature > 0, curvature, np.inf)
+    shift, lowest = parabola_vertex(before, here, after)
     at = np.interp(j[lowest < 0.0] + shift[lowest < 0.0], np.arange(len(w)), w) / p
     return np.asarray(at[np.isfinite(at) & (at > lo) & (at < hi)])
 
@@ -121,7 +121,9 @@ def find_isolas(
     branches do not explain
     (``along(c, ω)`` follows the branch through a solution). Where Newton's method does not
     converge from such a response nothing is said: the first-harmonic balance is a few per
-    cent off near the folds, where it has responses the full balance has not.
+    cent off near the folds, where it has responses the full balance has not. For the same
+    reason a response within ``_NEAR_FOLD`` in frequency and ``_EXPLAINED`` in size of a traced
+    fold is taken for the first-harmonic balance's own pair beyond that fold and not solved.
     """
     branches, folds = found
     lo, hi, top = band
@@ -133,9 +135,14 @@ def find_isolas(
         simple = [g for g, is_simple in roots if is_simple]
         if len(simple) <= len(crossed[k]):
             continue
+        fold_points = [(float(z[-1]), float(np.max(np.abs(balance.basis @ z[:-1]))))
+                 for branch_folds in folds for _, z in branch_folds]  # fmt: skip
         for guess in simple:
             size = float(np.max(np.abs(balance.basis @ guess)))
             if any(abs(size - a) <= _EXPLAINED * max(size, a) for a in crossed[k]):
+                continue
+            if any(abs(wk - wf) <= _NEAR_FOLD * wf and abs(size - a) <= _EXPLAINED * max(size, a)
+                   for wf, a in fold_points):  # fmt: skip
                 continue
             c, ok, _ = newton_at(balance.residual, balance.scale, guess, float(wk), _ITERATIONS)
             peak = float(np.max(np.abs(balance.basis @ c))) if ok else np.inf
