@@ -521,10 +521,11 @@ def test_a_roll_beside_a_stable_upright_is_judged_by_its_own_exponent_not_by_lam
 
 def test_a_roll_decaying_towards_a_stable_upright_far_from_it_is_not_steady() -> None:
     # the same cell softening (c3 = -0.1): from 0.3 rad the roll decays towards upright at
-    # 11 times λ (0.9 % between the halves at 40000 s): σ/μ = 0.8, refused; the only periodic
+    # 11 times λ (0.9 % between the halves at 40000 s): refused (σ/μ = 0.8, and Newton's second
+    # step of shooting is more than half its first: no roll near 0.054 rad); the only periodic
     # roll shooting finds from its final state is upright, at λ
     with pytest.warns(rm.ConvergenceWarning, match=r"r = 2, a = 0\.08, x0 = 0\.3 rad: "
-                      r"0\.05492 -> 0\.05443 rad, .*own μ = .* \(σ/μ = 0\.[6-9]\d*\)"):  # fmt: skip
+                      r"0\.05492 -> 0\.05443 rad, .* and no roll near"):  # fmt: skip
         m = rm.parametric_roll(SOFTENING_SHIP, [2.0], [0.08], x0=0.3, t_end=40000.0, dt=0.2,
                                settle=38000.0)  # fmt: skip
     assert not m.steady[0, 0]
@@ -567,3 +568,37 @@ def test_a_quadratically_damped_decay_is_judged_by_its_own_rate_not_by_lambda() 
     assert rate == pytest.approx(-2.15e-5, rel=0.02) and rate / _dop853_exponent(0.08) > 20
     assert own == pytest.approx(rate, rel=0.05)
     assert m.steady_amplitude[0, 0] > 1.04 * second  # and it is no steady roll
+
+
+def test_a_roll_lingering_by_the_ghost_of_a_fold_is_not_steady() -> None:
+    # review 21 F1: the hardening |v|v branch folds at r = 2.20513 (a = 0.15; DOP853 shooting).
+    # Just past it, at r = 2.2052, a run from the last periodic roll (r = 2.205) lingers at
+    # 0.8436 rad for thousands of seconds and then falls to upright, yet over 100..300 s its
+    # halves and σ/μ = 0.007 passed: "steady" at 0.8436 rad. Newton's steps of shooting from
+    # its final state do not shrink there (no periodic roll is near): now refused.
+    ship = rm.RollModel(rm.Damping(linear=0.02, quadratic=0.05), rm.Restoring(c1=0.25, c3=0.1))
+    start = [0.6030064133294171, -0.3390365132785912]
+    with pytest.warns(rm.ConvergenceWarning, match=r"r = 2\.205, a = 0\.15, x0 = 0\.603 rad: "
+                      r"0\.8436 -> 0\.8435 rad, .* and no roll near"):  # fmt: skip
+        m = rm.parametric_roll(ship, [2.2052], [0.15], x0=start[0], v0=start[1], t_end=300.0,
+                               dt=0.1, settle=100.0)  # fmt: skip
+    assert not m.steady[0, 0]
+    # DOP853 from the same state: no roll stays, it falls to upright
+    from scipy.integrate import solve_ivp
+
+    we = 2.2052 * 0.5
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        x, v = y
+        restoring = (0.25 * x + 0.1 * x**3) * (1 + 0.15 * math.cos(we * t))
+        return [v, -0.02 * v - 0.05 * abs(v) * v - restoring]
+
+    run = solve_ivp(rhs, (0.0, 12000.0), start, method="DOP853", rtol=1e-9, atol=1e-12,
+                    dense_output=True)  # fmt: skip
+    early, late = (np.abs(run.sol(np.arange(t0, t0 + 200.0, 0.05))[0]).max()
+                   for t0 in (100.0, 11800.0))  # fmt: skip
+    assert early == pytest.approx(0.8436, abs=5e-4) and late < 0.01
+    # a control just before the fold (r = 2.204, a periodic roll by DOP853 shooting): steady
+    m = rm.parametric_roll(ship, [2.204], [0.15], x0=start[0], v0=start[1], t_end=300.0, dt=0.1,
+                           settle=100.0)  # fmt: skip
+    assert m.steady[0, 0]

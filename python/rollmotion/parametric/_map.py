@@ -380,9 +380,17 @@ class _Check:
             if extra is not None:
                 lam, own = extra[0][k], extra[1][k]
                 text += f", σ = {self.growth[k]:.3g} 1/s, λ = {lam:.3g} 1/s "
-                text += (f"(σ/λ = {self.growth[k] / lam:.3g})" if math.isnan(own) else
-                         f"and the roll's own μ = {own:.3g} 1/s "
-                         f"(σ/μ = {self.growth[k] / own:.3g})")  # fmt: skip
+                if math.isnan(own):
+                    text += f"(σ/λ = {self.growth[k] / lam:.3g})"
+                elif math.isinf(own):
+                    text += (
+                        "and no roll near (Newton's steps of shooting from the final "
+                        "state do not shrink)"
+                    )
+                else:
+                    text += (
+                        f"and the roll's own μ = {own:.3g} 1/s (σ/μ = {self.growth[k] / own:.3g})"
+                    )
             shown.append(text)
         return "; ".join(shown) + (f"; and {worst.size - 5} more" if worst.size > 5 else "")
 
@@ -477,6 +485,12 @@ def _upright_exponents(lin: Linearisation, check: _Check, settled: NDArray[np.bo
     return exponent
 
 
+#: A Newton step (a share of max|x|) below which it is the rounding of the period map (RK4
+#: over P to about 1e-13 of max|x|) times (I - M)^-1 (up to about 1e4 for a slow roll), not a
+#: distance from a roll.
+_STEP_FLOOR = 1e-8
+
+
 def _period_map(base: RollModel, x: FloatArray, v: FloatArray, dx: FloatArray,
                 params: dict[str, FloatArray], period: float, natural_frequency: float,
                 common: dict[str, Any]
@@ -497,6 +511,14 @@ def _period_map(base: RollModel, x: FloatArray, v: FloatArray, dx: FloatArray,
                   [(vs[0] - vs[1]) / (2 * dx), (vs[2] - vs[3]) / (2 * dv)]])  # fmt: skip
     ok = np.all(run.status.reshape(5, n) == 0, axis=0) & np.all(np.isfinite(m), axis=(0, 1))
     return m, np.array([xs[4] - x, vs[4] - v]), ok
+
+
+def _newton_step(m: FloatArray, gap: FloatArray) -> FloatArray:
+    """Newton's step (I - M)^-1 (φ_P(y) - y) of shooting towards φ_P(y) = y, (2, n)."""
+    a, b, c, d = 1 - m[0, 0], -m[0, 1], -m[1, 0], 1 - m[1, 1]
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        det = a * d - b * c
+        return np.asarray(np.array([d * gap[0] - b * gap[1], a * gap[1] - c * gap[0]]) / det)
 
 
 def _largest_exponent(m: FloatArray, period: float) -> FloatArray:
@@ -532,7 +554,10 @@ def _roll_exponents(base: RollModel, natural_frequency: float, exponent: FloatAr
     the rate at which max|x| relaxes towards it; near upright μ = λ. The distance relaxes at
     a rate between μ(y_end) and μ(y*) (a slow flow whose slope changes monotonically on the
     way), and μ(y_1) is μ(y*) to second order in the distance: the larger μ, the slower, is the
-    conservative one. NaN elsewhere: with a wave moment (the equation is not periodic: λ is
+    conservative one. +inf (not steady) where Newton's second step, from y_1, is more than
+    half the first (in x and v/ω0) and above ``_STEP_FLOOR``·max|x|: no periodic roll is
+    near (past a fold a run lingers by its ghost for thousands of seconds, σ/μ small, and then
+    falls to upright). NaN elsewhere: with a wave moment (the equation is not periodic: λ is
     used), where a perturbed run stopped, or where y_1 is not finite or not within 10 times
     max|x| (the Newton step was no guide).
     """
@@ -555,20 +580,24 @@ def _roll_exponents(base: RollModel, natural_frequency: float, exponent: FloatAr
         y = np.array([x_end[k], v_end[k]])
         m, gap, ok = _period_map(base, y[0], y[1], 1e-6 * scale, params, float(p),
                                  natural_frequency, common)  # fmt: skip
-        # y1 = y + (I - M)^-1 (φ_P(y) - y)
-        a, b, c, d = 1 - m[0, 0], -m[0, 1], -m[1, 0], 1 - m[1, 1]
-        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            det = a * d - b * c
-            y1 = y + np.array([d * gap[0] - b * gap[1], a * gap[1] - c * gap[0]]) / det
+        y1 = y + _newton_step(m, gap)
+        with np.errstate(invalid="ignore", over="ignore"):
             near = np.hypot(y1[0], y1[1] / natural_frequency) <= 10 * scale
         ok &= np.all(np.isfinite(y1), axis=0) & near
         mu = np.where(ok, _largest_exponent(m, float(p)), np.nan)
         if ok.any():
             j = np.flatnonzero(ok)
-            m1, _, ok1 = _period_map(base, y1[0, j], y1[1, j], 1e-6 * scale[j],
-                                     {name: value[j] for name, value in params.items()},
-                                     float(p), natural_frequency, common)  # fmt: skip
+            m1, gap1, ok1 = _period_map(base, y1[0, j], y1[1, j], 1e-6 * scale[j],
+                                        {name: value[j] for name, value in params.items()},
+                                        float(p), natural_frequency, common)  # fmt: skip
             mu[j] = np.where(ok1, np.maximum(mu[j], _largest_exponent(m1, float(p))), np.nan)
+            # Near a periodic roll Newton's steps shrink (quadratically): where the second,
+            # from y1, is not at most half the first, there is no roll near to relax to (a
+            # slow passage by the ghost of a fold), and the run is not steady (+inf).
+            first = np.hypot(y1[0, j] - y[0, j], (y1[1, j] - y[1, j]) / natural_frequency)
+            second = np.hypot(*_newton_step(m1, gap1) * [[1.0], [1.0 / natural_frequency]])
+            astray = ok1 & (second > 0.5 * first) & (second > _STEP_FLOOR * scale[j])
+            mu[j] = np.where(astray, np.inf, mu[j])
         own[k] = mu
     return own
 
