@@ -82,10 +82,12 @@ def test_order_error_table_converges() -> None:
 
 @pytest.mark.parametrize(
     ("orders", "index", "order"),
-    [((10,), 0, 10), ((12,), 0, 12), ((2, 8), 1, 8), ([10**30], 0, 10**30)],
-)
+    [((10,), 0, "10"), ((12,), 0, "12"), ((2, 8), 1, "8"), (np.array([9]), 0, "9"),
+     ([10**30], 0, r"1\.000000e\+30 \(an integer of 31 digits\)"),
+     ((n for n in (3, 10**30)), 1, r"1\.000000e\+30 \(an integer of 31 digits\)")],
+)  # fmt: skip
 def test_order_error_table_refuses_orders_above_7_at_once_naming_orders(
-    orders: tuple[int, ...], index: int, order: int, monkeypatch: pytest.MonkeyPatch
+    orders: tuple[int, ...], index: int, order: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # review: (10,) ran for minutes (the |v|v columns rebuild an order-10 series at each of 40
     # stages) and (12,) failed late with an error naming `order`, which the caller never passed;

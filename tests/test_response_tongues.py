@@ -8,6 +8,7 @@ nonlinear one with their variational equations (review 19, F1, F2, F5 and F14)."
 from __future__ import annotations
 
 import math
+import re
 import warnings
 from dataclasses import replace
 
@@ -380,3 +381,23 @@ def test_the_light_damping_bound_is_taken_and_still_reaches():
     assert second[0].bound[1] < state.reach(replace(second[0], bound=None))[1]
     state = _upright.upright(MATHIEU, 1.02, 1.1, 10.0)
     assert [b.bound for b in state.bands if b.order == 2] == [None]
+
+
+def test_a_range_narrower_than_the_grid_is_judged_by_its_own_multipliers():
+    """review 21 F2: over 1.01173..1.01423 rad/s no grid point fell inside the range and the
+    warning said the upright state is stable with |μ| <= 0 < 1. Now the ends and the middle
+    are looked at: the largest |ρ| there, by DOP853 monodromies of the upright linearisation
+    (the |v|·v and v³ terms vanish there)."""
+    model = rm.RollModel(
+        rm.Damping(linear=0.01, quadratic=0.1, cubic=0.05),
+        rm.Restoring(c1=1.0, c3=0.3),
+        parametric=rm.Parametric(0.5, 1.0),
+    )
+    lo, hi = 1.01173, 1.01423
+    _, said = recorded(lambda: rm.frequency_response(model, (lo, hi)))
+    stable = [m for m in said if "the upright state is stable over We = 1.01173..1.01423" in m]
+    assert len(stable) == 1, said
+    top = float(re.search(r"\|μ\| <= ([0-9.]+) < 1", stable[0]).group(1))
+    expected = max(abs(margin(we, 0.01, 0.5)[1]) for we in (lo, math.sqrt(lo * hi), hi))
+    assert top == pytest.approx(expected, abs=1e-4)  # printed to 4 digits
+    assert 0.9 < expected < 1

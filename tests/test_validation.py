@@ -47,9 +47,16 @@ def test_real_accepts_numbers(value, expected):
 @pytest.mark.parametrize(
     ("value", "message"),
     [
-        (10**400, r"^c1 = 1\.000000e\+400: beyond the range of a float"),
+        (
+            10**400,
+            r"^c1 = 1\.000000e\+400 \(an integer of 401 digits\): beyond the range of a float",
+        ),
         # no repr beyond 4300 digits, not even for pytest's test id
-        pytest.param(-(10**5000), r"^c1 = -1\.000000e\+5000: beyond", id="-10**5000"),
+        pytest.param(
+            -(10**5000),
+            r"^c1 = -1\.000000e\+5000 \(an integer of 5001 digits\): beyond",
+            id="-10**5000",
+        ),
         (math.nan, r"^c1 = nan: must be finite"),
         (-math.inf, r"^c1 = -inf: must be finite"),
         (decimal.Decimal("1e400"), r"^c1 = Decimal\('1E\+400'\): must be finite"),
@@ -89,7 +96,10 @@ def test_integer_accepts_the_cores_range(value):
             r"<= 2\*\*64 - 1, the largest the core takes$",
         ),
         (2**64, r"<= 2\*\*64 - 1"),
-        (10**400, r"^keep_every = 1\.000000e\+400: must be an integer <="),
+        (
+            10**400,
+            r"^keep_every = 1\.000000e\+400 \(an integer of 401 digits\): must be an integer <=",
+        ),
         (0, r"^keep_every = 0: must be an integer >= 1$"),
         (-(2**70), r">= 1"),
         (3.0, r"^keep_every = 3\.0: must be an integer$"),
@@ -142,8 +152,11 @@ def test_float_array_makes_a_scalar_one_element_and_keeps_2d_when_asked():
 @pytest.mark.parametrize(
     ("value", "message"),
     [
-        (np.array([0, 10**400], dtype=object), r"^x0\[1\] = 1\.000000e\+400: beyond the range"),
-        ([1.0, 10**400], r"^x0\[1\] = 1\.000000e\+400: beyond"),
+        (
+            np.array([0, 10**400], dtype=object),
+            r"^x0\[1\] = 1\.000000e\+400 \(an integer of 401 digits\): beyond the range",
+        ),
+        ([1.0, 10**400], r"^x0\[1\] = 1\.000000e\+400 \(an integer of 401 digits\): beyond"),
         (np.array([[1.0, 2.0]]), r"^x0: must be 1-dimensional, has shape \(1, 2\)$"),
         ([0.0, np.nan], r"^x0\[1\] = nan: must be finite$"),
         (np.array([0.0, np.inf], dtype=np.float32), r"^x0\[1\] = inf: must be finite$"),

@@ -62,7 +62,9 @@ def shown(value: Any) -> str:
     if isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)):
         number = int(value)
         if abs(number) >= 10**_LONG_INT:
-            return format(decimal.Decimal(number), ".6e")  # 10**5000 has no repr (4300 digits)
+            # 10**5000 has no repr (4300 digits); said to be an int, not a float's 1e+30
+            exact = decimal.Decimal(number)
+            return f"{exact:.6e} (an integer of {exact.adjusted() + 1} digits)"
         return str(number)
     try:
         text = repr(value)

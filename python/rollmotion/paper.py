@@ -494,19 +494,23 @@ def order_error_table(orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6), points: int 
     InvalidArgumentError
         An order or ``points`` out of range.
     """
-    if isinstance(orders, (list, tuple)):
-        orders = tuple(orders)
+    if hasattr(orders, "__iter__") and not isinstance(orders, (str, bytes, dict)):
+        # once, so that a generator is read once, and an array's numbers are told the limit too
+        zero_d = isinstance(orders, np.ndarray) and orders.ndim == 0
+        orders = orders if zero_d else tuple(orders)
     # The order limit is checked first, so that a huge order is told the table's limit, not the
     # core's 2**64 - 1.
     for i, order in enumerate(orders if isinstance(orders, tuple) else ()):
-        if isinstance(order, numbers.Integral) and order > _TABLE_MAX_ORDER:
+        if isinstance(order, numbers.Integral) and not isinstance(order, (bool, np.bool_)) \
+                and order > _TABLE_MAX_ORDER:  # fmt: skip
+            text = shown(order)  # 10**5000 has no str
             raise InvalidArgumentError(
-                f"orders[{i}] = {order}: must be <= {_TABLE_MAX_ORDER} in order_error_table (its "
+                f"orders[{i}] = {text}: must be <= {_TABLE_MAX_ORDER} in order_error_table (its "
                 "|v|·v columns rebuild the series at each of 40 stages, and each order more "
                 "takes about twice as long: order 7 about 15 s, order 10 about 2 min; from "
                 "order 6 on they stay at the floor of the Fourier series of |v|·v, 1e-7 rad): "
-                f"for one series of order {order}, use rm.paper.hpm_series(example, "
-                f"order={order}, stage=...) against rm.paper.reference_solution"
+                f"for one series of order {text}, use rm.paper.hpm_series(example, "
+                f"order={text}, stage=...) against rm.paper.reference_solution"
             )
     orders = integers("orders", orders, low=1, high=_TABLE_MAX_ORDER)
     points = integer("points", points, low=2, high=10**7)

@@ -196,7 +196,11 @@ def upright(model: RollModel, lo: float, hi: float, amplitude: float) -> Upright
         return Upright(lo, hi, [], 0, 0.0, (0.0, 0.0), w0, (low, high), amplitude, margin)
     grid, rho, looked = _scan(model, a, b)
     inside = (grid >= lo) & (grid <= hi)
-    top = float(np.max(np.abs(rho[inside]))) if inside.any() else 0.0
+    if inside.any():
+        top = float(np.max(np.abs(rho[inside])))
+    else:  # a range narrower than the grid's spacing: its own ends and middle (it said 0)
+        top = float(np.max(np.abs(_evaluator(model)(np.array([lo, math.sqrt(lo * hi), hi]))[0])))
+        looked += 3
     bands, more = _edges(_bands(grid, rho, w0), _evaluator(model), _damping(model))
     state = Upright(lo, hi, bands, looked + more, top, (a, b), w0, (low, high), amplitude, margin)
     bounded, extra = _damped_bound(model, state)
