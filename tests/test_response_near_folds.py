@@ -40,17 +40,39 @@ def damping(name: str):
 
 
 def shoot(name: str, w: float, x0: float, v0: float):
+    """The periodic orbit of period 2π/W through a state near (x0, v0) of the model ``name``
+    (``shoot_orbit``)."""
+    d, slope = damping(name)
+    return shoot_orbit(Written(d, slope, lambda x: x + 0.5 * x**3, lambda x: 1.0 + 1.5 * x * x,
+                               0.15), w, x0, v0)  # fmt: skip
+
+
+class Written:
+    """x'' + D(x') + R(x) = M·cos(W·t) written out here: D, D', R, R' and M."""
+
+    def __init__(self, d, slope, r, stiffness, m):
+        self.d, self.slope, self.r, self.stiffness, self.m = d, slope, r, stiffness, m
+
+
+def polynomial(d1=0.0, d2=0.0, d3=0.0, c1=1.0, c3=0.0, c5=0.0, m=0.0) -> Written:
+    """x'' + d1·x' + d2·|x'|·x' + d3·x'³ + c1·x + c3·x³ + c5·x⁵ = m·cos(W·t), written out."""
+    return Written(lambda v: d1 * v + d2 * abs(v) * v + d3 * v**3,
+                   lambda v: d1 + 2.0 * d2 * abs(v) + 3.0 * d3 * v * v,
+                   lambda x: c1 * x + c3 * x**3 + c5 * x**5,
+                   lambda x: c1 + 3.0 * c3 * x * x + 5.0 * c5 * x**4, m)  # fmt: skip
+
+
+def shoot_orbit(model: Written, w: float, x0: float, v0: float):
     """The periodic orbit of period 2π/W through a state near (x0, v0): Newton's method on the
     DOP853 period map (rtol 1e-11), y <- y - (M - I)⁻¹·(φ(y) - y), M the monodromy from the
     variational equations, to a return below 1e-10 rad. Returns (max |x|, the largest
     |multiplier|, the return)."""
-    d, slope = damping(name)
 
     def rhs(t, y):
         x, v, a, b, c, e = y
-        k = 1.0 + 1.5 * x * x
-        s = slope(v)
-        return [v, 0.15 * math.cos(w * t) - d(v) - x - 0.5 * x**3,
+        k = model.stiffness(x)
+        s = model.slope(v)
+        return [v, model.m * math.cos(w * t) - model.d(v) - model.r(x),
                 c, e, -k * a - s * c, -k * b - s * e]  # fmt: skip
 
     period = 2.0 * math.pi / w

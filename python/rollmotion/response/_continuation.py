@@ -184,7 +184,10 @@ class Continuation:
         ``'upright'`` or ``'table'`` ends the arc before the fold test of its last step (a
         branch that returns to the upright state turns there in ω without a fold; an orbit past
         a GZ table's last angle is not one of the model). A fold in the last step of an arc
-        that left the range (``'range'``) is kept only where ``stop`` finds it inside.
+        that left the range (``'range'``) is kept only where ``stop`` finds it inside. An arc that
+        closes on its own start (z0) with the tangent's ω component of the other sign there than
+        at its last point turned at a fold between the two: it is refined and recorded as
+        between the last point and the start (``_seam_fold``).
         """
         arc = Arc(z=[np.asarray(z0, dtype=np.float64)], tangent=[t0], iterations=[0])
         ds = self.step
@@ -201,6 +204,8 @@ class Continuation:
             travelled += ds
             if closes_at is not None and travelled > 4.0 * ds and self._passes(z, new, closes_at):
                 arc.end = "closed"
+                if np.array_equal(closes_at, arc.z[0]):
+                    self._seam_fold(arc, ds, new, t_new)
                 return arc
             arc.z.append(new)
             arc.tangent.append(t_new)
@@ -242,6 +247,24 @@ class Continuation:
         if float(t_new @ t) < math.cos(MAX_TURN) and ds > self.min_step:
             return None, None, iterations
         return new, t_new, iterations
+
+    def _seam_fold(self, arc: Arc, ds: float, new: FloatArray, t_new: FloatArray) -> None:
+        """The fold where an arc that closed on its start turned between its last point and the
+        start (the ω components of the tangents there differ in sign: an isola seeded just
+        beside its own fold), refined and recorded between the last point and the start, which
+        the caller appends. The bracket's far end is the closing step's point where its tangent
+        has turned, else the point along the last tangent nearest the start.
+        """
+        z, t, start = arc.z[-1], arc.tangent[-1], arc.z[0]
+        if float(t[-1]) * float(arc.tangent[0][-1]) >= 0.0:
+            return
+        reach = ds
+        if np.sign(t_new[-1]) == np.sign(t[-1]):
+            reach = float(t @ ((start - z) / self.scale))
+            point, jac, _ = self.correct(z, t, reach) if reach > 0.0 else (None, None, 0)
+            if point is None or np.sign(self.tangent(point, t, jac)[-1]) == np.sign(t[-1]):
+                return
+        arc.folds.append((len(arc.z) - 1, self.refine_fold(z, t, reach)))
 
     def _passes(self, a: FloatArray, b: FloatArray, target: FloatArray) -> bool:
         """Whether the segment a-b passes within a tenth of its length of ``target``."""
