@@ -7,16 +7,31 @@ R2: x'' + 0.05·x' - 0.285552·|x'|·x' + 0.5·x'³ + x + 3·x³ = 0.00329802·c
 lay 6.4e-6 above its left fold (1.0453997 rad/s); the isola was traced from there round to its
 start and closed between the last point and the start without the fold, so the fold was
 missing and ``at(1.0454)`` gave the lower response alone, silently.
+
+R3: a range ending 1e-6..1e-4 below the jump-down fold of a hardening Duffing: the branch
+followed down from the upper end rounded the fold just beyond the range in one step, came back
+into the range on the upper branch and re-traced it to the lower end, and the saddle at the end
+started a third branch over the lower one again: the jump-up fold listed twice, about twice the
+points of the curve over 0.5..2.5 rad/s.
 """
 
 from __future__ import annotations
 
+import itertools
 import warnings
 
 import pytest
 
 import rollmotion as rm
-from test_response_near_folds import AMPLITUDE_RTOL, polynomial, shoot_orbit
+from test_response_near_folds import (
+    AMPLITUDE_RTOL,
+    LINEAR,
+    QUADRATIC,
+    Written,
+    damping,
+    polynomial,
+    shoot_orbit,
+)
 
 ISOLA = rm.RollModel(rm.Damping(linear=0.05, quadratic=-0.285552, cubic=0.5),
                      rm.Restoring(c1=1.0, c3=3.0),
@@ -31,16 +46,16 @@ def curve_of(model, band):
         return rm.frequency_response(model, band, harmonics=15)
 
 
-def against_dop853(written, here, w):
+def against_dop853(written, here, w, rtol=AMPLITUDE_RTOL):
     """Each response at w shot from its own state at t = 0 onto a DOP853 orbit: max |x| within
-    ``AMPLITUDE_RTOL``, the stability DOP853's, the orbits distinct. Returns (max |x|, stable)
+    ``rtol``, the stability DOP853's, the orbits distinct. Returns (max |x|, stable)
     sorted by max |x|."""
     shot = []
     for i in range(len(here)):
         x0, v0 = here.orbit(i, 0.0)
         amplitude, largest, drift = shoot_orbit(written, w, float(x0), float(v0))
         assert drift < 1e-10, (w, i, drift)
-        assert here.amplitude[i] == pytest.approx(amplitude, rel=AMPLITUDE_RTOL), (w, i)
+        assert here.amplitude[i] == pytest.approx(amplitude, rel=rtol), (w, i)
         assert bool(here.stable[i]) == (largest < 1.0), (w, i, largest)
         shot.append((amplitude, largest < 1.0))
     assert len({round(a, 7) for a, _ in shot}) == len(shot), shot
@@ -65,3 +80,60 @@ def test_an_isola_seeded_beside_its_fold_keeps_the_fold():
     shot = against_dop853(ISOLA_WRITTEN, curve.at(1.0454), 1.0454)
     assert [round(a, 6) for a, _ in shot] == [0.032786, 0.203737, 0.203772]
     assert [s for _, s in shot] == [True, False, True]
+
+
+def duffing(name):
+    """The near-fold tests' model ``name`` written out (x'' + D(x') + x + 0.5·x³ = 0.15·cos)."""
+    d, slope = damping(name)
+    return Written(d, slope, lambda x: x + 0.5 * x**3, lambda x: 1.0 + 1.5 * x * x, 0.15)
+
+
+@pytest.mark.parametrize(
+    "name, model, fold, below",
+    [("linear", LINEAR, 1.5549256, 1e-5)]
+    + [("quadratic", QUADRATIC, 1.5629194, d) for d in (1e-6, 1e-5, 1e-4)],
+)
+def test_a_range_ending_just_below_a_fold_is_not_traced_twice(name, model, fold, below):
+    """Over 0.5..W_f·(1 - δ): two branches, the jump-up fold once (the jump-down fold lies
+    beyond the range) at the frequency of the curve over 0.5..2.5 rad/s (to 1e-9), fewer points
+    than that curve (71 and 78 against 80 and 85; before, 142 and 154-156 points, 3 branches, the
+    jump-up fold twice), and at the end DOP853's three orbits, stable, unstable, stable. The
+    amplitudes within 1e-5 (relative): 1e-6 below the fold the pair's max |x| moves as
+    (W_f - W)^(1/2), 90 times the relative error of the fold's frequency (3e-8 at H = 15 with
+    |v|·v damping)."""
+    wide = curve_of(model, (0.5, 2.5))
+    end = fold * (1.0 - below)
+    curve = curve_of(model, (0.5, end))
+    assert len(set(curve.branch.tolist())) == 2
+    assert len(curve) < len(wide)
+    assert [f.kind for f in curve.folds] == ["jump-up"]
+    up = [f.frequency for f in wide.folds if f.kind == "jump-up"]
+    assert curve.folds[0].frequency == pytest.approx(up[0], rel=1e-9)
+    shot = against_dop853(duffing(name), curve.at(end), end, rtol=1e-5)
+    assert [s for _, s in shot] == [True, False, True]
+    assert shot[0][0] < 0.11 and 1.96 < shot[1][0] < shot[2][0] < 1.99
+
+
+C5 = rm.RollModel(rm.Damping(linear=0.03), rm.Restoring(c1=1.0, c3=-0.4, c5=0.1),
+                  forcing=rm.Harmonic(0.05, 1.0))  # fmt: skip
+C5_WRITTEN = polynomial(d1=0.03, c3=-0.4, c5=0.1, m=0.05)
+
+
+@pytest.mark.parametrize("above", [1e-6, 1e-5, 1e-4])
+def test_a_range_starting_just_above_a_jump_down_fold_has_the_upper_response(above):
+    """x'' + 0.03·x' + x - 0.4·x³ + 0.1·x⁵ = 0.05·cos(W·t) from W_f·(1 + δ), W_f = 0.7849207
+    rad/s its jump-down fold (max |x| 1.516 rad): at the start DOP853's three orbits, the lower
+    (stable), the saddle and the upper (stable, 1.530951 rad at δ = 1e-4), amplitudes within
+    1e-5 (relative; the pair's max |x| moves as (W - W_f)^(1/2) next to the fold). Before, the
+    branch from the upper end, coming down the upper branch, passed the end of the curve from the
+    lower end (the saddle at the start, 0.1 % off) and was taken to have met it, so the upper
+    response at the start was missing, silently (review 21b R1, δ = 5.3e-5..3.8e-4)."""
+    lo = 0.7849207 * (1.0 + above)
+    curve = curve_of(C5, (lo, 1.6))
+    shot = against_dop853(C5_WRITTEN, curve.at(lo), lo, rtol=1e-5)
+    assert [s for _, s in shot] == [True, False, True]
+    assert shot[0][0] < 0.14 and 1.49 < shot[1][0] < shot[2][0] < 1.54
+    if above == 1e-4:
+        assert shot[2][0] == pytest.approx(1.530951, abs=1e-6)
+    frequencies = sorted(f.frequency for f in curve.folds)
+    assert all(b - a > 1e-6 for a, b in itertools.pairwise(frequencies))

@@ -301,9 +301,9 @@ def _folds(
     (``sides`` None), both come from the fold's neighbouring points on its branch (``points``:
     the curve's stability and branch labels): the sweep from their frequencies, the kind from
     their stability and max |x| (the stable one's branch ends there: "jump-down" where it is
-    above the unstable one, else "jump-up").
+    above the unstable one, else "jump-up"). A fold met twice (``_same_fold``) is listed once.
     """
-    folds = []
+    folds: list[Fold] = []
     for j, side, lands in zip(index, sides, landed):
         nearest = int(np.argmin(np.abs(mu[j] - 1.0)))
         at_fold = float(mu[j][nearest].real)
@@ -325,9 +325,19 @@ def _folds(
                         higher = side.amplitude[node] < side.amplitude[1 - node]
                     kind = "jump-up" if higher else "jump-down"
             sweep = "up" if sum(side.frequency) <= 2.0 * w[j] else "down"
-        folds.append(Fold(float(w[j] * sweep_harmonic), float(amplitude[j]), kind, sweep,
-                          at_fold))  # fmt: skip
+        fold = Fold(float(w[j] * sweep_harmonic), float(amplitude[j]), kind, sweep, at_fold)
+        if not any(_same_fold(fold, other) for other in folds):
+            folds.append(fold)
     return tuple(folds)
+
+
+def _same_fold(a: Fold, b: Fold) -> bool:
+    """Whether two folds are one (a part of the curve traced twice): frequency and max |x|
+    within 1e-9 of each other, relative.
+    """
+    return abs(a.frequency - b.frequency) <= 1e-9 * abs(a.frequency) and abs(
+        a.amplitude - b.amplitude
+    ) <= 1e-9 * abs(a.amplitude)
 
 
 def _from_neighbours(

@@ -184,7 +184,9 @@ class Continuation:
         ``'upright'`` or ``'table'`` ends the arc before the fold test of its last step (a
         branch that returns to the upright state turns there in ω without a fold; an orbit past
         a GZ table's last angle is not one of the model). A fold in the last step of an arc
-        that left the range (``'range'``) is kept only where ``stop`` finds it inside. An arc that
+        that left the range (``'range'``) is kept only where ``stop`` finds it inside; a step
+        that rounds a fold beyond the range and comes back into it ends the arc (``'range'``)
+        with the fold as its last point. An arc that
         closes on its own start (z0) with the tangent's ω component of the other sign there than
         at its last point turned at a fold between the two: it is refined and recorded as
         between the last point and the start (``_seam_fold``).
@@ -216,9 +218,17 @@ class Continuation:
                 return arc
             if np.sign(t_new[-1]) != np.sign(t[-1]) and t[-1] != 0.0:
                 fold = self.refine_fold(z, t, ds)
+                outside = stop(fold, z) == "range"
+                if outside and not reason:
+                    # the step rounded a fold just beyond the range and came back into it, on
+                    # the fold's other side: the arc left the range at the fold, which ends it
+                    # in place of the point (else it would follow the other side back through
+                    # the range, a branch traced already or to be traced from the end)
+                    arc.z[-1] = fold
+                    reason = "range"
                 # a corrected point beyond the range ends the arc; a fold found on the way
                 # there counts only where it lies inside the range
-                if reason != "range" or stop(fold, z) != "range":
+                elif reason != "range" or not outside:
                     arc.folds.append((len(arc.z) - 2, fold))
             if reason:
                 arc.end = reason

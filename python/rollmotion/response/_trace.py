@@ -277,7 +277,10 @@ def follow(
         # left through the upper end (landed there or not): the whole range is crossed
         top = forward.end == "range" and math.exp(last[-1]) > hi
         if not top and forward.end != "points":
-            down = _from_top(balance, trace, stop, limits, last, max_points, issues)
+            # the curve from the lower end that came back out through it is not met from the
+            # top (meeting its end there is passing it on a fold's other side, 1e-4 apart)
+            met = None if forward.end == "range" else last
+            down = _from_top(balance, trace, stop, limits, met, max_points, issues)
             if down is not None and len(down.z) > 1:
                 branches.append(down.z)
                 folds.append(down.folds)
@@ -376,13 +379,14 @@ def _from_top(
     trace: Continuation,
     stop: Callable[[FloatArray, FloatArray], str],
     limits: Limits,
-    met: FloatArray,
+    met: FloatArray | None,
     max_points: int,
     issues: Issues,
 ) -> Arc | None:
     """The curve from the upper end of the range down (None where no periodic response is found
     there from the linear one), until it leaves the range or meets ``met`` (the end, in
-    (c, ln ω), of the curve from the lower end: the same curve, past where that one stopped).
+    (c, ln ω), of the curve from the lower end: the same curve, past where that one stopped;
+    None where that one left the range through its lower end, which this one cannot meet).
     """
     hi = limits.hi
     c, ok, _ = newton_at(balance.residual, balance.scale, balance.linear_guess(hi), hi)
