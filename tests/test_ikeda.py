@@ -365,7 +365,7 @@ def test_negative_eddy_term_inside_the_range_is_called_out():
         # the hostile suite's find: an object array of 10**400 was an OverflowError from numpy
         (
             {"natural_frequency": np.array([10**400], dtype=object)},
-            r"^natural_frequency\[0\] = 1\.000000e\+400: beyond the range of a float",
+            r"^natural_frequency\[0\] = 1\.000000e\+400 \(an integer of 401 digits\): beyond",
         ),
         ({"amplitude": [0.1, np.complex128(1j)]}, r"^amplitude: .* not complex"),
         ({"amplitude": True}, r"^amplitude: .* not booleans"),

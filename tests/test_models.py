@@ -130,7 +130,7 @@ UNFORCED = rm.RollModel(rm.Damping(0.05), rm.Restoring(1.0, -0.5))
         ({"phase": math.inf}, r"^phase = inf: must be finite"),
         ({"phase": ""}, r"^phase = '': must be a real number, not a string"),
         ({"d2": math.nan}, r"^d2 = nan: must be finite"),
-        ({"c3": 10**400}, r"^c3 = 1\.000000e\+400: beyond the range of a float"),
+        ({"c3": 10**400}, r"^c3 = 1\.000000e\+400 \(an integer of 401 digits\): beyond"),
         ({"c1": "1.0"}, r"^c1 = '1\.0': must be a real number, not a string"),
         ({"d1": True}, r"^d1 = True: must be a real number, not a bool"),
         (

@@ -475,7 +475,7 @@ GZ_SHIP = rm.RollModel(
         (lambda: W.Spectrum(GRID, np.ones(40), parameters={1: 2.0, "a": 3.0}),
          r"^parameters: the key 1 must be a string"),
         (lambda: W.Spectrum(GRID, np.ones(40), parameters={"hs": 10**400}),
-         r"^parameters\['hs'\] = 1\.000000e\+400: beyond the range of a float"),
+         r"^parameters\['hs'\] = 1\.000000e\+400 \(an integer of 401 digits\): beyond"),
         (lambda: W.Spectrum(GRID, np.ones(40), parameters={"hs": math.nan}),
          r"^parameters\['hs'\] = nan: must be finite"),
         (lambda: W.Spectrum(GRID, np.ones(40), parameters={"source": object()}),
@@ -511,7 +511,7 @@ GZ_SHIP = rm.RollModel(
          r"^damping\.linear = 1e-280: below 1e-10·√k0"),
         (lambda: W.linear_response(SHIP, EXC).transfer(None), r"^frequency = None: must be"),
         (lambda: W.linear_response(SHIP, EXC).transfer([0.5, 10**400]),
-         r"^frequency\[1\] = 1\.000000e\+400: beyond the range of a float"),
+         r"^frequency\[1\] = 1\.000000e\+400 \(an integer of 401 digits\): beyond"),
         # the statistics' counts
         (lambda: W.clopper_pearson([1, 2, 3], [np.array(10.0), np.array([1.0]), 20], 0.9),
          r"^n: cannot be read as an array of numbers"),
