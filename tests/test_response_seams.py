@@ -20,6 +20,7 @@ from __future__ import annotations
 import itertools
 import warnings
 
+import numpy as np
 import pytest
 
 import rollmotion as rm
@@ -137,3 +138,61 @@ def test_a_range_starting_just_above_a_jump_down_fold_has_the_upper_response(abo
         assert shot[2][0] == pytest.approx(1.530951, abs=1e-6)
     frequencies = sorted(f.frequency for f in curve.folds)
     assert all(b - a > 1e-6 for a, b in itertools.pairwise(frequencies))
+
+
+SOFTENING = rm.RollModel(rm.Damping(linear=0.08), rm.Restoring(c1=1.0, c3=-1.0),
+                         forcing=rm.Harmonic(0.03, 1.0))  # fmt: skip
+
+
+AT_FOLDS = [(LINEAR, (0.5, 2.5)), (QUADRATIC, (0.5, 2.5)), (SOFTENING, (0.35, 1.2)),
+            (ISOLA, (0.9, 1.19))]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "model, band", AT_FOLDS, ids=["hardening", "quadratic", "softening", "isola"]
+)
+def test_at_a_fold_gives_the_fold_point_once(model, band):
+    """R4: ``c.at(c.jump_up[0])`` gave one response too few (model B: 1, the lower response
+    alone): Newton's method from the stored fold point, where ∂g/∂c is singular, landed on
+    another response, and the segment ending there was skipped. At every fold the responses
+    are those 1e-9 inside it with the pair that meets there as the fold point, once; 1e-9
+    outside the pair is gone."""
+    curve = curve_of(model, band)
+    assert curve.folds
+    for fold in curve.folds:
+        w = fold.frequency
+        here = curve.at(w)
+        sides = sorted((curve.at(w * (1.0 + d)) for d in (-1e-9, 1e-9)), key=len)
+        outside, inside = sides
+        assert len(here) == len(inside) - 1 == len(outside) + 1, (w, len(here), len(inside))
+        assert here.frequency == pytest.approx(w, rel=1e-15)
+        at_fold = [i for i in range(len(here))
+                   if here.amplitude[i] == pytest.approx(fold.amplitude, rel=1e-9)]  # fmt: skip
+        assert len(at_fold) == 1, (w, here.amplitude, fold.amplitude)
+        # the two inside responses nearest the fold point are the pair that meets there
+        pair = sorted(inside.amplitude, key=lambda a: abs(a - fold.amplitude))[:2]
+        assert pair == pytest.approx([fold.amplitude] * 2, rel=1e-3)
+        rest = sorted(a for a in inside.amplitude if a not in pair)
+        others = sorted(np.delete(here.amplitude, at_fold[0]))
+        assert others == pytest.approx(rest, rel=1e-6), w
+        assert others == pytest.approx(sorted(outside.amplitude), rel=1e-6), w
+
+
+def test_the_responses_at_a_fold_beside_the_fold_point_against_dop853():
+    """At the hardening Duffing's jump-down fold (1.5549256 rad/s) ``at`` gives the fold point
+    and the lower response; the lower response is DOP853's orbit there (the fold point itself,
+    where the period map's derivative has the multiplier 1, is not shot)."""
+    curve = curve_of(LINEAR, (0.5, 2.5))
+    (fold,) = [f for f in curve.folds if f.kind == "jump-down"]
+    assert curve.jump_down[0] == fold.frequency
+    here = curve.at(curve.jump_down[0])
+    assert len(here) == 2
+    assert max(here.amplitude) == pytest.approx(fold.amplitude, rel=1e-12)
+    i = int(np.argmin(here.amplitude))
+    x0, v0 = here.orbit(i, 0.0)
+    d, slope = damping("linear")
+    written = Written(d, slope, lambda x: x + 0.5 * x**3, lambda x: 1.0 + 1.5 * x * x, 0.15)
+    amplitude, largest, drift = shoot_orbit(written, fold.frequency, float(x0), float(v0))
+    assert drift < 1e-10
+    assert here.amplitude[i] == pytest.approx(amplitude, rel=AMPLITUDE_RTOL)
+    assert bool(here.stable[i]) == (largest < 1.0) and here.stable[i]

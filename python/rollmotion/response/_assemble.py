@@ -130,6 +130,12 @@ def solutions_at(
     ends of the segment (it changes at a fold); elsewhere (a segment that ends at a fold, where
     the sign is undecided) the solution is the segment's own, found along the curve between
     its ends (``_along``).
+
+    A point of the curve at w is itself the solution (at a fold, where ∂g/∂c is singular,
+    Newton's method from it may land on another response): so at a fold's frequency the fold
+    point once, for the two responses that meet there. Within FOLD_MERGE inside a fold Newton's
+    method starts where the curve's quadratic turn puts w, and the fold point stands for the
+    pair where neither it nor ``_along`` finds the segment's own response.
     """
     points: list[FloatArray] = []
     for i in range(len(z) - 1):
@@ -139,17 +145,45 @@ def solutions_at(
         low, high = sorted((a[-1], b[-1]))
         if not low <= w <= high or low == high:
             continue
-        if b[-1] == w and i + 1 < len(z) - 1 and branch[i + 2] == branch[i + 1]:
-            continue  # the next segment starts there
-        s = (w - a[-1]) / (b[-1] - a[-1])
-        c, ok, _ = newton_at(balance.residual, balance.scale, a[:-1] + s * (b[:-1] - a[:-1]), w)
-        if w not in (a[-1], b[-1]):
-            sides = {orientation(balance, p[:-1], float(p[-1])) for p in (a, b)}
+        turn = _turn(z, branch, i, w), _turn(z, branch, i + 1, w)
+        if w in (a[-1], b[-1]):
+            # a stored point at w is the solution itself; Newton's method from a fold, where
+            # ∂g/∂c is singular, may land on another response
+            c, ok = (a if w == a[-1] else b)[:-1], True
+        else:
+            s = (w - a[-1]) / (b[-1] - a[-1])
+            if turn[0] or turn[1]:
+                # next to a fold ω is quadratic along the curve: start where that puts w
+                s = np.sqrt(s) if turn[0] else 1.0 - np.sqrt(1.0 - s)
+            c, ok, _ = newton_at(balance.residual, balance.scale, a[:-1] + s * (b[:-1] - a[:-1]), w)
+            sides = {orientation(balance, p[:-1], float(p[-1]))
+                     for p, fold in zip((a, b), turn) if not fold}  # fmt: skip
             if not ok or len(sides) > 1 or orientation(balance, c, w) not in sides:
                 c, ok = _along(balance, a, b, w)
+                if (turn[0] or turn[1]) and (not ok or orientation(balance, c, w) not in sides):
+                    # the two responses that meet at the fold are one double root to rounding
+                    # here: the fold point
+                    c, ok = (a if turn[0] else b)[:-1], True
         if ok and not any(np.allclose(c, p[:-1], rtol=1e-9, atol=1e-12) for p in points):
             points.append(np.append(c, w))
     return points
+
+
+#: Within this share of a fold's frequency ``solutions_at`` starts Newton's method where the
+#: curve's quadratic turn puts the frequency, and gives the fold point where the two responses
+#: that meet there are not found apart (they are within ~1e-5 of the amplitude of it there;
+#: the fold's own frequency is refined to ~1e-13).
+FOLD_MERGE = 1e-11
+
+
+def _turn(z: FloatArray, branch: NDArray[np.int64], j: int, w: float) -> bool:
+    """Whether point j of the curve is a fold (ω turns there along its branch) within
+    FOLD_MERGE (relative) of w.
+    """
+    if not 0 < j < len(z) - 1 or not branch[j - 1] == branch[j] == branch[j + 1]:
+        return False
+    wf = float(z[j, -1])
+    return (z[j - 1, -1] - wf) * (z[j + 1, -1] - wf) > 0 and abs(w - wf) <= FOLD_MERGE * abs(wf)
 
 
 def orientation(balance: Balance, c: FloatArray, w: float) -> float:

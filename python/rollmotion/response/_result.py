@@ -166,6 +166,14 @@ class FrequencyResponse:
         the curve: where a segment between two points spans it, its chord's point is corrected
         there by Newton's method. An empty result where the curve does not reach it.
 
+        At a fold's frequency (``folds``, ``jump_up``, ``jump_down``) the two responses that
+        meet there are one double root: the fold's point is given once, with every other
+        response at W, so one response fewer than just inside the fold and one more than just
+        outside. Within 1e-11 (relative) inside a fold the two are given apart where Newton's
+        method tells them apart (they differ by about ``sqrt(|W - W_fold|)`` of the amplitude),
+        and as the fold's point once where it does not (the fold's frequency is refined to about
+        1e-13).
+
         Parameters
         ----------
         frequency : float
