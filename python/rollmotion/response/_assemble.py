@@ -213,27 +213,14 @@ def _along(balance: Balance, a: FloatArray, b: FloatArray, w: float) -> tuple[Fl
     t = chord / length
     lo, hi = 0.0, length
     f_lo, f_hi = float(a[-1]) - w, float(b[-1]) - w
-    best, side = (a if abs(f_lo) < abs(f_hi) else b), 0
-    for _ in range(60):
-        s = hi - f_hi * (hi - lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
-        if not lo < s < hi:
-            s = 0.5 * (lo + hi)
-        point, _, _ = corrector.correct(a, t, s)
-        if point is None:
-            return best[:-1], False
-        best, f = point, float(point[-1]) - w
-        if abs(f) <= 1e-12 * abs(w) or hi - lo <= 1e-14 * length:
-            break
-        if np.sign(f) == np.sign(f_lo):
-            lo, f_lo = s, f
-            if side == -1:
-                f_hi *= 0.5
-            side = -1
-        else:
-            hi, f_hi = s, f
-            if side == 1:
-                f_lo *= 0.5
-            side = 1
+    point, held = corrector.bracketed(
+        a, t, (lo, hi), (f_lo, f_hi),
+        lambda point, _: float(point[-1]) - w,
+        lambda f, width: abs(f) <= 1e-12 * abs(w) or width <= 1e-14 * length,
+    )  # fmt: skip
+    best = point if point is not None else (a if abs(f_lo) < abs(f_hi) else b)
+    if not held:
+        return best[:-1], False
     c, ok, _ = newton_at(balance.residual, balance.scale, best[:-1], w)
     return c, ok
 

@@ -296,19 +296,40 @@ class Continuation:
         if point_hi is None:
             return z
         f_hi = float(self.tangent(point_hi, t, jac)[-1])
-        best = point_hi
-        side = 0
+        point, _ = self.bracketed(
+            z, t, (lo, hi), (f_lo, f_hi),
+            lambda point, jac: float(self.tangent(point, t, jac)[-1]),
+            lambda f, width: abs(f) <= 1e-13 or width <= 1e-14 * ds,
+        )  # fmt: skip
+        return point_hi if point is None else point
+
+    def bracketed(
+        self,
+        z: FloatArray,
+        t: FloatArray,
+        bracket: tuple[float, float],
+        values: tuple[float, float],
+        value: Callable[[FloatArray, FloatArray], float],
+        done: Callable[[float, float], bool],
+    ) -> tuple[FloatArray | None, bool]:
+        """The point at arclength s from z along t, s in ``bracket`` = (lo, hi), where
+        f = ``value``(point, its Jacobian) = 0, f(lo), f(hi) = ``values`` of opposite signs:
+        secant steps, bracketed (Illinois), until ``done``(f, hi - lo). Returns the last point
+        corrected (None if none) and whether the corrector held throughout.
+        """
+        (lo, hi), (f_lo, f_hi) = bracket, values
+        best, side = None, 0
         for _ in range(60):
             s = hi - f_hi * (hi - lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
             if not lo < s < hi:
                 s = 0.5 * (lo + hi)
             point, jac, _ = self.correct(z, t, s)
-            if point is None:
-                return best
-            f = float(self.tangent(point, t, jac)[-1])
-            best = point
-            if abs(f) <= 1e-13 or hi - lo <= 1e-14 * ds:
-                return best
+            if point is None or jac is None:
+                return best, False
+            f, best = value(point, jac), point
+            if done(f, hi - lo):
+                break
+            # the end that stays twice in a row has its value halved (Illinois), so it moves
             if np.sign(f) == np.sign(f_lo):
                 lo, f_lo = s, f
                 if side == -1:
@@ -319,4 +340,4 @@ class Continuation:
                 if side == 1:
                     f_lo *= 0.5
                 side = 1
-        return best
+        return best, True
