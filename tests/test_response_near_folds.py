@@ -39,12 +39,10 @@ def damping(name: str):
     return (lambda v: 0.02 * abs(v) * v), (lambda v: 0.04 * abs(v))
 
 
-def shoot(name: str, w: float, x0: float, v0: float):
-    """The periodic orbit of period 2π/W through a state near (x0, v0) of the model ``name``
-    (``shoot_orbit``)."""
+def written(name: str) -> Written:
+    """The model ``name`` written out here (``Written``)."""
     d, slope = damping(name)
-    return shoot_orbit(Written(d, slope, lambda x: x + 0.5 * x**3, lambda x: 1.0 + 1.5 * x * x,
-                               0.15), w, x0, v0)  # fmt: skip
+    return Written(d, slope, lambda x: x + 0.5 * x**3, lambda x: 1.0 + 1.5 * x * x, 0.15)
 
 
 class Written:
@@ -105,20 +103,31 @@ def curve_of(model, band):
         return rm.frequency_response(model, band, harmonics=15)
 
 
-def check_against_dop853(name: str, here: rm.FrequencyResponse, w: float) -> list[float]:
-    """Each response at w shot from its own state at t = 0 onto a DOP853 orbit: max |x| within
-    ``AMPLITUDE_RTOL`` and the stability that of DOP853's multipliers; the orbits distinct
-    (none found twice). Returns the amplitudes, smallest first."""
+def against_dop853(
+    model: Written,
+    here: rm.FrequencyResponse,
+    w: float,
+    rtol: float = AMPLITUDE_RTOL,
+    digits: int = 6,
+) -> list[tuple[float, bool]]:
+    """Each response at w shot from its own state at t = 0 onto a DOP853 orbit (``shoot_orbit``):
+    max |x| within ``rtol`` and the stability that of DOP853's multipliers; the orbits distinct
+    (none found twice, to ``digits``). Returns (max |x|, stable), smallest first."""
     shot = []
     for i in range(len(here)):
         x0, v0 = here.orbit(i, 0.0)
-        amplitude, largest, drift = shoot(name, w, float(x0), float(v0))
+        amplitude, largest, drift = shoot_orbit(model, w, float(x0), float(v0))
         assert drift < 1e-10, (w, i, drift)
-        assert here.amplitude[i] == pytest.approx(amplitude, rel=AMPLITUDE_RTOL), (w, i)
+        assert here.amplitude[i] == pytest.approx(amplitude, rel=rtol), (w, i)
         assert bool(here.stable[i]) == (largest < 1.0), (w, i, largest)
-        shot.append(amplitude)
-    assert len(set(np.round(shot, 6))) == len(shot), shot
+        shot.append((amplitude, largest < 1.0))
+    assert len({round(a, digits) for a, _ in shot}) == len(shot), shot
     return sorted(shot)
+
+
+def check_against_dop853(name: str, here: rm.FrequencyResponse, w: float) -> list[float]:
+    """``against_dop853`` for the model ``name``: the amplitudes, smallest first."""
+    return [amplitude for amplitude, _ in against_dop853(written(name), here, w)]
 
 
 @pytest.mark.parametrize(

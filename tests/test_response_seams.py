@@ -28,10 +28,10 @@ from test_response_near_folds import (
     AMPLITUDE_RTOL,
     LINEAR,
     QUADRATIC,
-    Written,
-    damping,
+    against_dop853,
     polynomial,
     shoot_orbit,
+    written,
 )
 
 ISOLA = rm.RollModel(rm.Damping(linear=0.05, quadratic=-0.285552, cubic=0.5),
@@ -45,22 +45,6 @@ def curve_of(model, band):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         return rm.frequency_response(model, band, harmonics=15)
-
-
-def against_dop853(written, here, w, rtol=AMPLITUDE_RTOL):
-    """Each response at w shot from its own state at t = 0 onto a DOP853 orbit: max |x| within
-    ``rtol``, the stability DOP853's, the orbits distinct. Returns (max |x|, stable)
-    sorted by max |x|."""
-    shot = []
-    for i in range(len(here)):
-        x0, v0 = here.orbit(i, 0.0)
-        amplitude, largest, drift = shoot_orbit(written, w, float(x0), float(v0))
-        assert drift < 1e-10, (w, i, drift)
-        assert here.amplitude[i] == pytest.approx(amplitude, rel=rtol), (w, i)
-        assert bool(here.stable[i]) == (largest < 1.0), (w, i, largest)
-        shot.append((amplitude, largest < 1.0))
-    assert len({round(a, 7) for a, _ in shot}) == len(shot), shot
-    return sorted(shot)
 
 
 def test_an_isola_seeded_beside_its_fold_keeps_the_fold():
@@ -78,15 +62,9 @@ def test_an_isola_seeded_beside_its_fold_keeps_the_fold():
     assert left.frequency == pytest.approx(1.0453997, abs=1e-7)
     assert left.amplitude == pytest.approx(0.2038, abs=1e-4)
     assert abs(left.multiplier - 1.0) < 1e-3
-    shot = against_dop853(ISOLA_WRITTEN, curve.at(1.0454), 1.0454)
+    shot = against_dop853(ISOLA_WRITTEN, curve.at(1.0454), 1.0454, digits=7)
     assert [round(a, 6) for a, _ in shot] == [0.032786, 0.203737, 0.203772]
     assert [s for _, s in shot] == [True, False, True]
-
-
-def duffing(name):
-    """The near-fold tests' model ``name`` written out (x'' + D(x') + x + 0.5·x³ = 0.15·cos)."""
-    d, slope = damping(name)
-    return Written(d, slope, lambda x: x + 0.5 * x**3, lambda x: 1.0 + 1.5 * x * x, 0.15)
 
 
 @pytest.mark.parametrize(
@@ -110,7 +88,7 @@ def test_a_range_ending_just_below_a_fold_is_not_traced_twice(name, model, fold,
     assert [f.kind for f in curve.folds] == ["jump-up"]
     up = [f.frequency for f in wide.folds if f.kind == "jump-up"]
     assert curve.folds[0].frequency == pytest.approx(up[0], rel=1e-9)
-    shot = against_dop853(duffing(name), curve.at(end), end, rtol=1e-5)
+    shot = against_dop853(written(name), curve.at(end), end, rtol=1e-5, digits=7)
     assert [s for _, s in shot] == [True, False, True]
     assert shot[0][0] < 0.11 and 1.96 < shot[1][0] < shot[2][0] < 1.99
 
@@ -131,7 +109,7 @@ def test_a_range_starting_just_above_a_jump_down_fold_has_the_upper_response(abo
     response at the start was missing, silently (review 21b R1, δ = 5.3e-5..3.8e-4)."""
     lo = 0.7849207 * (1.0 + above)
     curve = curve_of(C5, (lo, 1.6))
-    shot = against_dop853(C5_WRITTEN, curve.at(lo), lo, rtol=1e-5)
+    shot = against_dop853(C5_WRITTEN, curve.at(lo), lo, rtol=1e-5, digits=7)
     assert [s for _, s in shot] == [True, False, True]
     assert shot[0][0] < 0.14 and 1.49 < shot[1][0] < shot[2][0] < 1.54
     if above == 1e-4:
@@ -190,9 +168,8 @@ def test_the_responses_at_a_fold_beside_the_fold_point_against_dop853():
     assert max(here.amplitude) == pytest.approx(fold.amplitude, rel=1e-12)
     i = int(np.argmin(here.amplitude))
     x0, v0 = here.orbit(i, 0.0)
-    d, slope = damping("linear")
-    written = Written(d, slope, lambda x: x + 0.5 * x**3, lambda x: 1.0 + 1.5 * x * x, 0.15)
-    amplitude, largest, drift = shoot_orbit(written, fold.frequency, float(x0), float(v0))
+    amplitude, largest, drift = shoot_orbit(written("linear"), fold.frequency, float(x0),
+                                            float(v0))  # fmt: skip
     assert drift < 1e-10
     assert here.amplitude[i] == pytest.approx(amplitude, rel=AMPLITUDE_RTOL)
     assert bool(here.stable[i]) == (largest < 1.0) and here.stable[i]
