@@ -81,24 +81,38 @@ def parabola_vertex(
 
 
 class _FirstHarmonic:
-    """The impedance k(A) - W^2 + i·W·d(A, W) of the first-harmonic balance at any amplitudes
-    (for the refinement between grid points), the damping's first harmonic interpolated in
-    ln V on the grid of speed amplitudes V as on the amplitude grid.
+    """The impedance k(A) - W^2 + i·W·d(A, W) of the first-harmonic balance, on the amplitude
+    grid and between its points: k(A) by ``_PHASES`` samples of θ, the damping's first
+    harmonic, which depends on the speed amplitude V = W·A alone, on a grid of ``_SPEEDS``
+    speed amplitudes over ``speeds`` and interpolated in ln V.
     """
 
-    def __init__(self, balance: Balance, grid: FloatArray, per_speed: FloatArray) -> None:
+    def __init__(self, balance: Balance, speeds: FloatArray) -> None:
+        terms = balance.terms
         theta = 2.0 * np.pi * (np.arange(_PHASES) + 0.5) / _PHASES
-        self.cos = np.cos(theta)
-        self.restoring = balance.terms.restoring
-        self.log_grid, self.per_speed = np.log(grid), per_speed
+        self.cos, sin = np.cos(theta), np.sin(theta)
+        self.restoring = terms.restoring
+        grid = np.geomspace(float(np.min(speeds)), float(np.max(speeds)) * (1 + 1e-12), _SPEEDS)
+        with np.errstate(all="ignore"):  # beyond a table or overflowing: no root there
+            self.per_speed = 2.0 * np.mean(terms.damping(grid[:, None] * sin) * sin, axis=1) / grid
+        self.log_grid = np.log(grid)
+
+    def stiffness(self, amplitude: FloatArray) -> FloatArray:
+        """k(A) = (2/A)·mean(R(A·cos θ)·cos θ) at each amplitude."""
+        with np.errstate(all="ignore"):
+            restoring = self.restoring(amplitude[:, None] * self.cos)
+            return np.asarray(2.0 * np.mean(restoring * self.cos, axis=1) / amplitude)
+
+    def damping(self, speed: FloatArray) -> FloatArray:
+        """d(V) = (2/V)·mean(D(V·sin θ)·sin θ) at each speed amplitude V, interpolated."""
+        with np.errstate(all="ignore"):
+            return np.asarray(np.interp(np.log(speed), self.log_grid, self.per_speed))
 
     def impedance(self, amplitude: FloatArray, wave: FloatArray) -> NDArray[np.complex128]:
         """k(A) - W^2 + i·W·d(A, W) at each pair (A, W)."""
         with np.errstate(all="ignore"):
-            restoring = self.restoring(amplitude[:, None] * self.cos)
-            stiffness = 2.0 * np.mean(restoring * self.cos, axis=1) / amplitude
-            damping = np.interp(np.log(wave * amplitude), self.log_grid, self.per_speed)
-            return np.asarray(stiffness - wave**2 + 1j * wave * damping)
+            damping = self.damping(wave * amplitude)
+            return np.asarray(self.stiffness(amplitude) - wave**2 + 1j * wave * damping)
 
     def residual(self, amplitude: FloatArray, wave: FloatArray, m: float) -> FloatArray:
         """F(A, W) = A·|k(A) - W^2 + i·W·d(A, W)| - M at each pair (A, W)."""
@@ -234,23 +248,17 @@ def response_guesses(
     smallest = 0.05 * m / (c1 + float(np.max(wave)) ** 2 + d1 * float(np.max(wave)) + 1e-300)
     top = SEARCHED * limit
     amplitude = np.geomspace(min(smallest, 0.5 * top), top, _AMPLITUDES)
-    theta = 2.0 * np.pi * (np.arange(_PHASES) + 0.5) / _PHASES
-    cos, sin = np.cos(theta), np.sin(theta)
+    speed = (wave[:, None] * amplitude).ravel()
+    model = _FirstHarmonic(balance, speed)
     with np.errstate(all="ignore"):  # beyond a table or overflowing: no root there
-        restoring = terms.restoring(amplitude[:, None] * cos)
-        stiffness = 2.0 * np.mean(restoring * cos, axis=1) / amplitude
-        # the damping's first harmonic depends on the speed amplitude V = W·A alone: on a
-        # grid of V, interpolated in ln V
-        speed = (wave[:, None] * amplitude).ravel()
-        grid = np.geomspace(float(np.min(speed)), float(np.max(speed)) * (1 + 1e-12), _SPEEDS)
-        per_speed = 2.0 * np.mean(terms.damping(grid[:, None] * sin) * sin, axis=1) / grid
-        damping = np.interp(np.log(speed), np.log(grid), per_speed).reshape(len(w), -1)
-        impedance = stiffness - wave[:, None] ** 2 + 1j * wave[:, None] * damping  # (n_w, n_a)
+        damping = model.damping(speed).reshape(len(w), -1)
+        impedance: NDArray[np.complex128] = np.asarray(
+            model.stiffness(amplitude) - wave[:, None] ** 2 + 1j * wave[:, None] * damping
+        )  # (n_w, n_a)
         f = amplitude * np.abs(impedance) - m
     rows, position, at_root = _sign_changes(f, impedance)
     # the roots between grid points where F keeps its sign (next to a fold): a pair of simple
     # ones, or a near-double one, each with its impedance there
-    model = _FirstHarmonic(balance, grid, per_speed)
     pair_rows, pairs, double_rows, doubles = _close_pairs(f, amplitude, wave, m, model)
     close = np.concatenate([pairs.ravel(), doubles])
     close_rows = np.concatenate([np.repeat(pair_rows, 2), double_rows])

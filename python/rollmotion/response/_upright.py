@@ -194,14 +194,15 @@ def upright(model: RollModel, lo: float, hi: float, amplitude: float) -> Upright
     a, b = max(a, LOWEST * w0), min(b, HIGHEST * w0)
     if not a < b:
         return Upright(lo, hi, [], 0, 0.0, (0.0, 0.0), w0, (low, high), amplitude, margin)
-    grid, rho, looked = _scan(model, a, b)
+    evaluate = _evaluator(model)
+    grid, rho, looked = _scan(model, a, b, evaluate)
     inside = (grid >= lo) & (grid <= hi)
     if inside.any():
         top = float(np.max(np.abs(rho[inside])))
     else:  # a range narrower than the grid's spacing: its own ends and middle (it said 0)
-        top = float(np.max(np.abs(_evaluator(model)(np.array([lo, math.sqrt(lo * hi), hi]))[0])))
+        top = float(np.max(np.abs(evaluate(np.array([lo, math.sqrt(lo * hi), hi]))[0])))
         looked += 3
-    bands, more = _edges(_bands(grid, rho, w0), _evaluator(model), _damping(model))
+    bands, more = _edges(_bands(grid, rho, w0), evaluate, _damping(model))
     state = Upright(lo, hi, bands, looked + more, top, (a, b), w0, (low, high), amplitude, margin)
     bounded, extra = _damped_bound(model, state)
     return replace(state, bands=bounded, looked=state.looked + extra)
@@ -218,8 +219,9 @@ def unstable_bands(model: RollModel, lo: float, hi: float) -> tuple[list[Band], 
     lo, hi = max(lo, LOWEST * w0), min(hi, HIGHEST * w0)
     if not lo < hi:
         return [], 0, 0.0
-    grid, rho, looked = _scan(model, lo, hi)
-    bands, more = _edges(_bands(grid, rho, w0), _evaluator(model), _damping(model))
+    evaluate = _evaluator(model)
+    grid, rho, looked = _scan(model, lo, hi, evaluate)
+    bands, more = _edges(_bands(grid, rho, w0), evaluate, _damping(model))
     return bands, looked + more, float(np.max(np.abs(rho)))
 
 
@@ -291,11 +293,12 @@ def _relative_variation(model: RollModel) -> float:
     return abs(float(par.amplitude) * lin.k1_per_amplitude / lin.k0)
 
 
-def _scan(model: RollModel, lo: float, hi: float) -> tuple[FloatArray, ComplexArray, int]:
-    """ρ on ``_grid`` over [lo, hi] with each crest of |Δ| climbed (``_climb``): the
-    frequencies (sorted), their ρ and their count.
+def _scan(
+    model: RollModel, lo: float, hi: float, evaluate: Evaluator
+) -> tuple[FloatArray, ComplexArray, int]:
+    """ρ (by ``evaluate``, see ``_evaluator``) on ``_grid`` over [lo, hi] with each crest of
+    |Δ| climbed (``_climb``): the frequencies (sorted), their ρ and their count.
     """
-    evaluate = _evaluator(model)
     grid = _grid(lo, hi, float(model.natural_frequency))
     count = grid.size
     rho, disc = evaluate(grid)
