@@ -103,6 +103,17 @@ def test_order_error_table_refuses_orders_above_7_at_once_naming_orders(
         paper.order_error_table(orders=orders)
 
 
+@pytest.mark.parametrize(("orders", "kind"), [({1: 2}, "dict"), ({2, 3}, "set")])
+def test_order_error_table_refuses_a_dict_or_a_set_of_orders(orders: object, kind: str) -> None:
+    # review: {1: 2} ran the table of order 1 (the dict's keys), and a set's rows came in the
+    # set's own order
+    with pytest.raises(rm.InvalidArgumentError, match=rf"^orders = .*: must be a sequence of "
+                       rf"integers \(a tuple, list or array\), not a {kind}$"):  # fmt: skip
+        paper.order_error_table(orders=orders)  # type: ignore[arg-type]
+    with pytest.raises(rm.InvalidArgumentError, match=rf"not a {kind}$"):
+        paper.figures(".", orders=orders)  # type: ignore[arg-type]
+
+
 def test_an_order_above_the_table_is_one_hpm_series_against_the_reference() -> None:
     # what the error advises, for the one column still converging at order 7 (1.8e-10 rad):
     # Example 2, paper damping, stages of 0.25 s, against the shared DOP853 reference (rtol

@@ -24,6 +24,8 @@ import decimal
 import math
 import numbers
 import os
+from collections.abc import Mapping
+from collections.abc import Set as AbstractSet
 from pathlib import Path
 from typing import Any
 
@@ -245,6 +247,13 @@ def integers(name: str, value: Any, *, low: int = 1, high: int = U64_MAX) -> tup
     zero_d = isinstance(value, np.ndarray) and value.ndim == 0
     if isinstance(value, (str, bytes)) or zero_d or not hasattr(value, "__iter__"):
         raise InvalidArgumentError(f"{name} = {shown(value)}: must be a sequence of integers")
+    if isinstance(value, (Mapping, AbstractSet)):
+        # a dict gives its keys and a set an order of its own: neither is what was meant
+        kind = "dict" if isinstance(value, Mapping) else "set"
+        raise InvalidArgumentError(
+            f"{name} = {shown(value)}: must be a sequence of integers (a tuple, list or "
+            f"array), not a {kind}"
+        )
     items = tuple(value)
     if not items:
         raise InvalidArgumentError(f"{name} = {shown(value)}: must hold at least one integer")

@@ -9,6 +9,8 @@ documentation and the docstrings below).
 from __future__ import annotations
 
 import numbers
+from collections.abc import Mapping
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -494,7 +496,7 @@ def order_error_table(orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6), points: int 
     InvalidArgumentError
         An order or ``points`` out of range.
     """
-    if hasattr(orders, "__iter__") and not isinstance(orders, (str, bytes, dict)):
+    if hasattr(orders, "__iter__") and not isinstance(orders, (str, bytes, Mapping, AbstractSet)):
         # once, so that a generator is read once, and an array's numbers are told the limit too
         zero_d = isinstance(orders, np.ndarray) and orders.ndim == 0
         orders = orders if zero_d else tuple(orders)
