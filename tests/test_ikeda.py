@@ -554,6 +554,21 @@ def test_from_ikeda_errors(kwargs, message):
         rm.Damping.from_ikeda(ik)
 
 
+@pytest.mark.parametrize("tol", [-0.01, -1.0])
+def test_from_ikeda_refuses_a_negative_tolerance(tol):
+    """A negative tol made every fit warn ('tol = -100 %'); it is refused by name."""
+    ik = rm.ikeda.simplified(**base_ship(amplitude=AMPLITUDES), gm=2.5)
+    with pytest.raises(rm.InvalidArgumentError, match=r"tol = -[0-9.]+: must be >= 0"):
+        rm.Damping.from_ikeda(ik, tol=tol)
+
+
+@pytest.mark.parametrize("strict", ["no", "False", 0, 1, None, np.array([True])])
+def test_simplified_strict_must_be_a_bool(strict):
+    """strict='no' was truthy and so strict: only True or False is taken."""
+    with pytest.raises(rm.InvalidArgumentError, match=r"strict = .*: must be True or False"):
+        rm.ikeda.simplified(**base_ship(), strict=strict)
+
+
 def test_from_ikeda_needs_an_ikeda_result_and_valid_inertia():
     with pytest.raises(rm.InvalidArgumentError, match="must be the IkedaDamping"):
         rm.Damping.from_ikeda({"b44": 1.0})

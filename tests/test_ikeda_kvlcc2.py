@@ -248,12 +248,36 @@ def test_cli_out_of_range_warns_and_strict_fails():
         ),
         ([*BASE, "--natural-period", "20", "--decay", "x.csv"], "--gm is required"),
         ([*BASE, "--cb", "1.5", "--natural-period", "20"], "cb = 1.5: must be in"),
+        # Given both ways and disagreeing, one was silently dropped (Cb 0.65 used for a
+        # displacement that gives 0.267; omega 0.5 rad/s used for T = 20 s, i.e. 0.314 rad/s).
+        (
+            [*BASE, "--displacement", "50000", "--natural-period", "20"],
+            "--cb = 0.65 and --displacement = 50000.0 m^3 disagree",
+        ),
+        (
+            [*BASE, "--natural-period", "20", "--natural-frequency", "0.5"],
+            "--natural-period = 20.0 s and --natural-frequency = 0.5 rad/s disagree",
+        ),
+        (
+            [*BASE[:6], *BASE[8:], "--displacement", "-5", "--natural-period", "20"],
+            "--displacement = -5.0: must be finite and > 0 (m^3)",
+        ),
     ],
 )
 def test_cli_bad_input_is_one_line_and_non_zero(args, message, tmp_path):
     result = run(*args, cwd=tmp_path)
     assert result.returncode == 1, result.stdout
     assert result.stderr.count("\n") == 1 and message in result.stderr, result.stderr
+
+
+def test_cli_cb_and_displacement_or_period_and_frequency_that_agree_are_accepted(tmp_path):
+    """Both ways of giving Cb (or the frequency) are accepted when they agree to 1e-6."""
+    volume = 0.65 * 300 * 50 * 12.5
+    both = run(*BASE, "--displacement", repr(volume), "--natural-period", "20",
+               "--natural-frequency", repr(2 * math.pi / 20))  # fmt: skip
+    one = run(*BASE, "--natural-period", "20")
+    assert both.returncode == 0 and one.returncode == 0, both.stderr
+    assert both.stdout == one.stdout
 
 
 def test_cli_bad_toml(tmp_path):

@@ -155,7 +155,7 @@ class Damping(_Reduced):
             The displaced volume ∇ (m³) for (I + A); by default Cb·Lpp·B·d of the estimate.
         tol : float
             The fit's largest relative deviation from the estimate before a
-            :class:`~rollmotion.ConvergenceWarning` is issued (0.05: 5 %).
+            :class:`~rollmotion.ConvergenceWarning` is issued (0.05: 5 %), >= 0.
 
         Returns
         -------

@@ -20,7 +20,7 @@ _SHIP = {
     "lpp": "length between perpendiculars Lpp (m)",
     "beam": "beam B (m)",
     "draft": "draft d (m)",
-    "cb": "block coefficient Cb (-); or give --displacement",
+    "cb": "block coefficient Cb (-); or give --displacement (both: they must agree)",
     "displacement": "displaced volume (m^3), for Cb = V/(Lpp B d)",
     "cmid": "midship-section coefficient Cm (-)",
     "kg": "height of G above the keel (m); OG = d - KG, positive downwards",
@@ -30,7 +30,8 @@ _SHIP = {
 }
 _ROLL = {
     "natural_period": "natural roll period Tn (s)",
-    "natural_frequency": "natural roll frequency wn (rad/s); or give --natural-period",
+    "natural_frequency": "natural roll frequency wn (rad/s); or give --natural-period (both: "
+    "they must agree)",
 }
 _WATER = {
     "rho": "water density (kg/m^3; default 1025, or 1000 with --decay)",
@@ -146,8 +147,16 @@ def _particulars(values: dict[str, Any], with_roll: bool) -> dict[str, Any]:
     if missing:
         raise CommandError(f"missing particulars: {', '.join(missing)} (or [ship] in --config)")
     volume = ship.pop("displacement", None)
-    if "cb" not in ship:
-        ship["cb"] = float(volume) / (ship["lpp"] * ship["beam"] * ship["draft"])
+    if volume is not None:
+        if not (math.isfinite(volume) and volume > 0):
+            raise CommandError(f"--displacement = {volume}: must be finite and > 0 (m^3)")
+        cb = float(volume) / (ship["lpp"] * ship["beam"] * ship["draft"])
+        if "cb" in ship and not _agree(ship["cb"], cb):
+            raise CommandError(
+                f"--cb = {ship['cb']} and --displacement = {volume} m^3 disagree: the "
+                f"displacement gives Cb = V/(Lpp B d) = {cb:.6g}; give one of them"
+            )
+        ship.setdefault("cb", cb)
     if with_roll:
         period, frequency = values["natural_period"], values["natural_frequency"]
         if period is None and frequency is None:
@@ -155,12 +164,23 @@ def _particulars(values: dict[str, Any], with_roll: bool) -> dict[str, Any]:
                 "--natural-period or --natural-frequency is required "
                 "(or [roll] of --config, or --decay to measure it)"
             )
-        if frequency is None:
-            if not period > 0:
+        if period is not None:
+            if not (math.isfinite(period) and period > 0):
                 raise CommandError(f"--natural-period = {period}: must be > 0 (s)")
-            frequency = 2.0 * math.pi / period
+            if frequency is not None and not _agree(frequency, 2.0 * math.pi / period):
+                raise CommandError(
+                    f"--natural-period = {period} s and --natural-frequency = {frequency} "
+                    f"rad/s disagree: the period gives 2 pi/T = {2.0 * math.pi / period:.6g} "
+                    "rad/s; give one of them"
+                )
+            frequency = 2.0 * math.pi / period if frequency is None else frequency
         ship["natural_frequency"] = frequency
     return ship
+
+
+def _agree(given: float, implied: float) -> bool:
+    """Two ways of giving one quantity agree to 1e-6 relative (decimals printed to 7 digits)."""
+    return abs(given - implied) <= 1e-6 * abs(implied)
 
 
 def _water(values: dict[str, Any], default_rho: float) -> dict[str, float]:

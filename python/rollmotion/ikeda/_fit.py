@@ -115,7 +115,7 @@ def from_ikeda(
     displacement : float, optional
         Displaced volume ∇ (m³) for the inertia; default: Cb·Lpp·B·d of ``result``.
     tol : float
-        The fit error above which a ConvergenceWarning is issued (-).
+        The fit error above which a ConvergenceWarning is issued (-), >= 0.
 
     Returns
     -------
@@ -127,8 +127,8 @@ def from_ikeda(
     ------
     InvalidArgumentError
         ``result`` is not an IkedaDamping, holds more than one frequency or fewer than two
-        amplitudes, or the inertia cannot be formed (no ``gm``, or a value that is not finite
-        and > 0).
+        amplitudes, ``tol`` is not finite and >= 0, or the inertia cannot be formed (no
+        ``gm``, or a value that is not finite and > 0).
 
     Warns
     -----
@@ -164,6 +164,8 @@ def from_ikeda(
     # the error negative, and so silent
     fit_error = float(np.max(np.abs(design @ np.array([b1, b2]) - b44) / np.abs(b44)))
     tol = finite_float("tol", tol)
+    if tol < 0.0:
+        raise InvalidArgumentError(f"tol = {tol}: must be >= 0 (a relative deviation)")
     if fit_error > tol:
         warnings.warn(
             f"the line B1 + (8/3pi) w phi_a B2 deviates from the Ikeda B44 by up to "

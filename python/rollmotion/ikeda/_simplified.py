@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import finite_float, float_array, shown
+from .._validation import finite_float, flag, float_array, shown
 from ..errors import InvalidArgumentError, RangeWarning
 from ._components import NonFiniteComponent, bilge_keel, eddy, friction, wave
 
@@ -379,7 +379,8 @@ def simplified(
     gm : float, optional
         Metacentric height (m), > 0: needed only for :attr:`IkedaDamping.damping_ratio`.
     strict : bool
-        Raise instead of warn when a quantity is outside the regression's range.
+        Raise instead of warn when a quantity is outside the regression's range (True or
+        False).
 
     Returns
     -------
@@ -393,8 +394,8 @@ def simplified(
         A particular that is not finite or outside its domain (the message names it), an empty
         ``amplitude`` or ``natural_frequency``, arrays that do not broadcast, only one of the
         two bilge-keel sizes, an amplitude above π/2 (degrees given as radians?), a regression
-        that overflows far outside its range, or, with ``strict=True``, any quantity outside
-        :data:`RANGES`.
+        that overflows far outside its range, a ``strict`` that is not True or False, or, with
+        ``strict=True``, any quantity outside :data:`RANGES`.
 
     Warns
     -----
@@ -425,6 +426,7 @@ def simplified(
         g=g,
         gm=gm,
     )
+    strict = flag("strict", strict)
     phi, omega = _amplitude_and_frequency(amplitude, natural_frequency)
     with np.errstate(over="ignore"):  # a non-finite ω̂ is refused below, by name
         omega_hat = omega * math.sqrt(p["beam"] / (2.0 * p["g"]))
