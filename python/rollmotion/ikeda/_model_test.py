@@ -3,8 +3,9 @@
 A model test is run at a scale λ with Froude similarity: lengths L_m = L_s/λ, volumes ∇_s/λ³,
 times t_m = t_s/√λ, frequencies ω_m = ω_s·√λ; angles, Cb, Cm and the damping ratio ζ are the
 same at both scales, except for what depends on the Reynolds number. In the simplified Ikeda
-method that is the friction term (B̂_F ∝ √(ν/(ω·L²)) grows at model scale), so the comparison
-with the measurement is made with the particulars scaled down to the model and the basin's
+method that is the friction term: B̂_F ∝ √(ν·ω/L), so at one ω̂ (ω ∝ L^(-1/2)) B̂_F ∝
+√ν·L^(-3/4), λ^(3/4) times larger at model scale in the same water. The comparison with the
+measurement is therefore made with the particulars scaled down to the model and the basin's
 water, at the measured natural frequency; the full-scale estimate is given beside it.
 """
 
