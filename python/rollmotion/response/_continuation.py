@@ -178,6 +178,7 @@ class Continuation:
         stop: Callable[[FloatArray, FloatArray], str],
         max_points: int,
         closes_at: FloatArray | None = None,
+        max_step_at: Callable[[FloatArray, FloatArray], float] | None = None,
     ) -> Arc:
         """Accepted points from (z0, t0) until ``stop(z, previous)`` names a reason (non-empty)
         or the curve returns to ``closes_at`` (then ``end == 'closed'``). A stop named
@@ -186,13 +187,15 @@ class Continuation:
         a GZ table's last angle is not one of the model). A fold in the last step of an arc
         that left the range (``'range'``) is kept only where ``stop`` finds it inside; a step
         that rounds a fold beyond the range and comes back into it ends the arc (``'range'``)
-        with the fold as its last point. An arc that
+        with the fold as its last point. ``max_step_at(z, t)``: the longest step from z along
+        the tangent t, where it is shorter than ``max_step`` (finer steps in one part of the
+        curve). An arc that
         closes on its own start (z0) with the tangent's ω component of the other sign there than
         at its last point turned at a fold between the two: it is refined and recorded as
         between the last point and the start (``_seam_fold``).
         """
         arc = Arc(z=[np.asarray(z0, dtype=np.float64)], tangent=[t0], iterations=[0])
-        ds = self.step
+        ds = self._capped(self.step, arc.z[0], t0, max_step_at)
         travelled = 0.0
         while True:
             z, t = arc.z[-1], arc.tangent[-1]
@@ -237,7 +240,21 @@ class Continuation:
                 arc.end = "points"
                 return arc
             growth = {1: 1.6, 2: 1.6, 3: 1.3, 4: 1.0}.get(iterations, 0.6)
-            ds = min(max(ds * growth, self.min_step), self.max_step)
+            ds = self._capped(min(ds * growth, self.max_step), new, t_new, max_step_at)
+
+    def _capped(
+        self,
+        ds: float,
+        z: FloatArray,
+        t: FloatArray,
+        max_step_at: Callable[[FloatArray, FloatArray], float] | None,
+    ) -> float:
+        """The step ds from z along t, no longer than ``max_step_at`` says, no shorter than
+        ``min_step``.
+        """
+        if max_step_at is not None:
+            ds = min(ds, max_step_at(z, t))
+        return max(ds, self.min_step)
 
     def _step(
         self, z: FloatArray, t: FloatArray, ds: float

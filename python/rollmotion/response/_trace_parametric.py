@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from ..models import RollModel
 from ._balance import Balance
 from ._branches import branch_points, null_vector, principal_tongue
-from ._continuation import newton_at
+from ._continuation import Continuation, newton_at
 from ._trace import (
     Issues,
     Limits,
@@ -73,9 +73,11 @@ def follow_parametric(
     model: RollModel, balance: Balance, limits: Limits, max_points: int, issues: Issues
 ) -> ParametricBranches:
     """One branch from each branch point (unless an earlier branch ended there), each until it
-    leaves the range (one that starts beyond it: until it moves away from the range), passes the
-    capsize angle or the table's end, or returns upright; cut to the range. Then the warnings
-    of ``check_upright``.
+    leaves lo / BEYOND .. hi·BEYOND (widened to its branch point), passes the capsize angle or
+    the table's end, or returns upright; cut to the range. A branch may leave the range and
+    come back (around a fold beside it, or from a branch point beyond it that moves away
+    first), so it is followed beyond the range, in steps of the window's scale outside the
+    range and of the range's inside it. Then the warnings of ``check_upright``.
     """
     lo, hi = limits.lo, limits.hi
     sweep = balance.terms.sweep
@@ -106,7 +108,7 @@ def _trace_all(
     """The branches from the branch points, added to ``found``."""
     lo, hi = limits.lo, limits.hi
     reference = min(0.3, 0.5 * limits.capsize)
-    trace = tracer(balance, reference, lo, hi)
+    near, far = lo / BEYOND, hi * BEYOND
     reached: list[float] = []
     edges: list[FloatArray] = []  # the points of the kept pieces on the range's edges
     # those in the range first, then the others nearest the range first
@@ -114,12 +116,14 @@ def _trace_all(
         if any(abs(wb - r) <= 1e-6 * (hi - lo) for r in reached):
             continue
         reached.append(wb)
-        window = (min(lo, wb), max(hi, wb))
+        window = (min(near, wb), max(far, wb))
+        trace = tracer(balance, reference, *window)
+        fine = _fine_in_range(trace, lo, hi)
         z0 = np.append(np.zeros(balance.size), math.log(wb))
         t0 = np.append(null_vector(balance, wb) / trace.scale[:-1], 0.0)
         t0 /= float(np.linalg.norm(t0))
         arc = trace.run(z0, t0, stop=_stop(balance, limits, window, reference),
-                        max_points=max_points)  # fmt: skip
+                        max_points=max_points, max_step_at=fine)  # fmt: skip
         in_frequency(arc, wb)
         if arc.end == "upright":
             end = min(found.points, key=lambda p: abs(p - float(arc.z[-1][-1])))
@@ -133,6 +137,32 @@ def _trace_all(
                 found.branches.append(points)
                 found.folds.append(folds)
                 edges += [p for p in (points[0], points[-1]) if p[-1] in (lo, hi)]
+
+
+def _fine_in_range(
+    trace: Continuation, lo: float, hi: float
+) -> Callable[[FloatArray, FloatArray], float] | None:
+    """The longest step (scaled) from a point (c, ln ω) of a branch traced over a window wider
+    than the range [lo, hi]: inside the range, as short in ln ω as a trace scaled by the
+    range's own width takes; outside it, short enough not to pass its nearer edge. (A branch
+    is followed over the whole window, since it may leave the range and come back; in steps
+    scaled by a narrow range's width it would need thousands to cross the window, in steps
+    scaled by the window's it would step over the range.) None where the range is as wide.
+    """
+    window_scale = float(trace.scale[-1])
+    range_scale = min(math.log(hi / lo), window_scale)
+    if range_scale >= window_scale:
+        return None
+    fine = trace.max_step * range_scale  # in ln ω, as the range's own trace takes at most
+    u_lo, u_hi = math.log(lo), math.log(hi)
+
+    def max_step_at(z: FloatArray, t: FloatArray) -> float:
+        # a step of ds along t moves ln ω by about ds·|t_ω|·window_scale
+        distance = max(u_lo - float(z[-1]), float(z[-1]) - u_hi, 0.0)
+        along = max(abs(float(t[-1])) * window_scale, 1e-300)
+        return max(fine, distance) / along
+
+    return max_step_at
 
 
 def searched(
@@ -194,9 +224,8 @@ def _distinct(points: list[float]) -> list[float]:
 def _stop(
     balance: Balance, limits: Limits, window: tuple[float, float], reference: float
 ) -> Callable[[FloatArray, FloatArray], str]:
-    """A branch's stop, on points (c, ln ω): upright again, out of ``window`` (the range, or
-    from a branch point beyond it to the range's far end), past the table or the amplitude
-    limit.
+    """A branch's stop, on points (c, ln ω): upright again, out of ``window`` (the frequencies
+    it is followed over), past the table or the amplitude limit.
     """
 
     def stop(z: FloatArray, previous: FloatArray) -> str:
