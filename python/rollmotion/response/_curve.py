@@ -81,7 +81,9 @@ def frequency_response(
     twice its ends (a range that starts inside the instability tongue has its stable branch
     leave from the tongue's edge below it), near the principal tongue (at We ≈ 2·ω0) and near
     every odd tongue n = 3, 5, ... up to H where the upright state is unstable and whose
-    rolling can reach the range along the backbone We ≈ 2·ω(A)/n, cut to the range. The
+    rolling can reach the range along the backbone We ≈ 2·ω(A)/n; each is followed from half
+    the range's lower end to twice its upper end (a branch may leave the range and fold back
+    into it), in steps as fine inside the range as its width asks, and cut to the range. The
     upright state's multipliers (the crest of Hill's discriminant of every tongue, from
     0.1·ω0 up, however narrow its band) name any band in the range that no branch accounts
     for, and any tongue of even order (at We ≈ 2·ω0/n, n even) whose rolling at the encounter
