@@ -16,12 +16,14 @@ crest of |Δ|, unstable where |Δ| > cosh(d1·T/2) (|tr M| > 1 + det M, det M = 
 Liouville). A tongue of order n is of width ~h^n and may be far narrower than any grid, but its
 crest is as wide as the spacing of the tongues, ln(1 + 1/n) in ln We: the multipliers come from
 rm.stability_chart's batch kernel (RK4 steps for an error of 1e-9) on a grid of 8 points to
-that spacing, and each local maximum of |Δ| that may top the threshold is climbed by parabolic
-steps to its top (to 1e-8 in ln We), so that a band is found however narrow it is (d1 =
-0.0005, h = 0.3: the fourth tongue, 0.08 % wide); its edges are the roots of the margin
-|Δ| - cosh(d1·T/2), by regula falsi (Magnus and Winkler, *Hill's Equation*, 1966, §2.3;
-Nayfeh and Mook, *Nonlinear Oscillations*, 1979, §5.7; Kovacic, Rand and Sah, Appl. Mech.
-Rev. 70, 2018).
+that spacing, and each local maximum of |Δ| that may top the threshold is climbed to its top
+(to 1e-8 in ln We) within a bracket that holds it (parabolic steps, halving where they stall;
+at a range's end, the end and the grid's next point, between which a crest's top may lie
+whatever the end's |Δ|), so that a band is found however narrow it is and wherever the grid's
+points fall (d1 = 0.0005, h = 0.3: the fourth tongue, 0.08 % wide); its edges are the roots
+of the margin |Δ| - cosh(d1·T/2), by regula falsi (Magnus and Winkler, *Hill's Equation*,
+1966, §2.3; Nayfeh and Mook, *Nonlinear Oscillations*, 1979, §5.7; Kovacic, Rand and Sah,
+Appl. Mech. Rev. 70, 2018).
 
 The rolling that grows in tongue n follows the backbone, We ≈ 2·ω(A)/n (ω(A) the frequency of
 the free undamped roll of amplitude A, by quadrature of the potential of R0): with a hardening
@@ -30,9 +32,10 @@ restoring it bends to higher We, softening to lower, and may reach a range far f
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -72,12 +75,13 @@ _PER_CREST, _SPACING = 8, 0.1
 _MOST = 1000
 #: The most steps of regula falsi to a band's edge.
 _EDGE_STEPS = 30
-#: The most parabolic steps up a crest, the shrinking of their spacing per step, the finest
-#: spacing (in ln We) and the flatness (in |Δ|) at which a crest's top is reached.
-_CREST_STEPS, _SHRINK, _FINEST, _FLAT = 12, 8.0, 1e-8, 1e-13
+#: The most steps up a crest (one frequency each), the finest bracket (in ln We) and the
+#: flatness (in |Δ|) at which a crest's top is reached.
+_CREST_STEPS, _FINEST, _FLAT = 48, 1e-8, 1e-13
 #: The relative error of the multipliers that RK4's steps aim at (the chart's is 1e-11).
 _TARGET = 1e-9
-#: The error allowed for the parabola's top of a crest sampled at the grid's spacing.
+#: The error allowed for the parabola's top of a crest over a bracket of twice the grid's
+#: spacing (as the square of the bracket's width below that).
 _SLACK = 0.02
 #: |ρ| above 1 by more than the multipliers' error (~1e-9): unstable.
 _UNSTABLE = 1e-8
@@ -331,78 +335,140 @@ def _climb(
     grid: FloatArray, rho: ComplexArray, disc: FloatArray, evaluate: Evaluator, d1: float
 ) -> tuple[FloatArray, ComplexArray]:
     """The frequencies looked at (and their ρ) in climbing each local maximum of |Δ| on the
-    grid: three points c - e, c, c + e (in ln We) a step, c moved to the top of their
-    parabola, e shrunk ``_SHRINK`` times (no less than twice the move), until e < ``_FINEST``
-    or |Δ| is flat to ``_FLAT`` (past the edge of a narrow band as well: its largest |ρ| is
-    then its top's), or until the parabola's top is below the threshold cosh(d1·T/2) by more
-    than ``_SLACK``·(e/e0)² (the parabola's error, e0 the grid's spacing: with ``_PER_CREST``
-    points to the tongues' spacing, |Δ| ≈ cos θ differs from it by ~(π/8)⁴/24 = 1e-3 there).
-    All crests climb together, one kernel run per step.
+    grid to its top, within a bracket that holds it: about a maximum inside the grid, the
+    grid's points either side; at an end of the grid (the range's end), the end and its
+    neighbour, the top of |Δ| over the range being there or between them (wherever the grid's
+    points fall: a crest whose top lies between the end and its neighbour, below the end's
+    value there, is a maximum at the end and is climbed all the same). Each step looks at one
+    frequency a crest (``_next``) and keeps the bracket about the largest |Δ| found, until it
+    is narrower than ``_FINEST``, |Δ| is flat to ``_FLAT`` over it (past the edge of a narrow
+    band as well: its largest |ρ| is then its top's), or ``_bound`` over it is below the
+    threshold cosh(d1·T/2). All crests climb together, one kernel run per step.
     """
     magnitude = np.abs(disc)
     u = np.log(grid)
     n = len(grid)
-    crests = []  # [c, e, a, b, e0]: the centre, the spacing, the bounds, the first spacing
-    rows = []
+    crests: list[_Crest] = []
     for i in range(n):
         left, right = max(i - 1, 0), min(i + 1, n - 1)
         if not np.isfinite(magnitude[i]):
             continue
         if magnitude[i] >= magnitude[left] and magnitude[i] >= magnitude[right]:
+            nodes = slice(min(max(i - 1, 0), n - 3), min(max(i - 1, 0), n - 3) + 3)
+            if not np.all(np.isfinite(magnitude[nodes])):
+                continue
             spacing = max(u[right] - u[i], u[i] - u[left])
-            crests.append([float(u[i]), spacing, float(u[left]), float(u[right]), spacing])
-            rows.append(([u[left], u[i], u[right]], magnitude[[left, i, right]]))
-    crests = [crest for crest, (row, f) in zip(crests, rows) if _may_rise(crest, row, f, d1)]
+            crests.append(_Crest(u[nodes].tolist(), magnitude[nodes].tolist(), spacing))
     extra_w: list[float] = []
     extra_rho: list[complex] = []
     for _ in range(_CREST_STEPS):
+        crests = [crest for crest in crests if _going(crest, d1)]
         if not crests:
             break
-        points = np.array([[min(max(c - e, a), b), c, min(max(c + e, a), b)]
-                           for c, e, a, b, _ in crests])  # fmt: skip
-        we, where = np.unique(np.exp(points.ravel()), return_inverse=True)
+        steps = np.array([_next(crest) for crest in crests])
+        we, where = np.unique(np.exp(steps), return_inverse=True)
         values, discs = evaluate(we)
         extra_w += we.tolist()
         extra_rho += values.tolist()
-        f = np.abs(discs)[where].reshape(points.shape)
+        f = np.abs(discs)[where.ravel()]
         going = []
-        for (c, e, a, b, e0), row, ff in zip(crests, points, f):
-            if not np.all(np.isfinite(ff)) or np.ptp(ff) < _FLAT:
+        for crest, step, value in zip(crests, steps.tolist(), f.tolist()):
+            if not math.isfinite(value):  # lost: climb no further
                 continue
-            top = c
-            curvature = ff[0] - 2.0 * ff[1] + ff[2]
-            if curvature < 0.0 and row[0] < c < row[2]:
-                top = c + e * (ff[0] - ff[2]) / (2.0 * curvature)
-            top = float(min(max(top, row[0]), row[2]))
-            if ff[1] < max(ff[0], ff[2]):  # the parabola's top is no better than a side point
-                top = float(row[int(np.argmax(ff))])
-            step = min(e, max(e / _SHRINK, 2.0 * abs(top - c)))
-            crest = [top, step, a, b, e0]
-            if step >= _FINEST and _may_rise([c, e, a, b, e0], row, ff, d1):
-                going.append(crest)
+            k = bisect.bisect(crest.u, step)
+            crest.u.insert(k, step)
+            crest.f.insert(k, value)
+            going.append(crest)
         crests = going
     return np.asarray(extra_w, dtype=np.float64), np.asarray(extra_rho, dtype=np.complex128)
 
 
-def _may_rise(crest: list[float], row: object, f: FloatArray, d1: float) -> bool:
-    """Whether the crest sampled at ``row`` (ln We) with |Δ| = ``f`` may top the threshold
-    cosh(d1·T/2) of instability: the top of the parabola through the three, within
-    ``_SLACK``·(e/e0)².
+@dataclass
+class _Crest:
+    """A crest of |Δ| being climbed: the frequencies looked at about it (ln We, sorted) and
+    their |Δ|; the grid's spacing there (ln We); the widths of its bracket so far.
     """
-    u = np.asarray(row, dtype=np.float64)
-    best = float(np.max(f))
-    top = best
-    if u[0] < u[1] < u[2]:  # the parabola's top value (Newton's divided differences)
+
+    u: list[float]
+    f: list[float]
+    spacing: float
+    widths: list[float] = field(default_factory=list)
+
+    def bracket(self) -> tuple[int, float, float]:
+        """The largest |Δ| looked at (its index) and the bracket about it that holds the top:
+        its neighbours (at an end of those looked at: that end and its neighbour).
+        """
+        k = int(np.argmax(self.f))
+        return k, self.u[max(k - 1, 0)], self.u[min(k + 1, len(self.u) - 1)]
+
+    def parabola(self) -> tuple[list[float], list[float], float, float] | None:
+        """The three frequencies about the largest |Δ|, their |Δ|, and the top (ln We, |Δ|) of
+        the parabola through them; None where it is not concave.
+        """
+        k, _, _ = self.bracket()
+        j = min(max(k - 1, 0), len(self.u) - 3)
+        u, f = self.u[j : j + 3], self.f[j : j + 3]
         d01 = (f[1] - f[0]) / (u[1] - u[0])
         d12 = (f[2] - f[1]) / (u[2] - u[1])
         second = (d12 - d01) / (u[2] - u[0])
-        if second < 0.0:
-            vertex = 0.5 * (u[0] + u[1]) - d01 / (2.0 * second)
-            value = f[0] + d01 * (vertex - u[0]) + second * (vertex - u[0]) * (vertex - u[1])
-            top = max(best, float(value))
-    c, e, _, _, e0 = crest
-    threshold = math.cosh(min(d1 * math.pi / math.exp(c), 700.0))
-    return top + _SLACK * (e / e0) ** 2 >= threshold
+        if not second < 0.0:
+            return None
+        vertex = 0.5 * (u[0] + u[1]) - d01 / (2.0 * second)
+        value = f[0] + d01 * (vertex - u[0]) + second * (vertex - u[0]) * (vertex - u[1])
+        return u, f, vertex, value
+
+
+def _bound(crest: _Crest) -> float:
+    """An upper bound on |Δ| over the crest's bracket: the largest |Δ| looked at or the top
+    of the parabola through the three about it where that lies in the bracket, and
+    ``_SLACK``·(w/(2·e0))² for the parabola's error (w the bracket's width, e0 the grid's
+    spacing: with ``_PER_CREST`` points to the tongues' spacing, |Δ| ≈ cos θ differs from the
+    parabola through three grid points by ~(π/8)⁴/24 = 1e-3, and by less as w³ in a narrower
+    bracket whose points are no more than 2·w apart).
+    """
+    k, a, b = crest.bracket()
+    top = crest.f[k]
+    fit = crest.parabola()
+    if fit is not None and a <= fit[2] <= b:
+        top = max(top, fit[3])
+    return top + _SLACK * ((b - a) / (2.0 * crest.spacing)) ** 2
+
+
+def _going(crest: _Crest, d1: float) -> bool:
+    """Whether the crest is climbed further: its bracket no narrower than ``_FINEST``, |Δ| not
+    flat to ``_FLAT`` about its top, and ``_bound`` at or above the threshold of instability
+    (at the bracket's higher frequency, where it is least).
+    """
+    k, a, b = crest.bracket()
+    j = min(max(k - 1, 0), len(crest.u) - 3)
+    if b - a < _FINEST or np.ptp(crest.f[j : j + 3]) < _FLAT:
+        return False
+    return _bound(crest) >= math.cosh(min(d1 * math.pi / math.exp(b), 700.0))
+
+
+def _next(crest: _Crest) -> float:
+    """The next frequency (ln We) to look at in the crest's bracket: the parabola's top where
+    it lies inside, no nearer than 1 % of the bracket to the largest |Δ| looked at (where it is
+    nearer: that far on the wider side, to shrink the bracket about the top); the middle of the
+    wider side where the parabola is not concave, or its top is outside, or the bracket has
+    not halved in the last two steps (the bracket shrinks by at least half every other step).
+    At an end (the largest |Δ| at an end of those looked at): the bracket's middle (so that the
+    three points about the end are no more than twice the bracket's width apart).
+    """
+    k, a, b = crest.bracket()
+    width = b - a
+    crest.widths.append(width)
+    c = crest.u[k]
+    if not a < c < b:  # the largest at an end of those looked at
+        return 0.5 * (a + b)
+    stalled = len(crest.widths) > 2 and width > 0.5 * crest.widths[-3]
+    fit = crest.parabola()
+    near = 0.01 * width
+    if fit is not None and not stalled and a + near < fit[2] < b - near:
+        if abs(fit[2] - c) >= near:
+            return fit[2]
+        return c + near if b - c > c - a else c - near
+    return 0.5 * (c + b) if b - c > c - a else 0.5 * (a + c)
 
 
 def _backbone(model: RollModel, amplitude: float) -> tuple[float, float, float]:
