@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 
@@ -99,3 +100,49 @@ def test_a_run_key_the_sea_does_not_use_is_refused(tmp_path):
     assert r.returncode == 1
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "[run] keep_every = 5: rollmotion sea does not use it" in lines[0]
+
+
+def _sea_line(stdout):
+    line = next(x for x in stdout.splitlines() if x.startswith("sea: "))
+    return float(line.split("Hs ")[1].split(" m")[0])
+
+
+def test_a_spectrum_file_without_a_header_keeps_its_first_row(tmp_path):
+    """--spectrum-file skipped its first line whatever it held, so a file of numbers without a
+    header (numpy.savetxt's) lost its first frequency without a word: on this 30-point grid
+    from 0.5 rad/s, Hs 3.534 m instead of 4·√m0 = 3.884 m (review 22). The reference is the
+    trapezoidal m0 of the file's rows, the Spectrum's own definition."""
+    w = np.linspace(0.5, 3.0, 30)
+    wp = 2 * math.pi / 10.0
+    s = 5 / 16 * 4.0**2 * wp**4 * w**-5 * np.exp(-1.25 * (w / wp) ** -4)  # DNV's PM, Hs 4 m
+    expected = 4 * math.sqrt(float(np.sum(0.5 * (s[1:] + s[:-1]) * np.diff(w))))
+    plain, named = tmp_path / "plain.csv", tmp_path / "named.csv"
+    np.savetxt(plain, np.c_[w, s], delimiter=",")
+    named.write_text("# S(w) of a PM\nfrequency,density\n" + plain.read_text())
+    base = ("--exposure", "20", "--dt", "0.1", "--realisations", "2", "--capsize-angle", "0.9",
+            "--no-progress", *SHIP)  # fmt: skip
+    for path in (plain, named):
+        r = run("--spectrum-file", str(path), *base)
+        assert r.returncode == 0, r.stderr
+        assert _sea_line(r.stdout) == pytest.approx(expected, rel=5e-4), path.name
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("--hs", "4", "--tp", "10", "--spectrum", "pm", "--gamma", "5"), "--gamma 5.0: "),
+        (("--hs", "4", "--tp", "10", "--units", "Hz"), "--units Hz: "),
+        (("--spectrum-file", "s.csv", "--gamma", "2"), "--gamma 2.0: "),
+        (("--spectrum-file", "s.csv", "--spectrum", "pm"), "--spectrum pm: "),
+    ],
+)
+def test_an_option_the_sea_does_not_use_is_refused(tmp_path, args, message):
+    """--gamma with a PM or a spectrum file, --units without a file and --spectrum with one
+    were dropped without a word (review 22)."""
+    (tmp_path / "s.csv").write_text("frequency,density\n0.5,1.0\n0.6,2.0\n0.7,1.0\n")
+    args = tuple(str(tmp_path / a) if a == "s.csv" else a for a in args)
+    r = run(*args, *SHIP, "--exposure", "10", "--dt", "0.1", "--realisations", "2",
+            "--capsize-angle", "0.9")  # fmt: skip
+    assert r.returncode != 0
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], r.stderr

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import csv
 import math
 import sys
 import warnings
@@ -10,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from ._common import CommandError, add_model_options, model_from, read_config
+from ._model import csv_rows
 
 
 def add(sub: Any) -> None:
@@ -27,15 +29,18 @@ def add(sub: Any) -> None:
     )
     add_model_options(p, "TOML file with [damping] and [restoring] (no [forcing]: the sea is)")
     sea = p.add_argument_group("the sea")
-    sea.add_argument("--spectrum", choices=("jonswap", "pm"), default="jonswap",
-                     help="wave spectrum (default: jonswap)")  # fmt: skip
+    sea.add_argument("--spectrum", choices=("jonswap", "pm"),
+                     help="wave spectrum of --hs and --tp (default: jonswap)")  # fmt: skip
     sea.add_argument("--hs", type=float, help="significant wave height Hs (m)")
     sea.add_argument("--tp", type=float, help="peak period Tp (s)")
-    sea.add_argument("--gamma", type=float, default=3.3, help="JONSWAP peak factor (default 3.3)")
+    sea.add_argument("--gamma", type=float,
+                     help="JONSWAP peak factor (default 3.3; not with pm)")  # fmt: skip
     sea.add_argument("--spectrum-file", type=Path,
-                     help="CSV file, columns frequency,density, instead of --hs/--tp")  # fmt: skip
-    sea.add_argument("--units", choices=("rad/s", "Hz"), default="rad/s",
-                     help="of --spectrum-file: rad/s and m^2 s/rad, or Hz and m^2/Hz")  # fmt: skip
+                     help="CSV file, columns frequency,density (a header row and # comment "
+                     "lines optional), instead of --hs/--tp")  # fmt: skip
+    sea.add_argument("--units", choices=("rad/s", "Hz"),
+                     help="of --spectrum-file: rad/s and m^2 s/rad (default), or Hz and "
+                     "m^2/Hz")  # fmt: skip
     sea.add_argument("--effective-slope", type=float, default=1.0,
                      help="effective wave-slope coefficient r (default 1)")  # fmt: skip
     run = p.add_argument_group("the run")
@@ -73,21 +78,66 @@ def _spectrum(args: argparse.Namespace) -> Any:
     if args.spectrum_file is not None:
         if args.hs is not None or args.tp is not None:
             raise CommandError("--spectrum-file replaces --hs and --tp: give one or the other")
-        import numpy as np
-
-        try:
-            data = np.loadtxt(args.spectrum_file, delimiter=",", skiprows=1, ndmin=2)
-        except (OSError, ValueError) as err:
-            raise CommandError(f"--spectrum-file {args.spectrum_file}: {err}") from None
-        if data.shape[1] != 2:
-            raise CommandError(f"--spectrum-file {args.spectrum_file}: needs two columns, "
-                               f"frequency,density (has {data.shape[1]})")  # fmt: skip
-        return waves.Spectrum.from_arrays(data[:, 0], data[:, 1], units=args.units)
+        for option, value in (("--spectrum", args.spectrum), ("--gamma", args.gamma)):
+            if value is not None:
+                raise CommandError(f"{option} {value}: not used with --spectrum-file (the file "
+                                   "is the spectrum)")  # fmt: skip
+        frequency, density = _read_spectrum(args.spectrum_file)
+        if args.units == "Hz":
+            return waves.Spectrum.from_arrays(frequency, density, units="Hz")
+        return waves.Spectrum.from_arrays(frequency, density)
+    if args.units is not None:
+        raise CommandError(f"--units {args.units}: of --spectrum-file only (--hs in m, --tp in s)")
     if args.hs is None or args.tp is None:
         raise CommandError("--hs and --tp are required (or --spectrum-file)")
     if args.spectrum == "pm":
+        if args.gamma is not None:
+            raise CommandError(f"--gamma {args.gamma}: JONSWAP's peak factor, not used with "
+                               "--spectrum pm (a JONSWAP of γ = 1 is the PM)")  # fmt: skip
         return waves.pierson_moskowitz(args.hs, args.tp)
-    return waves.jonswap(args.hs, args.tp, args.gamma)
+    return waves.jonswap(args.hs, args.tp, 3.3 if args.gamma is None else args.gamma)
+
+
+def _numbers(row: list[str]) -> bool:
+    """Whether every cell of a CSV row is a number (a data row, not a header)."""
+    try:
+        [float(cell) for cell in row]
+    except ValueError:
+        return False
+    return True
+
+
+def _read_spectrum(path: Path) -> tuple[list[float], list[float]]:
+    """The (frequency, density) rows of ``path``: two columns, after an optional header row
+    (the first row that is not numbers), blank and ``#`` comment lines skipped.
+    """
+    where = f"--spectrum-file {path}"
+    try:
+        with path.open(newline="", encoding="utf-8-sig") as handle:
+            rows = csv_rows(handle)
+    except (OSError, UnicodeDecodeError, csv.Error) as err:
+        raise CommandError(f"{where}: {getattr(err, 'strerror', None) or err}") from None
+    if rows and not _numbers(rows[0][1]):
+        rows = rows[1:]  # the header (frequency,density); a file of numbers has none
+    frequency: list[float] = []
+    density: list[float] = []
+    for line, row in rows:
+        cells = [cell.strip() for cell in row]
+        while cells and not cells[-1]:  # a trailing comma
+            cells.pop()
+        if len(cells) != 2:
+            raise CommandError(f"{where}: line {line} has {len(cells)} columns: needs two, "
+                               "frequency,density")  # fmt: skip
+        try:
+            w, s = float(cells[0]), float(cells[1])
+        except ValueError:
+            raise CommandError(f"{where}: line {line}, {','.join(cells)!r}: not numbers"
+                               ) from None  # fmt: skip
+        frequency.append(w)
+        density.append(s)
+    if not frequency:
+        raise CommandError(f"{where}: no rows of numbers (frequency,density)")
+    return frequency, density
 
 
 def _spectral_estimates(model: Any, excitation: Any) -> list[str]:
