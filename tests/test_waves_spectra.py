@@ -217,3 +217,13 @@ def test_default_frequencies_span_the_peak() -> None:
     w = rm.waves.default_frequencies(10.0, 5)
     wp = 2 * math.pi / 10.0
     np.testing.assert_allclose(w, np.linspace(0.3 * wp, 6 * wp, 5), rtol=1e-15)
+
+
+@pytest.mark.parametrize("frequency", [[], np.array([])])
+def test_an_empty_grid_is_named_as_the_grid(frequency):
+    """An empty ``frequency`` was reported as "hs = 4.0, tp = 10.0: the spectral density
+    underflows to 0 on the grid", naming the sea state, not the grid (review 22)."""
+    for make in (lambda: jonswap(4.0, 10.0, frequency=frequency),
+                 lambda: pierson_moskowitz(4.0, 10.0, frequency=frequency)):  # fmt: skip
+        with pytest.raises(rm.InvalidArgumentError, match=r"^frequency has 0 values: needs at"):
+            make()

@@ -655,6 +655,8 @@ def _grid(frequency: ArrayLike | None, tp: float) -> FloatArray:
     if frequency is None:
         return default_frequencies(tp)
     w = finite_array("frequency", frequency)
+    if len(w) < 2:  # before the density: an empty grid is not an underflow of hs and tp's
+        raise InvalidArgumentError(f"frequency has {len(w)} values: needs at least 2")
     index = first_bad(w <= 0)
     if index is not None:
         raise InvalidArgumentError(
