@@ -227,3 +227,22 @@ def test_an_empty_grid_is_named_as_the_grid(frequency):
                  lambda: pierson_moskowitz(4.0, 10.0, frequency=frequency)):  # fmt: skip
         with pytest.raises(rm.InvalidArgumentError, match=r"^frequency has 0 values: needs at"):
             make()
+
+
+def test_a_moment_or_roll_spectrum_is_not_taken_for_the_waves():
+    """beam_sea and excitation take the wave elevation spectrum S(ω) (m²·s/rad). Given an
+    Excitation (S_F, rad²·s⁻³) or a roll spectrum (rad²·s/rad), they returned
+    (k0·r·ω²/g)²·S_F without a word, a moment spectrum of the wrong units and size: std
+    0.008215 rad/s² for the beam sea of S_F instead of S (review 22)."""
+    sea = jonswap(4.0, 10.0)
+    exc = rm.waves.beam_sea(sea, SHIP, effective_slope=0.8)
+    ship = rm.RollModel(rm.Damping(linear=0.05), rm.Restoring(c1=0.4))
+    roll = rm.waves.linear_response(ship, exc).spectrum
+    for spectrum, what in ((exc, "roll moment"), (roll, r"roll angle \(linear\)")):
+        with pytest.raises(rm.InvalidArgumentError, match=rf"^spectrum = .*{what}.*wave elev"):
+            rm.waves.beam_sea(spectrum, SHIP)
+        with pytest.raises(rm.InvalidArgumentError, match=rf"^spectrum = .*{what}.*wave elev"):
+            rm.waves.excitation(spectrum, 1.0)
+    # a wave spectrum built from arrays (a buoy's, say) is still taken
+    w, s = sea.to_arrays()
+    assert rm.waves.beam_sea(rm.waves.Spectrum(w, s), SHIP, effective_slope=0.8).m0 == exc.m0

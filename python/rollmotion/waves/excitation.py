@@ -153,6 +153,21 @@ def _has_complex(values: Any) -> bool:
     return any(isinstance(v, (complex, np.complexfloating)) for v in items.flat)
 
 
+def _wave_spectrum(spectrum: Any) -> None:
+    """Refuses what is not a wave elevation spectrum S(ω): not a Spectrum, or one of the
+    package's moment (an :class:`Excitation`) or roll spectra (quantity "roll ..."), whose
+    (k0·r·ω²/g)²-weighted density would be a moment spectrum of other units and size.
+    """
+    if not isinstance(spectrum, Spectrum):
+        raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
+    if isinstance(spectrum, Excitation) or spectrum.quantity.startswith("roll"):
+        raise InvalidArgumentError(
+            f"spectrum = {spectrum!r}: a spectrum of the {spectrum.quantity} "
+            f"({spectrum.unit}), not of the wave elevation (m²·s/rad): give the waves' S(ω) "
+            "(rm.waves.jonswap, pierson_moskowitz or Spectrum.from_arrays)"
+        )
+
+
 def _moment_density(what: str, m: NDArray[Any], spectrum: Spectrum) -> FloatArray:
     """S_F = |M|²·S, or an error starting with ``what`` where it overflows a float."""
     w = spectrum.frequency
@@ -193,11 +208,11 @@ def excitation(
     Raises
     ------
     InvalidArgumentError
-        Not a Spectrum, a moment of the wrong shape, not numbers or not finite, or one whose
-        spectrum |M|²·S overflows a float.
+        Not a Spectrum, or the spectrum of a moment (an :class:`Excitation`) or of the roll
+        (quantity "roll ...") instead of the waves, a moment of the wrong shape, not numbers
+        or not finite, or one whose spectrum |M|²·S overflows a float.
     """
-    if not isinstance(spectrum, Spectrum):
-        raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
+    _wave_spectrum(spectrum)
     w = spectrum.frequency
     m = _on_grid("moment", moment, w)
     density = _moment_density("moment", m, spectrum)
@@ -236,11 +251,11 @@ def beam_sea(
     Raises
     ------
     InvalidArgumentError
-        r or g not finite and > 0, k0 <= 0, not a Spectrum or a model, or r and g that make
-        the moment or its spectrum overflow a float.
+        r or g not finite and > 0, k0 <= 0, not a Spectrum or a model, the spectrum of a
+        moment (an :class:`Excitation`) or of the roll instead of the waves, or r and g that
+        make the moment or its spectrum overflow a float.
     """
-    if not isinstance(spectrum, Spectrum):
-        raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
+    _wave_spectrum(spectrum)
     r = finite_float("effective_slope", effective_slope)
     if r <= 0:
         raise InvalidArgumentError(f"effective_slope = {r}: must be > 0")
