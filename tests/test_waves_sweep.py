@@ -536,3 +536,29 @@ def test_a_seaway_sweep_the_core_refuses_leaves_the_store_unclaimed(case, tmp_pa
     done = rm.sweep(SOFT, np.zeros(8), 0.0, t_end=20.0, dt=0.1, sea=SEA, store=store)
     assert np.array_equal(done.roll_rms, rm.sweep(SOFT, np.zeros(8), 0.0, t_end=20.0, dt=0.1,
                                                   sea=SEA).roll_rms)  # fmt: skip
+
+
+@pytest.mark.parametrize("evaluation", ["interpolated", "direct"])
+@pytest.mark.parametrize("amplitudes", ["equal", "rayleigh"])
+def test_a_linear_ship_rolls_as_the_closed_form_steady_state_of_its_components(
+    evaluation, amplitudes
+):
+    """x'' + d1·x' + c1·x = Σ a_k·cos(ω_k·t + φ_k) has the steady state
+    x(t) = Re Σ a_k·H(ω_k)·e^(i(ω_k·t + φ_k)), H(ω) = 1/(c1 − ω² + i·d1·ω): the sweep's kept
+    roll after the start-up transient (e^(−d1·t/2) = 4e-11 at 600 s) against it, with the
+    drawn components (checked against the independent Philox reference in
+    test_waves_realisation) and nothing else of the package. Measured 3.2e-7 of σx (RK4 at
+    dt = 0.05 s, (ω·dt)⁴ ≈ 1e-6); cos(ω·t − φ) instead would be off by 3.0 σx (review 22)."""
+    d1, c1 = 0.08, 0.3948
+    ship = rm.RollModel(rm.Damping(linear=d1), rm.Restoring(c1=c1))
+    exc = rm.waves.beam_sea(rm.waves.jonswap(4.0, 10.0, 3.3), ship, effective_slope=0.8)
+    sea = rm.waves.Seaway(exc, seed=9, amplitudes=amplitudes, evaluation=evaluation)
+    n = 4
+    r = rm.sweep(ship, np.zeros(n), 0.0, t_end=1200.0, dt=0.05, sea=sea, keep_every=20)
+    a, w, p = rm.waves.realisations(exc, seed=9, first=0, count=n, amplitudes=amplitudes)
+    keep = r.t >= 600.0
+    sigma = rm.waves.linear_response(ship, exc).roll_rms
+    for j in range(n):
+        h = 1.0 / (c1 - w[j] ** 2 + 1j * d1 * w[j])
+        steady = np.real((a[j] * h * np.exp(1j * p[j])) @ np.exp(1j * np.outer(w[j], r.t[keep])))
+        assert np.max(np.abs(r.x[j, keep] - steady)) < 2e-6 * sigma, j
