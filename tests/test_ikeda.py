@@ -374,6 +374,18 @@ def test_negative_eddy_term_inside_the_range_is_called_out():
         ({"bilge_keel_breadth": 0.0}, "give both"),
         ({"bilge_keel_length": -1.0}, "bilge_keel_length = -1.0: must be >= 0"),
         ({"gm": -1.0}, "gm = -1.0: must be > 0"),
+        # review 22: G at or below the keel, keels longer than the ship or past the centreline
+        # were only a RangeWarning of OG/d, lBK/Lpp or bBK/B (kg = -5 gave a negative friction)
+        ({"kg": 0.0}, r"^kg = 0\.0: must be > 0 \(m above the keel\)$"),
+        ({"kg": -5.0}, r"^kg = -5\.0: must be > 0"),
+        (
+            {"bilge_keel_length": 301.0},
+            r"^bilge_keel_length = 301\.0: must be <= lpp = 300\.0 \(m\)$",
+        ),
+        (
+            {"bilge_keel_breadth": 25.0},
+            r"^bilge_keel_breadth = 25\.0: must be < beam/2 = 25\.0 \(m\)$",
+        ),
     ],
 )
 def test_bad_input_is_a_clear_error(change, message):
@@ -689,7 +701,12 @@ def test_table_csv_and_plot(tmp_path):
     ("kwargs", "match"),
     [
         ({"natural_frequency": 1.4e308}, r"non-finite values for these particulars .*ω̂ = 1.79"),
-        ({"beam": 5e-324}, r"bBK/B is not finite: .*beam = 5e-324"),
+        # (bBK/B's overflow, named before, is now refused as a keel past the centreline)
+        ({"beam": 5e-324}, r"^bilge_keel_breadth = 0\.5: must be < beam/2 = 0\.0 \(m\)$"),
+        (
+            {"beam": 5e-324, "bilge_keel_length": 0.0, "bilge_keel_breadth": 0.0},
+            r"^the friction regression gives non-finite values .*B/d = 0,",
+        ),
     ],
 )
 def test_particulars_whose_ratios_overflow_are_refused_by_name(kwargs, match):

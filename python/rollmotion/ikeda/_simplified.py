@@ -363,13 +363,14 @@ def simplified(
     cmid : float
         Midship-section coefficient A_M/(B·d) (-), in (0, 1].
     kg : float
-        Height of the centre of gravity above the keel (m).
+        Height of the centre of gravity above the keel (m), > 0.
     natural_frequency : array_like
         Roll frequency ω (rad/s), > 0: the natural frequency for a decay.
     amplitude : array_like
         Roll amplitude φa (rad), in (0, π/2]; broadcasts with ``natural_frequency``.
     bilge_keel_length, bilge_keel_breadth : float
-        Length and breadth of each bilge keel (m); both zero (default) for none.
+        Length and breadth of each bilge keel (m); both zero (default) for none; the length
+        at most ``lpp``, the breadth less than ``beam``/2.
     rho : float
         Water density (kg/m³), for B44 in N·m·s (the non-dimensional results do not depend on it).
     nu : float
@@ -532,10 +533,23 @@ def _particulars(**values: Any) -> dict[str, Any]:
         if not 0.0 < p[name] <= 1.0:
             raise InvalidArgumentError(f"{name} = {p[name]}: must be in (0, 1]")
     p["kg"] = finite_float("kg", values["kg"])
+    if p["kg"] <= 0.0:
+        # G at or below the keel: the friction's radius r_f turns negative, a hull of no ship
+        raise InvalidArgumentError(f"kg = {p['kg']}: must be > 0 (m above the keel)")
     for name in ("bilge_keel_length", "bilge_keel_breadth"):
         p[name] = finite_float(name, values[name])
         if p[name] < 0.0:
             raise InvalidArgumentError(f"{name} = {p[name]}: must be >= 0 (m)")
+    # bilge keels along more than the ship, or reaching past the centreline from each side
+    if p["bilge_keel_length"] > p["lpp"]:
+        raise InvalidArgumentError(
+            f"bilge_keel_length = {p['bilge_keel_length']}: must be <= lpp = {p['lpp']} (m)"
+        )
+    if p["bilge_keel_breadth"] > 0.0 and p["bilge_keel_breadth"] >= 0.5 * p["beam"]:
+        raise InvalidArgumentError(
+            f"bilge_keel_breadth = {p['bilge_keel_breadth']}: must be < beam/2 = "
+            f"{0.5 * p['beam']} (m)"
+        )
     if (p["bilge_keel_length"] > 0.0) != (p["bilge_keel_breadth"] > 0.0):
         raise InvalidArgumentError(
             f"bilge_keel_length = {p['bilge_keel_length']}, bilge_keel_breadth = "
