@@ -113,3 +113,56 @@ def test_a_narrow_range_is_resolved_as_finely_as_its_width_asks():
         w = curve.frequency[curve.branch == branch]
         assert len(w) >= 20
         assert np.max(np.abs(np.diff(np.log(w)))) <= 0.05 * math.log(0.90045 / 0.89955) * 1.001
+
+
+def test_a_narrow_range_of_a_gz_table_model_has_the_responses_of_dop853():
+    """A softening GZ curve (0 to 80 deg), h = 0.5: over 0.59..0.62 rad/s the branch from the
+    principal tongue's upper edge (1.3436 rad/s) first moves away from the range, then turns
+    and comes down through it (before: an empty curve, "corrector failed" at 0.389694 rad/s;
+    then, followed only to its branch point's side of the range, the 1.2236 rad response was
+    missing). DOP853 on scipy's PchipInterpolator of the odd-extended table."""
+    from scipy.interpolate import PchipInterpolator
+
+    angle = np.radians(np.arange(0.0, 81.0, 2.5))
+    gz = np.sin(angle) * (1.0 - (angle / 1.3) ** 2)
+    ship = rm.RollModel(rm.Damping(linear=0.01, quadratic=0.1),
+                        rm.Restoring.from_gz(angle, gz, natural_frequency=0.6, gm=1.0),
+                        parametric=rm.Parametric(0.5, 1.0))  # fmt: skip
+    curve = rm.frequency_response(ship, (0.59, 0.62), harmonics=15)
+    we = 0.6018
+    here = curve.at(we)
+    assert sorted(here.amplitude) == pytest.approx([1.170210, 1.223582], rel=1e-5)
+    table = PchipInterpolator(np.concatenate([-angle[:0:-1], angle]),
+                              np.concatenate([-gz[:0:-1], gz]))  # fmt: skip
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        x, v = y
+        return [
+            v,
+            -(0.01 * v + 0.1 * abs(v) * v)
+            - 0.36 * float(table(x)) * (1.0 + 0.5 * math.cos(we * t)),
+        ]
+
+    period = 4.0 * math.pi / we
+    for k in range(len(here)):
+        y = np.array(here.orbit(k, 0.0), dtype=float)
+        for _ in range(12):
+            end = solve_ivp(rhs, (0.0, period), y, method="DOP853", rtol=1e-11, atol=1e-13).y[:, -1]
+            if np.max(np.abs(end - y)) < 1e-9:
+                break
+            jac = np.empty((2, 2))
+            for j in range(2):
+                step = np.zeros(2)
+                step[j] = 1e-7
+                moved = solve_ivp(rhs, (0.0, period), y + step, method="DOP853", rtol=1e-11,
+                                  atol=1e-13).y[:, -1]  # fmt: skip
+                jac[:, j] = (moved - end) / 1e-7
+            y = y - np.linalg.solve(jac - np.eye(2), end - y)
+        orbit = solve_ivp(rhs, (0.0, period), y, method="DOP853", rtol=1e-11, atol=1e-13,
+                          dense_output=True)  # fmt: skip
+        # multipliers of 178 and 1388 magnify DOP853's own error in the return
+        assert np.max(np.abs(orbit.y[:, -1] - y)) < 1e-6
+        peak = float(np.max(np.abs(orbit.sol(np.linspace(0.0, period, 4001))[0])))
+        # H = 15, the truncation estimate 1.6e-6 here
+        assert here.amplitude[k] == pytest.approx(peak, rel=1e-5)
+        assert not here.stable[k]  # both unstable: DOP853's largest |multiplier| 178 and 1388

@@ -49,6 +49,9 @@ Folds = list[tuple[int, FloatArray]]
 _UPRIGHT = 1e-6
 #: Branch points are looked for down to lo / BEYOND and up to hi·BEYOND as well.
 BEYOND = 2.0
+#: A branch from a branch point beyond lo / BEYOND .. hi·BEYOND is followed this factor beyond
+#: its branch point as well: it may move away from the range before it turns toward it.
+ROOM = 1.25
 #: And within this many of the principal tongue's relative half-widths of its centre.
 TONGUE_WINDOW = 4.0
 
@@ -73,11 +76,11 @@ def follow_parametric(
     model: RollModel, balance: Balance, limits: Limits, max_points: int, issues: Issues
 ) -> ParametricBranches:
     """One branch from each branch point (unless an earlier branch ended there), each until it
-    leaves lo / BEYOND .. hi·BEYOND (widened to its branch point), passes the capsize angle or
-    the table's end, or returns upright; cut to the range. A branch may leave the range and
-    come back (around a fold beside it, or from a branch point beyond it that moves away
-    first), so it is followed beyond the range, in steps of the window's scale outside the
-    range and of the range's inside it. Then the warnings of ``check_upright``.
+    leaves lo / BEYOND .. hi·BEYOND (widened to ``ROOM`` beyond its branch point), passes the
+    capsize angle or the table's end, or returns upright; cut to the range. A branch may leave
+    the range and come back (around a fold beside it, or from a branch point beyond it that
+    moves away first), so it is followed beyond the range, in steps of the window's scale
+    outside the range and of the range's inside it. Then the warnings of ``check_upright``.
     """
     lo, hi = limits.lo, limits.hi
     sweep = balance.terms.sweep
@@ -116,7 +119,7 @@ def _trace_all(
         if any(abs(wb - r) <= 1e-6 * (hi - lo) for r in reached):
             continue
         reached.append(wb)
-        window = (min(near, wb), max(far, wb))
+        window = (min(near, wb / ROOM), max(far, wb * ROOM))
         trace = tracer(balance, reference, *window)
         fine = _fine_in_range(trace, lo, hi)
         z0 = np.append(np.zeros(balance.size), math.log(wb))
