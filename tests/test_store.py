@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -360,3 +361,68 @@ def test_a_sweep_the_core_refuses_leaves_the_store_unclaimed(
         stored(folder, **bad)
     assert not (folder / "sweep.json").exists() and not blocks(folder)
     assert identical(stored(folder), wave)  # the corrected call is this folder's sweep
+
+
+# -- the build of the core (review 22, store) ----------------------------------------------------
+def test_a_store_of_another_version_of_the_core_is_never_resumed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The kernels' numerics changed within one results' format (the seaway's recurrences, the
+    GZ seaway's out-of-range stop): a store of another build resumed with its bits."""
+    from rollmotion import _rollcore
+
+    stored(tmp_path)
+    monkeypatch.setattr(_rollcore, "__version__", "0.0.9")
+    with pytest.raises(rm.InvalidArgumentError, match="holds another sweep") as err:
+        stored(tmp_path)
+    assert err.match(r"the build of rollmotion's core that computed it differs \(core\.version = "
+                     + re.escape(f"{rm.__version__!r} in the store, '0.0.9' now)"))  # fmt: skip
+    (tmp_path / "sweep.json").unlink()  # and block by block, without the manifest
+    with pytest.raises(rm.InvalidArgumentError, match=r"block-000000\.npz is not block 0") as err:
+        stored(tmp_path)
+    assert "the build of rollmotion's core that computed it differs" in str(err.value)
+
+
+def test_a_store_of_another_build_of_the_same_version_is_never_resumed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, wave
+) -> None:
+    from rollmotion import _rollcore
+
+    folder = tmp_path / "store"
+    stored(folder)
+    rebuilt = tmp_path / "_rollcore.abi3.so"
+    rebuilt.write_bytes(Path(_rollcore.__file__).read_bytes() + b"\0")  # another build's file
+    monkeypatch.setattr(_rollcore, "__file__", str(rebuilt))
+    with pytest.raises(rm.InvalidArgumentError, match=r"core\.build = '[0-9a-f]{64}' in the st"):
+        stored(folder)
+    monkeypatch.undo()
+    assert identical(stored(folder), wave)  # the build that wrote it resumes it
+
+
+# -- a store that cannot be written (review 22, store) -------------------------------------------
+def test_a_read_only_store_is_refused_before_a_block_is_computed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, wave
+) -> None:
+    """A partial store that cannot be written: the first missing block was computed, then the
+    save failed with a bare PermissionError and the block was lost."""
+    import importlib
+    import tempfile
+
+    stored(tmp_path)
+    for path in blocks(tmp_path)[3:]:
+        path.unlink()
+    kept = {p.name: p.read_bytes() for p in blocks(tmp_path)}
+
+    def read_only(*args: object, **kwargs: object) -> None:
+        raise PermissionError(13, "Permission denied")
+
+    sweep_module = importlib.import_module("rollmotion._sweep")
+    monkeypatch.setattr(tempfile, "mkstemp", read_only)
+    monkeypatch.setattr(sweep_module, "_run_block", lambda *a: pytest.fail("computed, then lost"))
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path)
+    assert err.match(r"^store = '.*': cannot be written \(Permission denied\): the 3 missing "
+                     r"blocks of 6 would be computed and lost")  # fmt: skip
+    assert {p.name: p.read_bytes() for p in blocks(tmp_path)} == kept
+    monkeypatch.undo()
+    assert identical(stored(tmp_path), wave)  # writable again: it resumes

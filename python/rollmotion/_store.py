@@ -2,7 +2,11 @@
 
 A block's results are decided by the model, the grid (every argument of the kernel that can
 change a bit: t_end, dt, capsize_angle, keep_every, ...), the block's range and its slice of the
-per-trajectory inputs (x0, v0, ``params``), and the version of the results' format. Each block
+per-trajectory inputs (x0, v0, ``params``), the version of the results' format, and the build of
+the core that computed them (rollmotion's version and the SHA-256 of the extension module's
+file: the kernels' numerics changed more than once within one version number, the seaway's
+recurrences and the GZ seaway's out-of-range stop among them, without a change of the results'
+format, so that a store of an older build resumed with the bits of another). Each block
 file records a digest of each of these parts; the folder's manifest ``sweep.json`` records them
 for the whole sweep, the model and the grid in full so that a mismatch can be told in words.
 
@@ -42,11 +46,13 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import hashlib
 import io
 import json
 import math
 import os
+import tempfile
 import warnings
 import zipfile
 from collections.abc import Mapping, Sequence
@@ -59,7 +65,14 @@ from numpy.typing import NDArray
 from ._validation import path_like, shown
 from .errors import InvalidArgumentError, RollMotionWarning
 
-__all__ = ["RESULTS_VERSION", "BlockStore", "canonical", "digest", "stored_block_size"]
+__all__ = [
+    "RESULTS_VERSION",
+    "BlockStore",
+    "canonical",
+    "core_build",
+    "digest",
+    "stored_block_size",
+]
 
 #: The version of a block's results: bump it when the arrays a block holds, or their values for
 #: the same inputs, change (a new status code, a new rule for the last step, a new array). It
@@ -70,9 +83,10 @@ _MANIFEST = "sweep.json"
 _IDENTITY = "__identity__"
 _KIND = "rollmotion sweep store"
 # Parts of a sweep's identity, in the order a message lists them.
-_PARTS = ("results_version", "model", "grid", "extra", "inputs", "blocks")
+_PARTS = ("results_version", "core", "model", "grid", "extra", "inputs", "blocks")
 _PART_NAMES = {
     "results_version": "the results' format version differs",
+    "core": "the build of rollmotion's core that computed it differs",
     "model": "the model differs",
     "grid": "the grid (t_end, dt, capsize angle, kept points) differs",
     "extra": "the sweep's other inputs differ",
@@ -82,6 +96,44 @@ _PART_NAMES = {
 }
 _PARALLEL_BYTES = 1 << 24  # inputs above 16 MB are hashed on all cores
 _SMALL_ARRAY = 32  # arrays up to this size are described by their values, larger by a digest
+
+
+def core_build() -> dict[str, str]:
+    """What identifies the compiled core: rollmotion's version and the SHA-256 of the extension
+    module's file (hashed once per file, size and modification time: 6 ms for the 5.9 MB file here).
+
+    Every kernel copy (AVX-512, AVX2, baseline) is in the one file and gives the same bits, so
+    the processor does not enter; a rebuild of the same sources with the same toolchain gives
+    the same file. A core whose file cannot be read is identified by its version alone.
+    """
+    from . import _rollcore
+
+    version = str(getattr(_rollcore, "__version__", "unknown"))
+    where = getattr(_rollcore, "__file__", None)
+    try:
+        found = os.stat(where) if where else None
+    except OSError:
+        found = None
+    if where is None or found is None:
+        return {"version": version, "build": "unknown"}
+    return {"version": version,
+            "build": _file_digest(os.fspath(where), found.st_size, found.st_mtime_ns)}  # fmt: skip
+
+
+@functools.lru_cache(maxsize=4)
+def _file_digest(path: str, size: int, mtime_ns: int) -> str:
+    """The SHA-256 of a file (its size and time key the cache, so that a rebuilt file is read
+    again).
+    """
+    del size, mtime_ns
+    h = hashlib.sha256()
+    try:
+        with open(path, "rb") as handle:
+            for chunk in iter(lambda: handle.read(1 << 20), b""):
+                h.update(chunk)
+    except OSError:
+        return "unknown"
+    return h.hexdigest()
 
 
 def canonical(obj: Any) -> Any:
@@ -220,6 +272,7 @@ class BlockStore:
         self._n = self.blocks[-1][1] if self.blocks else 0
         self._described = {
             "results_version": RESULTS_VERSION,
+            "core": core_build(),
             "model": _roundtrip(canonical(model)),
             "grid": _roundtrip(canonical(dict(grid))),
             "extra": _roundtrip(canonical(dict(extra or {}))),
@@ -330,7 +383,9 @@ class BlockStore:
                     "the initial states and per-trajectory parameters cannot be compared under "
                     "another split (pass the block_size the store was written with)"
                 )
-            elif part in ("model", "grid", "extra") and part in described:
+            elif part == "core" and "core" not in described:
+                text += " (the store does not record it: an older rollmotion wrote it)"
+            elif part in ("core", "model", "grid", "extra") and part in described:
                 detail = _first_difference(described[part], self._described[part], part)
                 if detail:
                     text += f" ({detail})"
@@ -339,6 +394,26 @@ class BlockStore:
                          f"{RESULTS_VERSION} now)")  # fmt: skip
             said.append(text)
         return ", ".join(said)
+
+    def check_writable(self, missing: int) -> None:
+        """Refuses, before a block is computed, a folder that cannot take a block file (a
+        read-only store resumed: each block computed would be lost when it was saved).
+
+        Raises
+        ------
+        InvalidArgumentError
+            A temporary file cannot be created in the folder (the message says why).
+        """
+        try:
+            fd, tmp = tempfile.mkstemp(dir=self.folder, prefix=".write-check.", suffix=".tmp")
+        except OSError as err:
+            raise InvalidArgumentError(
+                f"{self._where()}: cannot be written ({err.strerror or err}): the {missing} "
+                f"missing blocks of {len(self.blocks)} would be computed and lost; make the "
+                "folder writable, or copy it to one that is"
+            ) from None
+        os.close(fd)
+        Path(tmp).unlink(missing_ok=True)
 
     # -- blocks ------------------------------------------------------------------------------
     def path(self, index: int) -> Path:

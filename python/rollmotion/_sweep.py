@@ -630,6 +630,8 @@ class _Blocks:
             if loaded is not None:
                 done[index] = loaded
         missing = [i for i in range(len(self.blocks)) if i not in done]
+        if missing and self.store is not None:
+            self.store.check_writable(len(missing))
         bar = None
         if show:
             from ._optional import require
