@@ -426,3 +426,45 @@ def test_a_read_only_store_is_refused_before_a_block_is_computed(
     assert {p.name: p.read_bytes() for p in blocks(tmp_path)} == kept
     monkeypatch.undo()
     assert identical(stored(tmp_path), wave)  # writable again: it resumes
+
+
+# -- files that are not the store's (review 22, store) ---------------------------------------------
+def test_a_json_file_of_the_users_named_sweep_json_is_never_written_over(tmp_path: Path) -> None:
+    """It was taken for a damaged manifest and replaced (with a warning)."""
+    mine = json.dumps({"t_end": 40.0, "note": "my settings"})
+    (tmp_path / "sweep.json").write_text(mine)
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path)
+    assert err.match(r"^store = '.*': sweep\.json is a JSON file that is not a store's manifest, "
+                     r"not one rollmotion wrote; it is never written over")  # fmt: skip
+    assert (tmp_path / "sweep.json").read_text() == mine and not blocks(tmp_path)
+
+
+def test_an_npz_file_of_the_users_named_like_a_block_is_never_written_over(tmp_path: Path) -> None:
+    """A readable npz without identity was taken for a damaged block and replaced."""
+    np.savez(tmp_path / "block-000002.npz", measured=np.arange(5.0))
+    mine = (tmp_path / "block-000002.npz").read_bytes()
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path)
+    assert err.match(r"block-000002\.npz is an npz file of arrays \['measured'\], without "
+                     r"identity, not one rollmotion wrote")  # fmt: skip
+    assert (tmp_path / "block-000002.npz").read_bytes() == mine
+    assert not (tmp_path / "sweep.json").exists()
+
+
+@pytest.mark.parametrize("name", ["sweep.json", "block-000001.npz"])
+def test_a_folder_where_a_store_file_goes_is_refused_before_a_block_is_computed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, name: str
+) -> None:
+    """It was taken for an unreadable file, and the write over it failed (after a block was
+    computed, for a block) with an error naming an internal 'path'."""
+    import importlib
+
+    (tmp_path / name).mkdir()
+    (tmp_path / name / "kept.txt").write_text("mine")
+    sweep_module = importlib.import_module("rollmotion._sweep")
+    monkeypatch.setattr(sweep_module, "_run_block", lambda *a: pytest.fail("computed"))
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path)
+    assert err.match(rf"^store = '.*': {re.escape(name)} is not a file, not one rollmotion wrote")
+    assert (tmp_path / name / "kept.txt").read_text() == "mine"

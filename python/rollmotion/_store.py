@@ -22,6 +22,9 @@ On resume:
   the folder holds results that are not this sweep's, and rollmotion never overwrites them;
 - a block file that cannot be read (truncated, empty, corrupt: the zip's CRC catches flipped
   bits) is computed again, with a :class:`~rollmotion.errors.RollMotionWarning`;
+- a file where the manifest or a block goes that rollmotion did not write (JSON that reads but
+  is not a manifest, an npz that reads whole but has no identity, a folder) is an error: it is
+  the user's, and never written over;
 - a folder without a manifest (deleted, or never written) has its block files checked before a
   manifest is written for this sweep, so that a refused sweep never claims them.
 
@@ -328,6 +331,7 @@ class BlockStore:
         manifest = self.folder / _MANIFEST
         if not manifest.exists():
             return None
+        self._refuse_other_kind(manifest)
         try:
             found = json.loads(manifest.read_text(encoding="utf-8"))
         except (OSError, ValueError):
@@ -337,6 +341,9 @@ class BlockStore:
                 f"{self._where()}: was written by an older rollmotion (format "
                 f"{found.get('format')}, without block identities); use an empty folder"
             )
+        if found is not None and not (isinstance(found, dict) and found.get("kind") == _KIND):
+            # JSON that reads, but not a manifest: a file of the user's, not a damaged one
+            self._refuse_other_kind(manifest, "a JSON file that is not a store's manifest")
         if not (isinstance(found, dict) and isinstance(found.get("digests"), dict)):
             warnings.warn(
                 f"{self._where()}: {_MANIFEST} is unreadable; it is written again and each "
@@ -448,18 +455,45 @@ class BlockStore:
         return out
 
     def _read(self, path: Path) -> tuple[dict[str, NDArray[Any]], dict[str, Any]] | None:
-        """The arrays and the identity of a block file; None (with a warning) if unreadable."""
+        """The arrays and the identity of a block file; None (with a warning) if unreadable.
+
+        Raises
+        ------
+        InvalidArgumentError
+            The path is not a file, or an npz file that reads whole but has no identity: not
+            a block of a store (a file of the user's), which is never written over.
+        """
+        self._refuse_other_kind(path)
         try:
             # numpy leaves the file open when it is not a zip: the handle is ours to close
             with path.open("rb") as handle, np.load(handle, allow_pickle=False) as data:
                 out = {name: data[name] for name in data.files}
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
+            self._unreadable(path, f"{type(err).__name__}: {err}")
+            return None
+        if _IDENTITY not in out:
+            self._refuse_other_kind(path, f"an npz file of arrays {sorted(out)}, without identity")
+        try:
             identity = json.loads(str(out.pop(_IDENTITY)[()]))
             if not isinstance(identity, dict):
                 raise TypeError("its identity is not a mapping")  # noqa: TRY301 (one handler)
-        except (OSError, ValueError, EOFError, KeyError, TypeError, zipfile.BadZipFile) as err:
+        except (ValueError, TypeError) as err:
             self._unreadable(path, f"{type(err).__name__}: {err}")
             return None
         return out, identity
+
+    def _refuse_other_kind(self, path: Path, what: str | None = None) -> None:
+        """Refuses a file the store would write over that is not one of its own: ``what`` it
+        is, or anything but a regular file (a folder, a device) when ``what`` is None.
+        """
+        if what is None:
+            if path.is_file() or not path.exists():
+                return
+            what = "not a file"
+        raise InvalidArgumentError(
+            f"{self._where()}: {path.name} is {what}, not one rollmotion wrote; it is never "
+            "written over: use another folder for the store, or move it"
+        )
 
     def _check_identity(self, index: int, identity: Mapping[str, Any], path: Path) -> None:
         if index >= len(self.blocks):
