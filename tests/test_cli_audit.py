@@ -302,3 +302,59 @@ def test_the_csv_readers_skip_comment_lines_and_count_lines_of_the_file(tmp_path
     result = run("sweep", "--c1", "1", "--initial", "init.csv", "--t-end", "1", "--dt", "0.5",
                  cwd=tmp_path)  # fmt: skip
     assert result.returncode == 0, result.stderr
+
+
+# -- review 22 (store): an output that cannot be kept is refused before the run ----------------
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--out", "{d}/typo/x.csv"], "--out {d}/typo/x.csv: its folder {d}/typo does not exist"),
+        (["--out", "{d}"], "--out {d}: is a folder; give a file's name in it"),
+        (
+            ["--initial", "{d}/states.csv", "--out", "{d}/states.csv"],
+            "--out {d}/states.csv: is also --initial (an input): writing it would replace that "
+            "file",
+        ),
+        (["--out", "{d}/ship.toml"], "--out {d}/ship.toml: is also --config (an input)"),
+    ],
+)
+def test_an_output_that_cannot_be_kept_is_refused_before_the_run(
+    tmp_path, monkeypatch, capsys, options, message
+):
+    """`sweep --out /typo/x.csv` computed every trajectory, then failed; `--initial s.csv --out
+    s.csv` replaced the states and their coefficients with the summaries."""
+    from rollmotion import cli
+    from rollmotion.cli import sweep as sweep_command
+
+    states = tmp_path / "states.csv"
+    states.write_text("x0,v0,d1\n0.1,0,0.05\n0.2,0,0.07\n")
+    config = tmp_path / "ship.toml"
+    config.write_text("[restoring]\nc1 = 1.0\nc3 = -1.0\n[run]\nt_end = 20.0\ndt = 0.05\n")
+    kept = {p: p.read_bytes() for p in (states, config)}
+    monkeypatch.setattr(sweep_command, "_sweep", lambda args: pytest.fail("ran"))
+    given = [o.format(d=tmp_path) for o in options]
+    assert cli.main(["sweep", "--config", str(config), *given]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("rollmotion: error: ") and message.format(d=tmp_path) in err, err
+    assert {p: p.read_bytes() for p in kept} == kept
+
+
+def test_two_outputs_on_one_file_are_refused_before_the_run(tmp_path, monkeypatch, capsys):
+    from rollmotion import cli
+    from rollmotion.cli import chart as chart_command
+
+    monkeypatch.setattr(chart_command, "_chart", lambda args: pytest.fail("ran"))
+    target = tmp_path / "chart.svg"
+    assert cli.main(["chart", "--c1", "1", "--out", str(target), "--plot", str(target)]) == 1
+    err = capsys.readouterr().err
+    assert f"--plot {target}: is also --out (another output): writing it would" in err, err
+    assert not target.exists()
+
+
+def test_a_command_with_its_outputs_in_order_still_writes_them(tmp_path):
+    out = tmp_path / "s.csv"
+    result = run("sweep", "--c1", "1", "--c3", "-1", "--t-end", "5", "--dt", "0.05", "--n", "3", "3",
+                 "--out", str(out))  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert out.read_text().startswith("x0,v0,status,")
+    assert [p.name for p in tmp_path.iterdir()] == ["s.csv"]  # no check file left behind

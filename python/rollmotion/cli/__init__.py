@@ -8,9 +8,12 @@ line on stderr and a non-zero exit. A new command is a new module and one line i
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 import warnings
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 from ..errors import RollMotionError
@@ -42,7 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Nonlinear ship roll motion: RK4, HPM series, sweeps, decay analysis.",
     )
     parser.add_argument("--version", action="version", version=f"rollmotion {__version__}")
-    sub = parser.add_subparsers(title="commands", metavar="COMMAND", parser_class=Parser)
+    sub = parser.add_subparsers(title="commands", metavar="COMMAND", parser_class=Parser,
+                                dest="command")  # fmt: skip
     sub.required = True
     for add in _COMMANDS:
         add(sub)
@@ -73,6 +77,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     shown_as = warnings.formatwarning
     warnings.formatwarning = _one_line_warning
     try:
+        _check_files(args)
         status: int = args.run(args)
     except (RollMotionError, ValueError, OSError) as err:
         _say(f"rollmotion: error: {err}")
@@ -86,6 +91,62 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         warnings.formatwarning = shown_as
     return status
+
+
+#: Options naming a file a command writes, and a file it reads, by destination; a command's own
+#: exceptions: fit's positional ``csv`` is the record it reads, reproduce's ``--out`` a folder.
+_OUTPUT_FILES = ("out", "plot", "sweep_out", "csv")
+_INPUT_FILES = ("config", "initial", "decay", "spectrum_file", "csv")
+_NOT_OUTPUT = {"fit": frozenset({"csv"}), "reproduce": frozenset({"out"})}
+
+
+def _check_files(args: argparse.Namespace) -> None:
+    """Refuses, before the command runs, an output file that cannot be written where it is
+    named (its folder missing, a folder in its place, a folder that cannot be written), or that
+    is one of the command's inputs or another of its outputs: the run's results, or the input,
+    would be lost (they were, after the whole run: ``sweep --out /typo/x.csv`` computed
+    everything, then failed; ``sweep --initial s.csv --out s.csv`` replaced the states and
+    their coefficients with the summaries).
+
+    Raises
+    ------
+    CommandError
+        Naming the option and the file.
+    """
+    command = getattr(args, "command", None)
+    skip = _NOT_OUTPUT.get(str(command), frozenset())
+    outputs = [(_flag(command, d), p) for d in _OUTPUT_FILES if d not in skip
+               and isinstance(p := getattr(args, d, None), Path)]  # fmt: skip
+    inputs = [(_flag(command, d), p) for d in _INPUT_FILES if d in skip or d not in _OUTPUT_FILES
+              if isinstance(p := getattr(args, d, None), Path)]  # fmt: skip
+    for k, (flag, path) in enumerate(outputs):
+        for other, given in (*inputs, *outputs[:k]):
+            if os.path.realpath(path) == os.path.realpath(given):
+                role = "an input" if (other, given) in inputs else "another output"
+                raise CommandError(
+                    f"{flag} {path}: is also {other} ({role}): writing it would replace that file; "
+                    "give another file"
+                )
+        _check_writable(flag, path)
+
+
+def _flag(command: Any, dest: str) -> str:
+    return "CSV" if (command, dest) == ("fit", "csv") else "--" + dest.replace("_", "-")
+
+
+def _check_writable(flag: str, path: Path) -> None:
+    if path.is_dir():
+        raise CommandError(f"{flag} {path}: is a folder; give a file's name in it")
+    folder = path.parent
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise CommandError(f"{flag} {path}: its folder {folder} {what} (create it first)")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as err:
+        raise CommandError(f"{flag} {path}: cannot be written ({err.strerror or err})") from None
+    os.close(fd)
+    os.unlink(tmp)
 
 
 def _say(text: str) -> None:
