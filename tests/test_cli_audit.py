@@ -353,8 +353,8 @@ def test_two_outputs_on_one_file_are_refused_before_the_run(tmp_path, monkeypatc
 
 def test_a_command_with_its_outputs_in_order_still_writes_them(tmp_path):
     out = tmp_path / "s.csv"
-    result = run("sweep", "--c1", "1", "--c3", "-1", "--t-end", "5", "--dt", "0.05", "--n", "3", "3",
-                 "--out", str(out))  # fmt: skip
+    result = run("sweep", "--c1", "1", "--c3", "-1", "--t-end", "5", "--dt", "0.05",
+                 "--n", "3", "3", "--out", str(out))  # fmt: skip
     assert result.returncode == 0, result.stderr
     assert out.read_text().startswith("x0,v0,status,")
     assert [p.name for p in tmp_path.iterdir()] == ["s.csv"]  # no check file left behind

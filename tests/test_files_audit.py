@@ -57,7 +57,8 @@ def test_results_and_store_blocks_are_readable_by_the_group(tmp_path: Path, umas
     rm.sweep(SHIP, np.linspace(0, 0.5, 5), 0.0, t_end=1.0, dt=0.1, store=tmp_path / "store",
              block_size=2)  # fmt: skip
     written = sorted((tmp_path / "store").iterdir())
-    assert [p.name for p in written][-1] == "sweep.json" and len(written) == 4
+    assert [p.name for p in written] == [".lock", "block-000000.npz", "block-000001.npz",
+                                         "block-000002.npz", "sweep.json"]  # fmt: skip
     assert {mode(p) for p in written} == {0o644}
     # no temporary file is left beside them
     assert not [p for p in written if p.name.endswith(".tmp")]

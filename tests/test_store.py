@@ -468,3 +468,57 @@ def test_a_folder_where_a_store_file_goes_is_refused_before_a_block_is_computed(
         stored(tmp_path)
     assert err.match(rf"^store = '.*': {re.escape(name)} is not a file, not one rollmotion wrote")
     assert (tmp_path / name / "kept.txt").read_text() == "mine"
+
+
+# -- two sweeps writing to one folder (review 22, store) -------------------------------------------
+_WRITER = """
+import sys, time, numpy as np, rollmotion as rm, rollmotion._store as store
+check = store.BlockStore._check_existing_blocks
+def slow(self):  # the window between reading the missing manifest and writing it, widened
+    check(self)
+    if float(sys.argv[3]):
+        print("in the window", flush=True)
+        time.sleep(float(sys.argv[3]))
+store.BlockStore._check_existing_blocks = slow
+m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1.0, c3=-1.0),
+                 rm.Harmonic(float(sys.argv[2]), 0.85))
+x0, v0 = (a.ravel() for a in np.meshgrid(np.linspace(-0.9, 0.9, 30), np.linspace(-0.6, 0.6, 20)))
+try:
+    rm.sweep(m, x0, v0, t_end=40.0, dt=0.05, capsize_angle=1.0, store=sys.argv[1],
+             block_size=100, progress=False)
+    print("finished")
+except rm.InvalidArgumentError as err:
+    print(err)
+"""
+
+
+def test_two_sweeps_started_on_one_empty_folder_do_not_write_over_each_other(
+    tmp_path: Path, wave
+) -> None:
+    """Both read the missing manifest, both wrote one, then each other's blocks: the folder
+    ended with one sweep's manifest and the other's blocks, and neither resumed."""
+    first = subprocess.Popen([sys.executable, "-c", _WRITER, str(tmp_path), "2.0", "1.5"],
+                             stdout=subprocess.PIPE, text=True)  # fmt: skip
+    assert first.stdout is not None and first.stdout.readline() == "in the window\n"
+    second = subprocess.run([sys.executable, "-c", _WRITER, str(tmp_path), "0.1", "0"],
+                            capture_output=True, text=True, timeout=120)  # fmt: skip
+    out, _ = first.communicate(timeout=120)
+    assert out.strip() == "finished"
+    held = rf"\(process {first.pid} on .*\); wait for it to end"
+    assert re.match(r"store = '.*': in use by another sweep that writes to it " + held,
+                    second.stdout), second.stdout  # fmt: skip
+    # the folder is the first sweep's, whole
+    storm = rm.sweep(STORM, X0, V0, **RUN)  # type: ignore[arg-type]
+    assert identical(stored(tmp_path, STORM), storm)
+    with pytest.raises(rm.InvalidArgumentError, match="holds another sweep"):
+        stored(tmp_path)
+
+
+def test_reading_a_complete_store_takes_no_lock(tmp_path: Path, wave) -> None:
+    stored(tmp_path)
+    import fcntl
+
+    with open(tmp_path / ".lock", "rb") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)  # another process's lock, as it were
+        assert identical(stored(tmp_path), wave)  # an open file description of its own: refused
+        # if it tried to lock (flock locks of two descriptions conflict in one process too)

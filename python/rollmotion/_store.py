@@ -35,6 +35,14 @@ changed script; an error that says what differs lets them decide, and loses noth
 Blocks are written atomically (a temporary file renamed over the target), so a process killed at
 any moment leaves whole blocks or none; a temporary file it leaves behind is ignored.
 
+A sweep that writes to the folder (its manifest, or a missing block) holds an exclusive lock on
+its file ``.lock`` (``flock``, which the system drops when the process ends, however it ends)
+until it returns: another sweep that would write there meanwhile is an error that names the
+holder, so that two sweeps started on one empty folder no longer both write a manifest and
+then each other's blocks. Reading a complete store takes no lock (it works in a read-only
+folder, and two readers at once); where ``flock`` is missing (Windows) or refused by the file
+system, sweeps run unguarded, as before.
+
 The inputs are hashed once, block by block, on all cores (SHA-256, the fastest of hashlib's
 here): see BENCHMARKS.md for what it costs. The digest of the whole sweep is that of the
 blocks' digests; when only the split differs from a manifest's, the inputs are hashed again in
@@ -49,12 +57,14 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import errno
 import functools
 import hashlib
 import io
 import json
 import math
 import os
+import socket
 import tempfile
 import warnings
 import zipfile
@@ -66,6 +76,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._validation import path_like, shown
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover (Windows: sweeps run without the lock)
+    fcntl = None  # type: ignore[assignment]
 from .errors import InvalidArgumentError, RollMotionWarning
 
 __all__ = [
@@ -83,6 +98,7 @@ __all__ = [
 RESULTS_VERSION = 2
 
 _MANIFEST = "sweep.json"
+_LOCK = ".lock"
 _IDENTITY = "__identity__"
 _KIND = "rollmotion sweep store"
 # Parts of a sweep's identity, in the order a message lists them.
@@ -291,7 +307,12 @@ class BlockStore:
             "blocks": digest(self.blocks),
         }
         self._warned: set[Path] = set()
-        self._open()
+        self._lock_fd: int | None = None
+        try:
+            self._open()
+        except BaseException:
+            self.release()
+            raise
 
     # -- the manifest ------------------------------------------------------------------------
     def _where(self) -> str:
@@ -304,6 +325,8 @@ class BlockStore:
             self.folder.mkdir(parents=True, exist_ok=True)
         except OSError as err:
             raise InvalidArgumentError(f"{self._where()}: cannot be used ({err})") from None
+        if not (self.folder / _MANIFEST).is_file():
+            self.lock()  # this sweep will write the manifest, unless another has meanwhile
         found = self._read_manifest()
         if found is not None:
             differ = [p for p in _PARTS if found["digests"].get(p) != self._whole[p]]
@@ -317,6 +340,7 @@ class BlockStore:
                     "folder (or delete this one to compute it again)"
                 )
             return
+        self.lock()  # an unreadable manifest, written again
         self._check_existing_blocks()
         meta = {"kind": _KIND, "digests": self._whole, "described": self._described,
                 "n_blocks": len(self.blocks), "n": self._n,
@@ -401,6 +425,41 @@ class BlockStore:
                          f"{RESULTS_VERSION} now)")  # fmt: skip
             said.append(text)
         return ", ".join(said)
+
+    def lock(self) -> None:
+        """Takes the folder's write lock (once; kept until :meth:`release`).
+
+        Raises
+        ------
+        InvalidArgumentError
+            Another process holds it (the message names it, as it wrote itself in the file).
+        """
+        if self._lock_fd is not None or fcntl is None:
+            return
+        try:
+            fd = os.open(self.folder / _LOCK, os.O_RDWR | os.O_CREAT, 0o666)
+        except OSError:
+            return  # a folder this process cannot write: check_writable says so when it matters
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as err:
+            holder = os.pread(fd, 200, 0).decode("utf-8", "replace").strip()
+            os.close(fd)
+            if err.errno not in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
+                return  # a file system without flock: unguarded, as before
+            raise InvalidArgumentError(
+                f"{self._where()}: in use by another sweep that writes to it "
+                f"({holder or 'a process'}); wait for it to end, or use another folder"
+            ) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"process {os.getpid()} on {socket.gethostname()}\n".encode(), 0)
+        self._lock_fd = fd
+
+    def release(self) -> None:
+        """Drops the write lock, if held."""
+        if self._lock_fd is not None:
+            os.close(self._lock_fd)  # closing the descriptor drops its flock
+            self._lock_fd = None
 
     def check_writable(self, missing: int) -> None:
         """Refuses, before a block is computed, a folder that cannot take a block file (a

@@ -197,7 +197,10 @@ def sweep(
         or a block file of another sweep is an error that says what differs; a block file that
         cannot be read is computed again with a warning (see ``rollmotion._store``). A store
         resumes in the split it was written with (the default ``block_size``), whatever the
-        cluster. Inputs the core refuses are refused before the folder is touched.
+        cluster. Inputs the core refuses are refused before the folder is touched. A sweep
+        that writes to the folder holds its lock (``.lock``) until it returns: another sweep
+        writing there meanwhile is an error naming the holder; reading a complete store takes
+        no lock (it works in a read-only folder).
     progress : bool, optional
         A tqdm progress bar over blocks; by default one is shown when tqdm is installed and the
         sweep should take more than a few seconds.
@@ -624,6 +627,18 @@ class _Blocks:
                 self.sea, start)  # fmt: skip
 
     def run(self, client: Any, show: bool) -> list[dict[str, Any]]:
+        try:
+            done, missing = self._stored()
+            self._compute(client, show, done, missing)
+        finally:
+            if self.store is not None:
+                self.store.release()  # the write lock, taken for the manifest or the blocks
+        return [done[i] for i in range(len(self.blocks))]
+
+    def _stored(self) -> tuple[dict[int, dict[str, Any]], list[int]]:
+        """The blocks the store holds, and those to compute (with the store's write lock
+        taken for them, and the folder checked to take their files).
+        """
         done: dict[int, dict[str, Any]] = {}
         for index in range(len(self.blocks)):
             loaded = self._load(index)
@@ -631,7 +646,19 @@ class _Blocks:
                 done[index] = loaded
         missing = [i for i in range(len(self.blocks)) if i not in done]
         if missing and self.store is not None:
-            self.store.check_writable(len(missing))
+            self.store.lock()  # held until this sweep returns
+            for index in missing:  # blocks another process wrote before it let the lock go
+                loaded = self._load(index)
+                if loaded is not None:
+                    done[index] = loaded
+            missing = [i for i in missing if i not in done]
+            if missing:
+                self.store.check_writable(len(missing))
+        return done, missing
+
+    def _compute(
+        self, client: Any, show: bool, done: dict[int, dict[str, Any]], missing: list[int]
+    ) -> None:
         bar = None
         if show:
             from ._optional import require
@@ -663,7 +690,6 @@ class _Blocks:
         finally:
             if bar is not None:
                 bar.close()
-        return [done[i] for i in range(len(self.blocks))]
 
 
 def _assemble(
