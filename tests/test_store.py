@@ -522,3 +522,26 @@ def test_reading_a_complete_store_takes_no_lock(tmp_path: Path, wave) -> None:
         fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)  # another process's lock, as it were
         assert identical(stored(tmp_path), wave)  # an open file description of its own: refused
         # if it tried to lock (flock locks of two descriptions conflict in one process too)
+
+
+# -- what does not change a bit does not invalidate (review 22, store) -----------------------------
+def test_a_seaway_s_duration_does_not_invalidate_its_store(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The duration only bounds t_end and the repeat check: a store of the same seaway with
+    another duration (or none) was refused as another sweep."""
+    import importlib
+
+    ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.02), rm.Restoring(c1=0.3, c3=-0.2))
+    excitation = rm.waves.beam_sea(rm.waves.jonswap(hs=4.0, tp=10.0), ship)
+    sea = rm.waves.Seaway(excitation, seed=1, components=60, warmup=5.0)
+    run = {"t_end": 60.0, "dt": 0.1, "capsize_angle": 1.0, "block_size": 16}
+    x0 = np.zeros(40)
+    first = rm.sweep(ship, x0, x0, store=tmp_path, sea=sea, **run)  # type: ignore[arg-type]
+    sweep_module = importlib.import_module("rollmotion._sweep")
+    monkeypatch.setattr(sweep_module, "_run_block", lambda *a: pytest.fail("computed again"))
+    for duration in (100.0, 60.0):
+        again = dataclasses.replace(sea, duration=duration)
+        assert identical(rm.sweep(ship, x0, x0, store=tmp_path, sea=again, **run), first)  # type: ignore[arg-type]
+    with pytest.raises(rm.InvalidArgumentError, match=r"extra\.sea\.warmup = 5\.0 in the store"):
+        rm.sweep(ship, x0, x0, store=tmp_path, sea=dataclasses.replace(sea, warmup=6.0), **run)  # type: ignore[arg-type]

@@ -10,7 +10,7 @@ alone, so a sweep's results do not depend on how it was split.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from .. import _rollcore
@@ -59,7 +59,8 @@ class Seaway:
         of 64 trajectories it runs at a time (:attr:`tile_bytes`).
     duration : float, optional
         The record length (s) the realisations are checked not to repeat within; by default
-        the sweep's ``t_end``. A sweep longer than it is refused.
+        the sweep's ``t_end``. A sweep longer than it is refused. It changes no result, so it
+        is not part of a sweep store's identity.
     amplitudes : {"equal", "rayleigh"}
         √(2·m0/N) each, or Rayleigh with that mean square.
     warmup : float
@@ -84,7 +85,9 @@ class Seaway:
     excitation: Excitation
     seed: int
     components: int | None = None
-    duration: float | None = None
+    # what the sweep checks its record against, not what it computes: left out of a sweep
+    # store's identity (a store resumes with a duration given, changed or dropped)
+    duration: float | None = field(default=None, metadata={"identity": False})
     amplitudes: AmplitudeKind = "equal"
     warmup: float = 0.0
     evaluation: Literal["interpolated", "direct"] = "interpolated"
