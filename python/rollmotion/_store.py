@@ -4,9 +4,9 @@ A block's results are decided by the model, the grid (every argument of the kern
 change a bit: t_end, dt, capsize_angle, keep_every, ...), the block's range and its slice of the
 per-trajectory inputs (x0, v0, ``params``), the version of the results' format, and the build of
 the core that computed them (rollmotion's version and the SHA-256 of the extension module's
-file: the kernels' numerics changed more than once within one version number, the seaway's
-recurrences and the GZ seaway's out-of-range stop among them, without a change of the results'
-format, so that a store of an older build resumed with the bits of another). Each block
+file: the kernels' numerics change within one version number without a change of the results'
+format, as the seaway's coarse grid by recurrences did (commit 5d01a43, after the stores), so
+that a store of an older build resumed with the bits of another). Each block
 file records a digest of each of these parts; the folder's manifest ``sweep.json`` records them
 for the whole sweep, the model and the grid in full so that a mismatch can be told in words.
 
