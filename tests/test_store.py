@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -360,3 +361,187 @@ def test_a_sweep_the_core_refuses_leaves_the_store_unclaimed(
         stored(folder, **bad)
     assert not (folder / "sweep.json").exists() and not blocks(folder)
     assert identical(stored(folder), wave)  # the corrected call is this folder's sweep
+
+
+# -- the build of the core (review 22, store) ----------------------------------------------------
+def test_a_store_of_another_version_of_the_core_is_never_resumed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The kernels' numerics changed within one results' format (the seaway's recurrences, the
+    GZ seaway's out-of-range stop): a store of another build resumed with its bits."""
+    from rollmotion import _rollcore
+
+    stored(tmp_path)
+    monkeypatch.setattr(_rollcore, "__version__", "0.0.9")
+    with pytest.raises(rm.InvalidArgumentError, match="holds another sweep") as err:
+        stored(tmp_path)
+    assert err.match(r"the build of rollmotion's core that computed it differs \(core\.version = "
+                     + re.escape(f"{rm.__version__!r} in the store, '0.0.9' now)"))  # fmt: skip
+    (tmp_path / "sweep.json").unlink()  # and block by block, without the manifest
+    with pytest.raises(rm.InvalidArgumentError, match=r"block-000000\.npz is not block 0") as err:
+        stored(tmp_path)
+    assert "the build of rollmotion's core that computed it differs" in str(err.value)
+
+
+def test_a_store_of_another_build_of_the_same_version_is_never_resumed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, wave
+) -> None:
+    from rollmotion import _rollcore
+
+    folder = tmp_path / "store"
+    stored(folder)
+    rebuilt = tmp_path / "_rollcore.abi3.so"
+    rebuilt.write_bytes(Path(_rollcore.__file__).read_bytes() + b"\0")  # another build's file
+    monkeypatch.setattr(_rollcore, "__file__", str(rebuilt))
+    with pytest.raises(rm.InvalidArgumentError, match=r"core\.build = '[0-9a-f]{64}' in the st"):
+        stored(folder)
+    monkeypatch.undo()
+    assert identical(stored(folder), wave)  # the build that wrote it resumes it
+
+
+# -- a store that cannot be written (review 22, store) -------------------------------------------
+def test_a_read_only_store_is_refused_before_a_block_is_computed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, wave
+) -> None:
+    """A partial store that cannot be written: the first missing block was computed, then the
+    save failed with a bare PermissionError and the block was lost."""
+    import importlib
+    import tempfile
+
+    stored(tmp_path)
+    for path in blocks(tmp_path)[3:]:
+        path.unlink()
+    kept = {p.name: p.read_bytes() for p in blocks(tmp_path)}
+
+    def read_only(*args: object, **kwargs: object) -> None:
+        raise PermissionError(13, "Permission denied")
+
+    sweep_module = importlib.import_module("rollmotion._sweep")
+    monkeypatch.setattr(tempfile, "mkstemp", read_only)
+    monkeypatch.setattr(sweep_module, "_run_block", lambda *a: pytest.fail("computed, then lost"))
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path)
+    assert err.match(r"^store = '.*': cannot be written \(Permission denied\): the 3 missing "
+                     r"blocks of 6 would be computed and lost")  # fmt: skip
+    assert {p.name: p.read_bytes() for p in blocks(tmp_path)} == kept
+    monkeypatch.undo()
+    assert identical(stored(tmp_path), wave)  # writable again: it resumes
+
+
+# -- files that are not the store's (review 22, store) ---------------------------------------------
+def test_a_json_file_of_the_users_named_sweep_json_is_never_written_over(tmp_path: Path) -> None:
+    """It was taken for a damaged manifest and replaced (with a warning)."""
+    mine = json.dumps({"t_end": 40.0, "note": "my settings"})
+    (tmp_path / "sweep.json").write_text(mine)
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path)
+    assert err.match(r"^store = '.*': sweep\.json is a JSON file that is not a store's manifest, "
+                     r"not one rollmotion wrote; it is never written over")  # fmt: skip
+    assert (tmp_path / "sweep.json").read_text() == mine and not blocks(tmp_path)
+
+
+def test_an_npz_file_of_the_users_named_like_a_block_is_never_written_over(tmp_path: Path) -> None:
+    """A readable npz without identity was taken for a damaged block and replaced."""
+    np.savez(tmp_path / "block-000002.npz", measured=np.arange(5.0))
+    mine = (tmp_path / "block-000002.npz").read_bytes()
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path)
+    assert err.match(r"block-000002\.npz is an npz file of arrays \['measured'\], without "
+                     r"identity, not one rollmotion wrote")  # fmt: skip
+    assert (tmp_path / "block-000002.npz").read_bytes() == mine
+    assert not (tmp_path / "sweep.json").exists()
+
+
+@pytest.mark.parametrize("name", ["sweep.json", "block-000001.npz"])
+def test_a_folder_where_a_store_file_goes_is_refused_before_a_block_is_computed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, name: str
+) -> None:
+    """It was taken for an unreadable file, and the write over it failed (after a block was
+    computed, for a block) with an error naming an internal 'path'."""
+    import importlib
+
+    (tmp_path / name).mkdir()
+    (tmp_path / name / "kept.txt").write_text("mine")
+    sweep_module = importlib.import_module("rollmotion._sweep")
+    monkeypatch.setattr(sweep_module, "_run_block", lambda *a: pytest.fail("computed"))
+    with pytest.raises(rm.InvalidArgumentError) as err:
+        stored(tmp_path)
+    assert err.match(rf"^store = '.*': {re.escape(name)} is not a file, not one rollmotion wrote")
+    assert (tmp_path / name / "kept.txt").read_text() == "mine"
+
+
+# -- two sweeps writing to one folder (review 22, store) -------------------------------------------
+_WRITER = """
+import sys, time, numpy as np, rollmotion as rm, rollmotion._store as store
+check = store.BlockStore._check_existing_blocks
+def slow(self):  # the window between reading the missing manifest and writing it, widened
+    check(self)
+    if float(sys.argv[3]):
+        print("in the window", flush=True)
+        time.sleep(float(sys.argv[3]))
+store.BlockStore._check_existing_blocks = slow
+m = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1.0, c3=-1.0),
+                 rm.Harmonic(float(sys.argv[2]), 0.85))
+x0, v0 = (a.ravel() for a in np.meshgrid(np.linspace(-0.9, 0.9, 30), np.linspace(-0.6, 0.6, 20)))
+try:
+    rm.sweep(m, x0, v0, t_end=40.0, dt=0.05, capsize_angle=1.0, store=sys.argv[1],
+             block_size=100, progress=False)
+    print("finished")
+except rm.InvalidArgumentError as err:
+    print(err)
+"""
+
+
+def test_two_sweeps_started_on_one_empty_folder_do_not_write_over_each_other(
+    tmp_path: Path, wave
+) -> None:
+    """Both read the missing manifest, both wrote one, then each other's blocks: the folder
+    ended with one sweep's manifest and the other's blocks, and neither resumed."""
+    first = subprocess.Popen([sys.executable, "-c", _WRITER, str(tmp_path), "2.0", "1.5"],
+                             stdout=subprocess.PIPE, text=True)  # fmt: skip
+    assert first.stdout is not None and first.stdout.readline() == "in the window\n"
+    second = subprocess.run([sys.executable, "-c", _WRITER, str(tmp_path), "0.1", "0"],
+                            capture_output=True, text=True, timeout=120)  # fmt: skip
+    out, _ = first.communicate(timeout=120)
+    assert out.strip() == "finished"
+    held = rf"\(process {first.pid} on .*\); wait for it to end"
+    assert re.match(r"store = '.*': in use by another sweep that writes to it " + held,
+                    second.stdout), second.stdout  # fmt: skip
+    # the folder is the first sweep's, whole
+    storm = rm.sweep(STORM, X0, V0, **RUN)  # type: ignore[arg-type]
+    assert identical(stored(tmp_path, STORM), storm)
+    with pytest.raises(rm.InvalidArgumentError, match="holds another sweep"):
+        stored(tmp_path)
+
+
+def test_reading_a_complete_store_takes_no_lock(tmp_path: Path, wave) -> None:
+    stored(tmp_path)
+    import fcntl
+
+    with open(tmp_path / ".lock", "rb") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)  # another process's lock, as it were
+        assert identical(stored(tmp_path), wave)  # an open file description of its own: refused
+        # if it tried to lock (flock locks of two descriptions conflict in one process too)
+
+
+# -- what does not change a bit does not invalidate (review 22, store) -----------------------------
+def test_a_seaway_s_duration_does_not_invalidate_its_store(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The duration only bounds t_end and the repeat check: a store of the same seaway with
+    another duration (or none) was refused as another sweep."""
+    import importlib
+
+    ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.02), rm.Restoring(c1=0.3, c3=-0.2))
+    excitation = rm.waves.beam_sea(rm.waves.jonswap(hs=4.0, tp=10.0), ship)
+    sea = rm.waves.Seaway(excitation, seed=1, components=60, warmup=5.0)
+    run = {"t_end": 60.0, "dt": 0.1, "capsize_angle": 1.0, "block_size": 16}
+    x0 = np.zeros(40)
+    first = rm.sweep(ship, x0, x0, store=tmp_path, sea=sea, **run)  # type: ignore[arg-type]
+    sweep_module = importlib.import_module("rollmotion._sweep")
+    monkeypatch.setattr(sweep_module, "_run_block", lambda *a: pytest.fail("computed again"))
+    for duration in (100.0, 60.0):
+        again = dataclasses.replace(sea, duration=duration)
+        assert identical(rm.sweep(ship, x0, x0, store=tmp_path, sea=again, **run), first)  # type: ignore[arg-type]
+    with pytest.raises(rm.InvalidArgumentError, match=r"extra\.sea\.warmup = 5\.0 in the store"):
+        rm.sweep(ship, x0, x0, store=tmp_path, sea=dataclasses.replace(sea, warmup=6.0), **run)  # type: ignore[arg-type]

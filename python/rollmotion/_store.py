@@ -2,7 +2,11 @@
 
 A block's results are decided by the model, the grid (every argument of the kernel that can
 change a bit: t_end, dt, capsize_angle, keep_every, ...), the block's range and its slice of the
-per-trajectory inputs (x0, v0, ``params``), and the version of the results' format. Each block
+per-trajectory inputs (x0, v0, ``params``), the version of the results' format, and the build of
+the core that computed them (rollmotion's version and the SHA-256 of the extension module's
+file: the kernels' numerics change within one version number without a change of the results'
+format, as the seaway's coarse grid by recurrences did (commit 5d01a43, after the stores), so
+that a store of an older build resumed with the bits of another). Each block
 file records a digest of each of these parts; the folder's manifest ``sweep.json`` records them
 for the whole sweep, the model and the grid in full so that a mismatch can be told in words.
 
@@ -18,6 +22,9 @@ On resume:
   the folder holds results that are not this sweep's, and rollmotion never overwrites them;
 - a block file that cannot be read (truncated, empty, corrupt: the zip's CRC catches flipped
   bits) is computed again, with a :class:`~rollmotion.errors.RollMotionWarning`;
+- a file where the manifest or a block goes that rollmotion did not write (JSON that reads but
+  is not a manifest, an npz that reads whole but has no identity, a folder) is an error: it is
+  the user's, and never written over;
 - a folder without a manifest (deleted, or never written) has its block files checked before a
   manifest is written for this sweep, so that a refused sweep never claims them.
 
@@ -27,6 +34,14 @@ changed script; an error that says what differs lets them decide, and loses noth
 
 Blocks are written atomically (a temporary file renamed over the target), so a process killed at
 any moment leaves whole blocks or none; a temporary file it leaves behind is ignored.
+
+A sweep that writes to the folder (its manifest, or a missing block) holds an exclusive lock on
+its file ``.lock`` (``flock``, which the system drops when the process ends, however it ends)
+until it returns: another sweep that would write there meanwhile is an error that names the
+holder, so that two sweeps started on one empty folder no longer both write a manifest and
+then each other's blocks. Reading a complete store takes no lock (it works in a read-only
+folder, and two readers at once); where ``flock`` is missing (Windows) or refused by the file
+system, sweeps run unguarded, as before.
 
 The inputs are hashed once, block by block, on all cores (SHA-256, the fastest of hashlib's
 here): see BENCHMARKS.md for what it costs. The digest of the whole sweep is that of the
@@ -42,11 +57,15 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import errno
+import functools
 import hashlib
 import io
 import json
 import math
 import os
+import socket
+import tempfile
 import warnings
 import zipfile
 from collections.abc import Mapping, Sequence
@@ -57,9 +76,21 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._validation import path_like, shown
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover (Windows: sweeps run without the lock)
+    fcntl = None  # type: ignore[assignment]
 from .errors import InvalidArgumentError, RollMotionWarning
 
-__all__ = ["RESULTS_VERSION", "BlockStore", "canonical", "digest", "stored_block_size"]
+__all__ = [
+    "RESULTS_VERSION",
+    "BlockStore",
+    "canonical",
+    "core_build",
+    "digest",
+    "stored_block_size",
+]
 
 #: The version of a block's results: bump it when the arrays a block holds, or their values for
 #: the same inputs, change (a new status code, a new rule for the last step, a new array). It
@@ -67,12 +98,14 @@ __all__ = ["RESULTS_VERSION", "BlockStore", "canonical", "digest", "stored_block
 RESULTS_VERSION = 2
 
 _MANIFEST = "sweep.json"
+_LOCK = ".lock"
 _IDENTITY = "__identity__"
 _KIND = "rollmotion sweep store"
 # Parts of a sweep's identity, in the order a message lists them.
-_PARTS = ("results_version", "model", "grid", "extra", "inputs", "blocks")
+_PARTS = ("results_version", "core", "model", "grid", "extra", "inputs", "blocks")
 _PART_NAMES = {
     "results_version": "the results' format version differs",
+    "core": "the build of rollmotion's core that computed it differs",
     "model": "the model differs",
     "grid": "the grid (t_end, dt, capsize angle, kept points) differs",
     "extra": "the sweep's other inputs differ",
@@ -82,6 +115,44 @@ _PART_NAMES = {
 }
 _PARALLEL_BYTES = 1 << 24  # inputs above 16 MB are hashed on all cores
 _SMALL_ARRAY = 32  # arrays up to this size are described by their values, larger by a digest
+
+
+def core_build() -> dict[str, str]:
+    """What identifies the compiled core: rollmotion's version and the SHA-256 of the extension
+    module's file (hashed once per file, size and modification time: 6 ms for the 5.9 MB file here).
+
+    Every kernel copy (AVX-512, AVX2, baseline) is in the one file and gives the same bits, so
+    the processor does not enter; a rebuild of the same sources with the same toolchain gives
+    the same file. A core whose file cannot be read is identified by its version alone.
+    """
+    from . import _rollcore
+
+    version = str(getattr(_rollcore, "__version__", "unknown"))
+    where = getattr(_rollcore, "__file__", None)
+    try:
+        found = os.stat(where) if where else None
+    except OSError:
+        found = None
+    if where is None or found is None:
+        return {"version": version, "build": "unknown"}
+    return {"version": version,
+            "build": _file_digest(os.fspath(where), found.st_size, found.st_mtime_ns)}  # fmt: skip
+
+
+@functools.lru_cache(maxsize=4)
+def _file_digest(path: str, size: int, mtime_ns: int) -> str:
+    """The SHA-256 of a file (its size and time key the cache, so that a rebuilt file is read
+    again).
+    """
+    del size, mtime_ns
+    h = hashlib.sha256()
+    try:
+        with open(path, "rb") as handle:
+            for chunk in iter(lambda: handle.read(1 << 20), b""):
+                h.update(chunk)
+    except OSError:
+        return "unknown"
+    return h.hexdigest()
 
 
 def canonical(obj: Any) -> Any:
@@ -220,6 +291,7 @@ class BlockStore:
         self._n = self.blocks[-1][1] if self.blocks else 0
         self._described = {
             "results_version": RESULTS_VERSION,
+            "core": core_build(),
             "model": _roundtrip(canonical(model)),
             "grid": _roundtrip(canonical(dict(grid))),
             "extra": _roundtrip(canonical(dict(extra or {}))),
@@ -235,7 +307,12 @@ class BlockStore:
             "blocks": digest(self.blocks),
         }
         self._warned: set[Path] = set()
-        self._open()
+        self._lock_fd: int | None = None
+        try:
+            self._open()
+        except BaseException:
+            self.release()
+            raise
 
     # -- the manifest ------------------------------------------------------------------------
     def _where(self) -> str:
@@ -248,6 +325,8 @@ class BlockStore:
             self.folder.mkdir(parents=True, exist_ok=True)
         except OSError as err:
             raise InvalidArgumentError(f"{self._where()}: cannot be used ({err})") from None
+        if not (self.folder / _MANIFEST).is_file():
+            self.lock()  # this sweep will write the manifest, unless another has meanwhile
         found = self._read_manifest()
         if found is not None:
             differ = [p for p in _PARTS if found["digests"].get(p) != self._whole[p]]
@@ -261,6 +340,7 @@ class BlockStore:
                     "folder (or delete this one to compute it again)"
                 )
             return
+        self.lock()  # an unreadable manifest, written again
         self._check_existing_blocks()
         meta = {"kind": _KIND, "digests": self._whole, "described": self._described,
                 "n_blocks": len(self.blocks), "n": self._n,
@@ -275,6 +355,7 @@ class BlockStore:
         manifest = self.folder / _MANIFEST
         if not manifest.exists():
             return None
+        self._refuse_other_kind(manifest)
         try:
             found = json.loads(manifest.read_text(encoding="utf-8"))
         except (OSError, ValueError):
@@ -284,6 +365,9 @@ class BlockStore:
                 f"{self._where()}: was written by an older rollmotion (format "
                 f"{found.get('format')}, without block identities); use an empty folder"
             )
+        if found is not None and not (isinstance(found, dict) and found.get("kind") == _KIND):
+            # JSON that reads, but not a manifest: a file of the user's, not a damaged one
+            self._refuse_other_kind(manifest, "a JSON file that is not a store's manifest")
         if not (isinstance(found, dict) and isinstance(found.get("digests"), dict)):
             warnings.warn(
                 f"{self._where()}: {_MANIFEST} is unreadable; it is written again and each "
@@ -330,7 +414,9 @@ class BlockStore:
                     "the initial states and per-trajectory parameters cannot be compared under "
                     "another split (pass the block_size the store was written with)"
                 )
-            elif part in ("model", "grid", "extra") and part in described:
+            elif part == "core" and "core" not in described:
+                text += " (the store does not record it: an older rollmotion wrote it)"
+            elif part in ("core", "model", "grid", "extra") and part in described:
                 detail = _first_difference(described[part], self._described[part], part)
                 if detail:
                     text += f" ({detail})"
@@ -339,6 +425,61 @@ class BlockStore:
                          f"{RESULTS_VERSION} now)")  # fmt: skip
             said.append(text)
         return ", ".join(said)
+
+    def lock(self) -> None:
+        """Takes the folder's write lock (once; kept until :meth:`release`).
+
+        Raises
+        ------
+        InvalidArgumentError
+            Another process holds it (the message names it, as it wrote itself in the file).
+        """
+        if self._lock_fd is not None or fcntl is None:
+            return
+        try:
+            fd = os.open(self.folder / _LOCK, os.O_RDWR | os.O_CREAT, 0o666)
+        except OSError:
+            return  # a folder this process cannot write: check_writable says so when it matters
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as err:
+            holder = os.pread(fd, 200, 0).decode("utf-8", "replace").strip()
+            os.close(fd)
+            if err.errno not in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
+                return  # a file system without flock: unguarded, as before
+            raise InvalidArgumentError(
+                f"{self._where()}: in use by another sweep that writes to it "
+                f"({holder or 'a process'}); wait for it to end, or use another folder"
+            ) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"process {os.getpid()} on {socket.gethostname()}\n".encode(), 0)
+        self._lock_fd = fd
+
+    def release(self) -> None:
+        """Drops the write lock, if held."""
+        if self._lock_fd is not None:
+            os.close(self._lock_fd)  # closing the descriptor drops its flock
+            self._lock_fd = None
+
+    def check_writable(self, missing: int) -> None:
+        """Refuses, before a block is computed, a folder that cannot take a block file (a
+        read-only store resumed: each block computed would be lost when it was saved).
+
+        Raises
+        ------
+        InvalidArgumentError
+            A temporary file cannot be created in the folder (the message says why).
+        """
+        try:
+            fd, tmp = tempfile.mkstemp(dir=self.folder, prefix=".write-check.", suffix=".tmp")
+        except OSError as err:
+            raise InvalidArgumentError(
+                f"{self._where()}: cannot be written ({err.strerror or err}): the {missing} "
+                f"missing blocks of {len(self.blocks)} would be computed and lost; make the "
+                "folder writable, or copy it to one that is"
+            ) from None
+        os.close(fd)
+        Path(tmp).unlink(missing_ok=True)
 
     # -- blocks ------------------------------------------------------------------------------
     def path(self, index: int) -> Path:
@@ -373,18 +514,45 @@ class BlockStore:
         return out
 
     def _read(self, path: Path) -> tuple[dict[str, NDArray[Any]], dict[str, Any]] | None:
-        """The arrays and the identity of a block file; None (with a warning) if unreadable."""
+        """The arrays and the identity of a block file; None (with a warning) if unreadable.
+
+        Raises
+        ------
+        InvalidArgumentError
+            The path is not a file, or an npz file that reads whole but has no identity: not
+            a block of a store (a file of the user's), which is never written over.
+        """
+        self._refuse_other_kind(path)
         try:
             # numpy leaves the file open when it is not a zip: the handle is ours to close
             with path.open("rb") as handle, np.load(handle, allow_pickle=False) as data:
                 out = {name: data[name] for name in data.files}
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
+            self._unreadable(path, f"{type(err).__name__}: {err}")
+            return None
+        if _IDENTITY not in out:
+            self._refuse_other_kind(path, f"an npz file of arrays {sorted(out)}, without identity")
+        try:
             identity = json.loads(str(out.pop(_IDENTITY)[()]))
             if not isinstance(identity, dict):
                 raise TypeError("its identity is not a mapping")  # noqa: TRY301 (one handler)
-        except (OSError, ValueError, EOFError, KeyError, TypeError, zipfile.BadZipFile) as err:
+        except (ValueError, TypeError) as err:
             self._unreadable(path, f"{type(err).__name__}: {err}")
             return None
         return out, identity
+
+    def _refuse_other_kind(self, path: Path, what: str | None = None) -> None:
+        """Refuses a file the store would write over that is not one of its own: ``what`` it
+        is, or anything but a regular file (a folder, a device) when ``what`` is None.
+        """
+        if what is None:
+            if path.is_file() or not path.exists():
+                return
+            what = "not a file"
+        raise InvalidArgumentError(
+            f"{self._where()}: {path.name} is {what}, not one rollmotion wrote; it is never "
+            "written over: use another folder for the store, or move it"
+        )
 
     def _check_identity(self, index: int, identity: Mapping[str, Any], path: Path) -> None:
         if index >= len(self.blocks):
