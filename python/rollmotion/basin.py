@@ -12,7 +12,8 @@ polynomial's closed form, or the exact integral of a GZ table's pieces) that sta
 (Thompson's global integrity measure;
 Rainey and Thompson, "The transient capsize diagram", Trans. RINA 1991). For the softening ship
 x'' + δx' + x - x³ = F·cos(Ωt) Melnikov's criterion gives the threshold where the basin starts to
-erode, F_M = δ·(2/3)·sinh(πΩ/√2)/(πΩ) (≈ 0.081 for δ = 0.1, Ω = 0.85).
+erode, F_M = δ·(2/3)·sinh(πΩ/√2)/(πΩ) (≈ 0.081 for δ = 0.1, Ω = 0.85); :func:`melnikov_threshold`
+scales it to c1, c3.
 """
 
 from __future__ import annotations
@@ -131,39 +132,71 @@ def in_safe_well(model: RollModel, x: ArrayLike, v: ArrayLike) -> NDArray[np.boo
     return np.asarray((np.abs(xa) < xv) & (kinetic + _potential(model, xa) < hill))
 
 
-def melnikov_threshold(damping: float, frequency: float) -> float:
-    """F_M = δ·(2/3)·sinh(πΩ/√2)/(πΩ) for x'' + δx' + x - x³ = F·cos(Ωt): the wave amplitude
-    above which the stable and unstable manifolds of the hilltop saddles first cross, and the
-    safe basin starts to erode (first order in δ and F).
+def melnikov_threshold(
+    damping: float, frequency: float, *, c1: float = 1.0, c3: float = -1.0
+) -> float:
+    """The wave moment amplitude above which the stable and unstable manifolds of the hilltop
+    saddles first cross, and the safe basin starts to erode (Melnikov's criterion, first order
+    in the damping and the forcing).
+
+    For the normalised softening oscillator x'' + δx' + x - x³ = F·cos(Ωt) (c1 = 1, c3 = -1),
+    along the heteroclinic orbit x = ±tanh(t/√2),
+
+    .. math:: F_M = \\frac{2\\delta}{3\\pi\\Omega}\\,\\sinh\\frac{\\pi\\Omega}{\\sqrt2}
+
+    (≈ 0.0806 for δ = 0.1, Ω = 0.85). For x'' + d1·x' + c1·x + c3·x³ = M·cos(W·t) (c1 > 0,
+    c3 < 0) time scales by ω0 = √c1 and the angle by x_v = √(-c1/c3), so that
+    M_M = c1·x_v·F_M(δ = d1/ω0, Ω = W/ω0). Melnikov's method on the heteroclinic orbit
+    (Guckenheimer and Holmes, *Nonlinear Oscillations, Dynamical Systems, and Bifurcations of
+    Vector Fields*, 1983, §4.5); the erosion it heralds as in Soliman and Thompson, "Integrity
+    measures quantifying the erosion of smooth and fractal basins of attraction", J. Sound
+    Vib. 135, 1989.
 
     Parameters
     ----------
     damping : float
-        δ, the linear damping d1 (1/s) of the normalised oscillator.
+        d1, the linear damping coefficient (1/s; δ when c1 = 1).
     frequency : float
-        Ω, the wave frequency (rad/s) in units of the natural frequency (c1 = 1).
+        W, the wave frequency (rad/s; Ω = W/ω0 when c1 = 1).
+    c1 : float
+        The linear restoring coefficient (1/s², > 0); default 1 (the normalised oscillator).
+    c3 : float
+        The cubic restoring coefficient (1/(s²·rad²), < 0: softening); default -1.
 
     Returns
     -------
     float
-        F_M, the amplitude of the wave moment (rad/s²); inf where sinh overflows (Ω > 319).
+        M_M, the amplitude of the wave moment per unit roll inertia (rad/s²); inf where sinh
+        overflows (W/ω0 > 319) and the damping is not 0.
 
     Raises
     ------
     InvalidArgumentError
-        ``damping`` not a finite number >= 0, or ``frequency`` not a finite number > 0.
+        ``damping`` not a finite number >= 0, ``frequency`` not a finite number > 0, ``c1``
+        not a finite number > 0 or ``c3`` not a finite number < 0.
     """
-    delta = finite_float("damping", damping)
-    omega = finite_float("frequency", frequency)
-    if delta < 0:
-        raise InvalidArgumentError(f"damping = {shown(delta)}: must be >= 0 (1/s)")
-    if omega <= 0:
-        raise InvalidArgumentError(f"frequency = {shown(omega)}: must be > 0 (rad/s)")
-    w = math.pi * omega
-    half = w / math.sqrt(2.0)
+    d1 = finite_float("damping", damping)
+    w = finite_float("frequency", frequency)
+    k1 = finite_float("c1", c1)
+    k3 = finite_float("c3", c3)
+    if d1 < 0:
+        raise InvalidArgumentError(f"damping = {shown(d1)}: must be >= 0 (1/s)")
+    if w <= 0:
+        raise InvalidArgumentError(f"frequency = {shown(w)}: must be > 0 (rad/s)")
+    if k1 <= 0:
+        raise InvalidArgumentError(f"c1 = {shown(k1)}: must be > 0 (1/s², a range of stability)")
+    if k3 >= 0:
+        raise InvalidArgumentError(
+            f"c3 = {shown(k3)}: must be < 0 (a softening restoring moment, with hilltops)"
+        )
+    omega0 = math.sqrt(k1)
+    scale = k1 * math.sqrt(-k1 / k3)  # c1·x_v: F of the normalised oscillator -> M
+    delta, omega = d1 / omega0, w / omega0
+    pw = math.pi * omega
+    half = pw / math.sqrt(2.0)
     if half > 709.0:  # sinh beyond the largest float
         return 0.0 if delta == 0 else math.inf
-    return delta * (2.0 / 3.0) * math.sinh(half) / w
+    return scale * delta * (2.0 / 3.0) * math.sinh(half) / pw
 
 
 @dataclass(frozen=True, eq=False)
