@@ -138,3 +138,34 @@ def test_melnikov_threshold_matches_the_melnikov_integral(
 def test_melnikov_threshold_refuses_a_model_without_hilltops(name: str, value: float) -> None:
     with pytest.raises(rm.InvalidArgumentError, match=rf"^{name} = "):
         melnikov_threshold(0.1, 0.85, **{name: value})
+
+
+def test_a_basin_plot_does_not_show_runs_that_left_the_gz_table_as_safe() -> None:
+    """A capsize angle beyond the table's last angle: the runs that leave the table are not
+    safe and have no capsize time; they were drawn white, as the safe states."""
+    pytest.importorskip("matplotlib")
+    phi = np.radians(np.arange(0.0, 81.0, 5.0))
+    gz = 1.2 * phi * (1 - (phi / np.radians(60)) ** 2)
+    ship = rm.RollModel(rm.Damping(linear=0.03),
+                        rm.Restoring.from_gz(phi, gz, natural_frequency=0.55, gm=1.2),
+                        rm.Harmonic(0.05, 0.5))  # fmt: skip
+    basin = rm.safe_basin(ship, (-1.3, 1.3), (-0.6, 0.6), n=(11, 7), t_end=60.0, dt=0.05,
+                          capsize_angle=math.radians(90))  # fmt: skip
+    stopped = ~basin.safe & np.isnan(basin.t_capsize)
+    assert stopped.sum() > 10 and basin.safe.any()
+    figure = basin.plot()
+    figure.canvas.draw()
+    ax = figure.axes[0]
+    rgba = np.asarray(figure.canvas.buffer_rgba())  # type: ignore[attr-defined]
+    height = rgba.shape[0]
+
+    def pixel(i: int, k: int) -> np.ndarray:
+        px, py = ax.transData.transform((basin.x[k], basin.v[i]))
+        return rgba[round(height - py), round(px), :3]
+
+    for i, k in np.argwhere(stopped)[::3]:
+        assert not (pixel(i, k) > 250).all(), (basin.x[k], basin.v[i])
+    for i, k in np.argwhere(basin.safe):
+        if not np.isclose(abs(basin.v[i]), 0.0):  # off the well's outline at v = 0
+            assert (pixel(i, k) > 250).all()
+    assert "stopped" in ax.get_title()

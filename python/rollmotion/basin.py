@@ -208,9 +208,12 @@ class SafeBasin:
     x, v : ndarray (nx,), (nv,)
         The grid's initial angles and velocities.
     safe : ndarray (nv, nx) of bool
-        True where the ship stays up until t_end (row i is v[i]).
+        True where the ship stays up until t_end (row i is v[i]); False also where the run
+        stopped without capsizing (its state stopped being finite, or a step went beyond a GZ
+        table's last angle: a ``capsize_angle`` beyond the table).
     t_capsize : ndarray (nv, nx)
-        When it capsized (s), NaN where safe.
+        When |x| passed ``capsize_angle`` (s); NaN where safe and where the run stopped
+        otherwise.
     capsize_angle : float
         The angle (rad) past which a state counted as capsized.
     t_end : float

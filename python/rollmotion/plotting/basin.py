@@ -20,7 +20,9 @@ def safe_basin(
     basin: SafeBasin, path: str | os.PathLike[str] | None = None, ax: Axes | None = None
 ) -> Figure:
     """The safe basin in the (x0, v0) plane: safe states white, the others shaded by the time
-    they took to capsize (early capsizes dark), with the unforced safe well outlined.
+    they took to capsize (early capsizes dark), or grey where the run stopped without a
+    capsize time (a non-finite state, or a step beyond a GZ table's last angle: not safe either),
+    with the unforced safe well outlined.
 
     Parameters
     ----------
@@ -43,6 +45,7 @@ def safe_basin(
         ``path`` cannot be written.
     """
     import numpy as np
+    from matplotlib.colors import ListedColormap
 
     figure, ax = figure_and_axes(ax)
     extent = (basin.x[0], basin.x[-1], basin.v[0], basin.v[-1])
@@ -50,6 +53,12 @@ def safe_basin(
     latest = float(np.nanmax(shown)) if np.isfinite(shown).any() else basin.t_end
     image = ax.imshow(shown, origin="lower", extent=extent, aspect="auto", cmap="magma",
                       vmin=0.0, vmax=max(latest, 1e-9), interpolation="nearest")  # fmt: skip
+    # not safe, yet no capsize time: the state stopped being finite or left a GZ table
+    stopped = ~basin.safe & np.isnan(basin.t_capsize)
+    if stopped.any():
+        ax.imshow(np.where(stopped, 1.0, np.nan), origin="lower", extent=extent, aspect="auto",
+                  cmap=ListedColormap(["tab:gray"]), vmin=0.0, vmax=1.0,
+                  interpolation="nearest")  # fmt: skip
     xx, vv = np.meshgrid(np.linspace(*extent[:2], 400), np.linspace(*extent[2:], 400))
     well = basin.in_safe_well(xx, vv)
     if well is not None:  # None: the model has no angle of vanishing stability
@@ -59,8 +68,10 @@ def safe_basin(
     ax.set_ylabel("initial roll velocity v0 (rad/s)")
     forcing = basin.model.forcing
     wave = "" if forcing is None else f", F = {forcing.amplitude:g}, W = {forcing.frequency:g}"
+    grey = (f"; grey: {int(stopped.sum())} stopped otherwise (non-finite or beyond the table)"
+            if stopped.any() else "")  # fmt: skip
     ax.set_title(f"safe basin (white){wave}: {basin.safe_fraction:.1%} safe, "
-                 f"integrity {basin.integrity:.3f}", fontsize=10)  # fmt: skip
+                 f"integrity {basin.integrity:.3f}{grey}", fontsize=10)  # fmt: skip
     if path is not None:
         save_figure(figure, path)
     return figure
