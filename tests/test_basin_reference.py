@@ -5,6 +5,7 @@ and the Melnikov integral by quadrature (review 22, basin)."""
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -13,7 +14,7 @@ from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
 import rollmotion as rm
-from rollmotion.basin import in_safe_well, melnikov_threshold
+from rollmotion.basin import check_grid_size, in_safe_well, melnikov_threshold
 
 DELTA, OMEGA, PHASE = 0.1, 0.85, 0.7
 SHIP = rm.RollModel(rm.Damping(linear=DELTA), rm.Restoring(c1=1.0, c3=-1.0),
@@ -169,3 +170,18 @@ def test_a_basin_plot_does_not_show_runs_that_left_the_gz_table_as_safe() -> Non
         if not np.isclose(abs(basin.v[i]), 0.0):  # off the well's outline at v = 0
             assert (pixel(i, k) > 250).all()
     assert "stopped" in ax.get_title()
+
+
+@pytest.mark.parametrize("copies", [0, -5])
+def test_check_grid_size_refuses_a_count_of_copies_below_one(copies: int) -> None:
+    with pytest.raises(rm.InvalidArgumentError, match=rf"^copies = {copies}: must be an integer"):
+        check_grid_size((3, 3), t_end=10.0, dt=0.1, copies=copies)
+
+
+def test_check_grid_size_says_the_size_of_a_grid_beyond_the_cores_count() -> None:
+    """Beyond 2**64 - 1 states the bytes said were those of 2**64 - 1: 33 bytes a state
+    (t_capsize, max_abs_x, x_end, v_end as float64, status as uint8)."""
+    with pytest.raises(rm.OutputTooLargeError) as err:
+        check_grid_size((10**10, 10**10), t_end=100.0, dt=0.01, copies=100)
+    said = int(re.search(r"would take (\d+) bytes", str(err.value)).group(1))  # type: ignore[union-attr]
+    assert said == 10**22 * (4 * 8 + 1)

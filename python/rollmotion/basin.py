@@ -369,7 +369,7 @@ def check_grid_size(
     t_end, dt : float
         Duration and step (s) of the sweep.
     copies : int
-        How many times the grid is swept (one per wave amplitude of an integrity curve).
+        How many times the grid is swept (one per wave amplitude of an integrity curve), >= 1.
     keep_every : int, optional
         The sweep's ``keep_every`` (decimated trajectories count towards the size).
     max_bytes : int, optional
@@ -382,7 +382,7 @@ def check_grid_size(
     Raises
     ------
     InvalidArgumentError
-        ``n`` is not a pair of counts >= 2, or a bad grid.
+        ``n`` is not a pair of counts >= 2, ``copies`` not an integer >= 1, or a bad grid.
     OutputTooLargeError
         The sweep's outputs would exceed ``max_bytes`` (default 2 GiB).
     """
@@ -391,22 +391,31 @@ def check_grid_size(
     from .simulate import DEFAULT_MAX_BYTES
 
     nx, nv = _counts(n)
-    states = nx * nv * copies
-    limit = DEFAULT_MAX_BYTES if max_bytes is None else max_bytes
+    states = nx * nv * positive_int("copies", copies)
+    limit = positive_int("max_bytes", DEFAULT_MAX_BYTES if max_bytes is None else max_bytes)
+    t, h = real_number("t_end", t_end), real_number("dt", dt)
+    every = None if keep_every is None else positive_int("keep_every", keep_every)
+
+    def size(count: int, most: int) -> int:
+        return _rollcore.sweep_size(count, t_end=t, dt=h, keep_every=every, max_bytes=most)[0]
+
     try:
-        _rollcore.sweep_size(
-            min(states, U64_MAX),
-            t_end=real_number("t_end", t_end),
-            dt=real_number("dt", dt),
-            keep_every=None if keep_every is None else positive_int("keep_every", keep_every),
-            max_bytes=positive_int("max_bytes", limit),
-        )
+        if states > U64_MAX:  # beyond the core's count: n·(one's) + what all share
+            one = size(1, U64_MAX)
+            shared = 2 * one - size(2, U64_MAX)
+            total = states * (one - shared) + shared
+            message = (f"the output would take {total} bytes ({total / 2**30:.3f} GiB), more "
+                       f"than max_bytes = {limit} ({limit / 2**30:.3f} GiB): use a larger "
+                       "keep_every, a shorter t_end or raise max_bytes")  # fmt: skip
+        else:
+            size(states, limit)
+            return nx, nv
     except OutputTooLargeError as err:
-        raise OutputTooLargeError(
-            f"n = ({nx}, {nv}): a grid of {states:.3g} states is too large ({err}; or a smaller "
-            "grid)"
-        ) from None
-    return nx, nv
+        message = str(err)
+    raise OutputTooLargeError(
+        f"n = ({nx}, {nv}): a grid of {states:.3g} states is too large ({message}; or a smaller "
+        "grid)"
+    )
 
 
 def safe_basin(
