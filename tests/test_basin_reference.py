@@ -144,7 +144,7 @@ def test_melnikov_threshold_refuses_a_model_without_hilltops(name: str, value: f
 def test_a_basin_plot_does_not_show_runs_that_left_the_gz_table_as_safe() -> None:
     """A capsize angle beyond the table's last angle: the runs that leave the table are not
     safe and have no capsize time; they were drawn white, as the safe states."""
-    pytest.importorskip("matplotlib")
+    plt = pytest.importorskip("matplotlib.pyplot")
     phi = np.radians(np.arange(0.0, 81.0, 5.0))
     gz = 1.2 * phi * (1 - (phi / np.radians(60)) ** 2)
     ship = rm.RollModel(rm.Damping(linear=0.03),
@@ -170,6 +170,7 @@ def test_a_basin_plot_does_not_show_runs_that_left_the_gz_table_as_safe() -> Non
         if not np.isclose(abs(basin.v[i]), 0.0):  # off the well's outline at v = 0
             assert (pixel(i, k) > 250).all()
     assert "stopped" in ax.get_title()
+    plt.close(figure)
 
 
 @pytest.mark.parametrize("copies", [0, -5])
@@ -185,3 +186,16 @@ def test_check_grid_size_says_the_size_of_a_grid_beyond_the_cores_count() -> Non
         check_grid_size((10**10, 10**10), t_end=100.0, dt=0.01, copies=100)
     said = int(re.search(r"would take (\d+) bytes", str(err.value)).group(1))  # type: ignore[union-attr]
     assert said == 10**22 * (4 * 8 + 1)
+
+
+def test_basin_and_integrity_plots_state_the_units_of_the_wave() -> None:
+    plt = pytest.importorskip("matplotlib.pyplot")
+    ship = SHIP.replace(amplitude=0.05)
+    basin = rm.safe_basin(ship, (-1.2, 1.2), (-0.9, 0.9), n=(5, 5), t_end=5.0, dt=0.1)
+    figure = basin.plot()
+    assert "M = 0.05 rad/s², W = 0.85 rad/s" in figure.axes[0].get_title()
+    plt.close(figure)
+    curve = rm.integrity_curve(ship, [0.0, 0.05], n=(5, 5), t_end=5.0, dt=0.1)
+    figure = curve.plot()
+    assert "(rad/s²" in figure.axes[0].get_xlabel()
+    plt.close(figure)

@@ -67,7 +67,8 @@ def safe_basin(
     ax.set_xlabel("initial roll angle x0 (rad)")
     ax.set_ylabel("initial roll velocity v0 (rad/s)")
     forcing = basin.model.forcing
-    wave = "" if forcing is None else f", F = {forcing.amplitude:g}, W = {forcing.frequency:g}"
+    wave = ("" if forcing is None else f", M = {forcing.amplitude:g} rad/s², "
+            f"W = {forcing.frequency:g} rad/s")  # fmt: skip
     grey = (f"; grey: {int(stopped.sum())} stopped otherwise (non-finite or beyond the table)"
             if stopped.any() else "")  # fmt: skip
     ax.set_title(f"safe basin (white){wave}: {basin.safe_fraction:.1%} safe, "
@@ -105,7 +106,7 @@ def integrity_curve(
     figure, ax = figure_and_axes(ax)
     ax.plot(curve.amplitude, curve.integrity, "o-", color="tab:blue")
     ax.set_ylim(-0.02, 1.02)
-    ax.set_xlabel("wave moment amplitude F")
+    ax.set_xlabel("wave moment amplitude M (rad/s², per unit roll inertia)")
     ax.set_ylabel("integrity (safe share of the well)")
     ax.grid(alpha=0.3)
     ax.set_title(f"integrity curve, {curve.points} initial states", fontsize=10)
