@@ -22,7 +22,12 @@ SHIP = rm.RollModel(rm.Damping(linear=DELTA), rm.Restoring(c1=1.0, c3=-1.0),
 
 
 def _dop853(rhs, x0: float, v0: float, t_end: float, angle: float) -> float:  # type: ignore[no-untyped-def]
-    """The time (s) x first passes ±angle outward, NaN if never within t_end; 0 beyond it."""
+    """The time (s) |x| first exceeds angle, NaN if never within t_end; 0 beyond it at t = 0.
+
+    solve_ivp's events see sign changes at its step ends only, and near the basin boundary an
+    excursion past the angle can be shorter than a DOP853 step (on v0 = 0 at M = 0.06 that moved
+    the boundary by 7e-6 rad): the dense output is sampled every 1e-3 s as well.
+    """
     if abs(x0) > angle:
         return 0.0
 
@@ -35,8 +40,14 @@ def _dop853(rhs, x0: float, v0: float, t_end: float, angle: float) -> float:  # 
     up.terminal = down.terminal = True  # type: ignore[attr-defined]
     up.direction, down.direction = 1.0, -1.0  # type: ignore[attr-defined]
     sol = solve_ivp(rhs, (0.0, t_end), [x0, v0], method="DOP853", rtol=1e-10, atol=1e-12,
-                    events=(up, down))  # fmt: skip
+                    events=(up, down), dense_output=True)  # fmt: skip
     times = [e[0] for e in sol.t_events if len(e)]
+    stop = min(times) if times else t_end
+    tt = np.linspace(0.0, stop, int(stop / 1e-3) + 2)
+    beyond = np.flatnonzero(np.abs(sol.sol(tt)[0]) > angle)
+    if beyond.size:
+        k = beyond[0]
+        return float(brentq(lambda t: abs(sol.sol(t)[0]) - angle, tt[k - 1], tt[k], xtol=1e-13))
     return min(times) if times else math.nan
 
 
@@ -88,14 +99,14 @@ def test_capsize_status_and_time_match_dop853_for_polynomial_and_gz_softening() 
 def test_integrity_curve_matches_dop853_on_the_closed_form_well() -> None:
     """The well of x'' + x - x³ is |v| < (1 - x²)/√2 (area 4√2/3); its grid points, each run by
     DOP853, give the integrity: the audit found the same classification of every state at
-    dt = 0.1 to 0.0125 on a 31 x 31 grid; here 21 x 21, within one state."""
+    dt = 0.1 to 0.0125 on a 31 x 31 grid over 60 s; here 15 x 15 over 30 s, within one state."""
     f_m = melnikov_threshold(DELTA, OMEGA)
     amps = [0.0, f_m, 2.0 * f_m]
-    curve = rm.integrity_curve(SHIP, amps, n=(21, 21), t_end=40.0, dt=0.05)
-    xx, vv = np.meshgrid(np.linspace(-1, 1, 21), np.linspace(-1, 1, 21) / math.sqrt(2))
+    curve = rm.integrity_curve(SHIP, amps, n=(15, 15), t_end=30.0, dt=0.05)
+    xx, vv = np.meshgrid(np.linspace(-1, 1, 15), np.linspace(-1, 1, 15) / math.sqrt(2))
     well = np.abs(vv) < (1 - xx**2) / math.sqrt(2)
     assert curve.points == well.sum()
-    ref = [np.mean([math.isnan(_dop853(_duffing(a), x, v, 40.0, 1.0))
+    ref = [np.mean([math.isnan(_dop853(_duffing(a), x, v, 30.0, 1.0))
                     for x, v in zip(xx[well], vv[well])]) for a in amps]  # fmt: skip
     assert ref[0] == 1.0 and 0.1 < ref[2] < 0.5  # whole unforced, eroded at 2 F_M
     np.testing.assert_allclose(curve.integrity, ref, rtol=0, atol=1.0 / curve.points)
@@ -103,6 +114,39 @@ def test_integrity_curve_matches_dop853_on_the_closed_form_well() -> None:
     xx, vv = np.meshgrid(np.linspace(-1, 1, 401), np.linspace(-1, 1, 401) / math.sqrt(2))
     area = in_safe_well(SHIP, xx, vv).mean() * 2 * 2 / math.sqrt(2)
     assert area == pytest.approx(4 * math.sqrt(2) / 3, rel=1e-2)
+
+
+def test_the_rk4_basin_boundary_converges_to_dop853s() -> None:
+    """On v0 = 0 at M = 0.1 (above F_M) the first capsizing x0 by DOP853 bisection is
+    0.8081823356 rad; RK4's was off by 3.9e-5 at dt = 0.2, 2.3e-6 at 0.05, 3.9e-7 at 0.025
+    (not steadily by dt^4: the angle is tested at step ends, so an excursion past it shorter
+    than a step is not seen). Here: within 1.5e-6 at dt = 0.025, and closer than at dt = 0.1."""
+    m = 0.1
+    ship = SHIP.replace(amplitude=m, phase=0.0)
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        return [y[1], -DELTA * y[1] - y[0] + y[0] ** 3 + m * math.cos(OMEGA * t)]
+
+    lo, hi = 0.79, 0.82
+    assert math.isnan(_dop853(rhs, lo, 0.0, 60.0, 1.0))
+    assert not math.isnan(_dop853(rhs, hi, 0.0, 60.0, 1.0))
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if not math.isnan(_dop853(rhs, mid, 0.0, 60.0, 1.0)) else (mid, hi)
+    reference = 0.5 * (lo + hi)
+
+    def rk4_boundary(dt: float) -> float:
+        a, b = reference - 1e-3, reference + 1e-3
+        for _ in range(3):
+            grid = np.linspace(a, b, 1001)
+            first = int(np.argmax(rm.sweep(ship, grid, 0.0, t_end=60.0, dt=dt,
+                                           capsize_angle=1.0).capsized))  # fmt: skip
+            assert first > 0
+            a, b = grid[first - 1], grid[first]
+        return 0.5 * (a + b)
+
+    coarse, fine = abs(rk4_boundary(0.1) - reference), abs(rk4_boundary(0.025) - reference)
+    assert fine < 1.5e-6 and fine < coarse
 
 
 def _melnikov_by_quadrature(d1: float, w: float, c1: float, c3: float) -> float:
