@@ -305,16 +305,10 @@ def read_initial(path: Path, coefficients: tuple[str, ...]) -> dict[str, Any]:
         nearest name) or missing, a row has another number of cells than the header, or a cell
         is not a number (with its line).
     """
-    import csv
-
     import numpy as np
 
     where = f"--initial {path}"
-    try:
-        with path.open(newline="", encoding="utf-8-sig") as handle:
-            rows = csv_rows(handle)
-    except (OSError, UnicodeDecodeError, csv.Error) as err:
-        raise CommandError(f"{where}: cannot be read ({err})") from None
+    rows = csv_rows(path, where)
     if not rows:
         raise CommandError(f"{where}: is empty; needs a header row with x0, v0 and data rows")
     header = [name.strip() for name in rows[0][1]]

@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -141,26 +140,29 @@ def _gz_restoring(args: argparse.Namespace, table: dict[str, Any], coefficients:
                              units=table.get("units", "rad"))  # fmt: skip
 
 
-def csv_rows(handle: Iterable[str]) -> list[tuple[int, list[str]]]:
-    """The rows of a CSV file with their line numbers in it, without blank rows and ``#``
-    comment lines (as rollmotion's own CSV files carry their units and notes).
+def csv_rows(path: Path, where: str) -> list[tuple[int, list[str]]]:
+    """The rows of the CSV file at ``path`` with their line numbers in it, without blank rows
+    and ``#`` comment lines (as rollmotion's own CSV files carry their units and notes); a
+    byte-order mark is dropped. A file that cannot be read is a CommandError starting with
+    ``where`` (the option or setting that named it).
     """
-    reader = csv.reader(handle)
 
     def kept(row: list[str]) -> bool:
         return any(cell.strip() for cell in row) and not row[0].lstrip().startswith("#")
 
-    return [(reader.line_num, row) for row in reader if kept(row)]
+    try:
+        with path.open(newline="", encoding="utf-8-sig") as handle:
+            reader = csv.reader(handle)
+            return [(reader.line_num, row) for row in reader if kept(row)]
+    except (OSError, UnicodeDecodeError, csv.Error) as err:
+        reason = getattr(err, "strerror", None) or err
+        raise CommandError(f"{where}: cannot be read ({reason})") from None
 
 
 def _read_columns(path: Path, names: tuple[str, str]) -> tuple[list[float], list[float]]:
     """Two named columns of numbers from the CSV file at ``path`` (a header row first)."""
     where = f"[restoring] gz_table = {str(path)!r}"
-    try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            rows = csv_rows(handle)
-    except (OSError, UnicodeDecodeError, csv.Error) as err:
-        raise CommandError(f"{where}: {getattr(err, 'strerror', None) or err}") from None
+    rows = csv_rows(path, where)
     header = [cell.strip() for cell in rows[0][1]] if rows else []
     absent = [name for name in names if name not in header]
     if absent:

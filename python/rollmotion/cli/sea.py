@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import sys
 import warnings
@@ -112,11 +111,7 @@ def _read_spectrum(path: Path) -> tuple[list[float], list[float]]:
     (the first row that is not numbers), blank and ``#`` comment lines skipped.
     """
     where = f"--spectrum-file {path}"
-    try:
-        with path.open(newline="", encoding="utf-8-sig") as handle:
-            rows = csv_rows(handle)
-    except (OSError, UnicodeDecodeError, csv.Error) as err:
-        raise CommandError(f"{where}: {getattr(err, 'strerror', None) or err}") from None
+    rows = csv_rows(path, where)
     if rows and not _numbers(rows[0][1]):
         rows = rows[1:]  # the header (frequency,density); a file of numbers has none
     frequency: list[float] = []
