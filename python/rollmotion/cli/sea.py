@@ -82,9 +82,7 @@ def _spectrum(args: argparse.Namespace) -> Any:
                 raise CommandError(f"{option} {value}: not used with --spectrum-file (the file "
                                    "is the spectrum)")  # fmt: skip
         frequency, density = _read_spectrum(args.spectrum_file)
-        if args.units == "Hz":
-            return waves.Spectrum.from_arrays(frequency, density, units="Hz")
-        return waves.Spectrum.from_arrays(frequency, density)
+        return waves.Spectrum.from_arrays(frequency, density, units=args.units or "rad/s")
     if args.units is not None:
         raise CommandError(f"--units {args.units}: of --spectrum-file only (--hs in m, --tp in s)")
     if args.hs is None or args.tp is None:

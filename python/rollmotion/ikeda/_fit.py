@@ -158,14 +158,14 @@ def from_ikeda(
             f"result.amplitude = {phi[0]:.6g} rad: the fit of B1 and B2 needs at least two "
             "amplitudes (the range over which the model should hold)"
         )
+    tol = finite_float("tol", tol)
+    if tol < 0.0:
+        raise InvalidArgumentError(f"tol = {tol}: must be >= 0 (a relative deviation)")
     design = np.column_stack([np.ones_like(phi), 8.0 / (3.0 * math.pi) * omega * phi])
     (b1, b2), *_ = np.linalg.lstsq(design, b44, rcond=None)
     # relative to |B44|: a negative B44 (an Ikeda regression out of its range) must not make
     # the error negative, and so silent
     fit_error = float(np.max(np.abs(design @ np.array([b1, b2]) - b44) / np.abs(b44)))
-    tol = finite_float("tol", tol)
-    if tol < 0.0:
-        raise InvalidArgumentError(f"tol = {tol}: must be >= 0 (a relative deviation)")
     if fit_error > tol:
         warnings.warn(
             f"the line B1 + (8/3pi) w phi_a B2 deviates from the Ikeda B44 by up to "

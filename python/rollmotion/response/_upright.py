@@ -354,7 +354,8 @@ def _climb(
         if not np.isfinite(magnitude[i]):
             continue
         if magnitude[i] >= magnitude[left] and magnitude[i] >= magnitude[right]:
-            nodes = slice(min(max(i - 1, 0), n - 3), min(max(i - 1, 0), n - 3) + 3)
+            first = min(max(i - 1, 0), n - 3)
+            nodes = slice(first, first + 3)
             if not np.all(np.isfinite(magnitude[nodes])):
                 continue
             spacing = max(u[right] - u[i], u[i] - u[left])
@@ -401,13 +402,19 @@ class _Crest:
         k = int(np.argmax(self.f))
         return k, self.u[max(k - 1, 0)], self.u[min(k + 1, len(self.u) - 1)]
 
+    def around(self) -> tuple[list[float], list[float]]:
+        """The three frequencies looked at about the largest |Δ| (at an end: the end's three),
+        and their |Δ|.
+        """
+        k, _, _ = self.bracket()
+        j = min(max(k - 1, 0), len(self.u) - 3)
+        return self.u[j : j + 3], self.f[j : j + 3]
+
     def parabola(self) -> tuple[list[float], list[float], float, float] | None:
         """The three frequencies about the largest |Δ|, their |Δ|, and the top (ln We, |Δ|) of
         the parabola through them; None where it is not concave.
         """
-        k, _, _ = self.bracket()
-        j = min(max(k - 1, 0), len(self.u) - 3)
-        u, f = self.u[j : j + 3], self.f[j : j + 3]
+        u, f = self.around()
         d01 = (f[1] - f[0]) / (u[1] - u[0])
         d12 = (f[2] - f[1]) / (u[2] - u[1])
         second = (d12 - d01) / (u[2] - u[0])
@@ -439,9 +446,8 @@ def _going(crest: _Crest, d1: float) -> bool:
     flat to ``_FLAT`` about its top, and ``_bound`` at or above the threshold of instability
     (at the bracket's higher frequency, where it is least).
     """
-    k, a, b = crest.bracket()
-    j = min(max(k - 1, 0), len(crest.u) - 3)
-    if b - a < _FINEST or np.ptp(crest.f[j : j + 3]) < _FLAT:
+    _, a, b = crest.bracket()
+    if b - a < _FINEST or np.ptp(crest.around()[1]) < _FLAT:
         return False
     return _bound(crest) >= math.cosh(min(d1 * math.pi / math.exp(b), 700.0))
 
