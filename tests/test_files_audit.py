@@ -95,3 +95,19 @@ def test_every_writer_names_a_path_that_is_not_one(path):
     for write in writers:  # plot(None) returns the figure unsaved
         with pytest.raises(rm.InvalidArgumentError, match=r"path = .*: must be a path"):
             write(path)
+
+
+def test_the_folder_is_synced_after_the_rename(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
+    """The rename is made durable too: an fsync of the folder after the file's (review 23)."""
+    import rollmotion._files as files
+
+    synced: list[str] = []
+    real = os.fsync
+
+    def record(fd: int) -> None:
+        synced.append("folder" if stat.S_ISDIR(os.fstat(fd).st_mode) else "file")
+        real(fd)
+
+    monkeypatch.setattr(files.os, "fsync", record)
+    atomic_write_bytes(tmp_path / "a.bin", b"x")
+    assert synced == ["file", "folder"]

@@ -545,3 +545,27 @@ def test_a_seaway_s_duration_does_not_invalidate_its_store(
         assert identical(rm.sweep(ship, x0, x0, store=tmp_path, sea=again, **run), first)  # type: ignore[arg-type]
     with pytest.raises(rm.InvalidArgumentError, match=r"extra\.sea\.warmup = 5\.0 in the store"):
         rm.sweep(ship, x0, x0, store=tmp_path, sea=dataclasses.replace(sea, warmup=6.0), **run)  # type: ignore[arg-type]
+
+
+# -- what a store keeps beside the results (review 23) -----------------------------------------
+def test_a_sweep_read_back_whole_names_the_kernel_copy_that_computed_it(tmp_path: Path) -> None:
+    first = stored(tmp_path)
+    assert first.isa in rm.sweep_isas()
+    again = stored(tmp_path)  # every block read back: the copy is the stored one
+    assert again.isa == first.isa
+
+
+def test_the_temporaries_of_a_killed_writer_are_removed_and_nothing_else(tmp_path: Path) -> None:
+    stored(tmp_path, x0=X0[::-1].copy())
+    for path in blocks(tmp_path)[:2]:
+        path.unlink()  # two blocks to compute again, so the sweep takes the write lock
+    for name in (".block-000000.npz.ab3_9xyz.tmp", ".sweep.json.q1w2e3r4.tmp",
+                 ".write-check.zzzzzzzz.tmp"):  # fmt: skip
+        (tmp_path / name).write_bytes(b"half")
+    theirs = [".notes.tmp", "block-000000.npz.ab3_9xyz.tmp", ".block-000000.npz.short.tmp"]
+    for name in theirs:
+        (tmp_path / name).write_bytes(b"the user's")
+    stored(tmp_path, x0=X0[::-1].copy())
+    left = sorted(p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp"))
+    assert left == sorted(theirs)
+    assert all((tmp_path / name).read_bytes() == b"the user's" for name in theirs)

@@ -120,3 +120,43 @@ def test_progress_bar_shows_blocks(
                  **RUN)  # type: ignore[arg-type]  # fmt: skip
     assert identical(r, local)
     assert "/3 [" in capsys.readouterr().err  # a bar over the three blocks
+
+
+@pytest.mark.parametrize("with_store", [False, True])
+def test_a_worker_with_another_build_of_the_core_is_told(
+    local: rm.SweepResult, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, with_store: bool
+) -> None:
+    """A block a worker computed with another build is refused with a store (keyed by this
+    process's build) and warned of, once, without one (review 23)."""
+    import importlib
+    import warnings
+
+    distributed = pytest.importorskip("dask.distributed")
+    sweep_module = importlib.import_module("rollmotion._sweep")
+    real = sweep_module._run_remote
+
+    def other_build(*args: object) -> dict[str, object]:
+        out = real(*args)
+        out["core"] = {"version": "0.0.1", "build": "f" * 64}
+        return out
+
+    monkeypatch.setattr(sweep_module, "_run_remote", other_build)
+    params = {"amplitude": np.linspace(0.0, 0.2, X0.size)}
+    store = tmp_path / "store" if with_store else None
+    with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=1,
+                                  dashboard_address=None, silence_logs=40) as cluster, \
+            distributed.Client(cluster) as client:  # fmt: skip
+        run = {**RUN, "params": params, "client": client, "block_size": 300, "store": store}
+        if with_store:
+            store.mkdir()  # type: ignore[union-attr]
+            with pytest.raises(rm.InvalidArgumentError, match=r"another build .*0\.0\.1.*ffff"):
+                rm.sweep(WAVE, X0, V0, **run)  # type: ignore[arg-type]
+            assert not list(store.glob("block-*.npz")), "no block of another build kept"  # type: ignore[union-attr]
+            return
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            r = rm.sweep(WAVE, X0, V0, **run)  # type: ignore[arg-type]
+    told = [w for w in caught if issubclass(w.category, rm.RollMotionWarning)]
+    assert len(told) == 1 and "another build" in str(told[0].message), told
+    assert told[0].filename == __file__
+    assert identical(r, local)

@@ -32,8 +32,10 @@ The choice, error rather than recomputation for a file of another sweep: such a 
 results someone computed, perhaps for hours, and a mismatch is most often a wrong path or a
 changed script; an error that says what differs lets them decide, and loses nothing.
 
-Blocks are written atomically (a temporary file renamed over the target), so a process killed at
-any moment leaves whole blocks or none; a temporary file it leaves behind is ignored.
+Blocks are written atomically (a temporary file renamed over the target, the folder synced
+after), so a process killed at any moment leaves whole blocks or none; the temporary files it
+leaves behind are removed by the next sweep that takes the folder's write lock (below), which
+no other writer then holds.
 
 A sweep that writes to the folder (its manifest, or a missing block) holds an exclusive lock on
 its file ``.lock`` (``flock``, which the system drops when the process ends, however it ends)
@@ -41,7 +43,8 @@ until it returns: another sweep that would write there meanwhile is an error tha
 holder, so that two sweeps started on one empty folder no longer both write a manifest and
 then each other's blocks. Reading a complete store takes no lock (it works in a read-only
 folder, and two readers at once); where ``flock`` is missing (Windows) or refused by the file
-system, sweeps run unguarded, as before.
+system, sweeps run unguarded, as before. The ``.lock`` file stays: removing it would let a
+sweep that opened it before the removal and one that creates it anew hold two locks at once.
 
 The inputs are hashed once, block by block, on all cores (SHA-256, the fastest of hashlib's
 here): see BENCHMARKS.md for what it costs. The digest of the whole sweep is that of the
@@ -64,6 +67,7 @@ import io
 import json
 import math
 import os
+import re
 import socket
 import tempfile
 import warnings
@@ -99,6 +103,9 @@ RESULTS_VERSION = 2
 
 _MANIFEST = "sweep.json"
 _LOCK = ".lock"
+# the temporary files of atomic_write_bytes (".<target>.<8 of mkstemp's characters>.tmp") for
+# the manifest and the blocks, and those of check_writable
+_TEMPORARY = re.compile(r"\.(?:block-\d{6}\.npz|sweep\.json|write-check)\.[a-z0-9_]{8}\.tmp")
 _IDENTITY = "__identity__"
 _KIND = "rollmotion sweep store"
 # Parts of a sweep's identity, in the order a message lists them.
@@ -454,6 +461,15 @@ class BlockStore:
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"process {os.getpid()} on {socket.gethostname()}\n".encode(), 0)
         self._lock_fd = fd
+        self._remove_temporaries()
+
+    def _remove_temporaries(self) -> None:
+        """Removes the temporary files of writers killed before their rename (only the names
+        rollmotion gives them): with the write lock held, no writer has one open.
+        """
+        for path in self.folder.iterdir():
+            if _TEMPORARY.fullmatch(path.name) and path.is_file() and not path.is_symlink():
+                path.unlink(missing_ok=True)
 
     def release(self) -> None:
         """Drops the write lock, if held."""
@@ -605,6 +621,8 @@ class BlockStore:
         from ._files import atomic_write_bytes
 
         arrays = {k: v for k, v in out.items() if isinstance(v, np.ndarray)}
+        if isinstance(out.get("isa"), str):
+            arrays["isa"] = np.array(out["isa"])  # the kernel copy, for SweepResult.isa on resume
         identity = self._identity(index)
         identity["arrays"] = {k: [v.dtype.str, list(v.shape)] for k, v in arrays.items()}
         buffer = io.BytesIO()

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -21,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
 from ._validation import dask_client, float_array, path_like, positive_int, real_number, shown
-from .errors import InvalidArgumentError, OutputTooLargeError
+from .errors import InvalidArgumentError, OutputTooLargeError, RollMotionWarning
 from .models import RollModel
 from .simulate import DEFAULT_MAX_BYTES
 
@@ -76,7 +77,9 @@ class SweepResult:
     t, x, v : ndarray or None
         With ``keep_every``: kept times (m,) and states (n, m), NaN after a trajectory stopped.
     isa : str
-        The copy of the kernel that ran ("avx512", "avx2", ...; see :func:`sweep_isas`).
+        The copy of the kernel that ran ("avx512", "avx2", ...; see :func:`sweep_isas`); for
+        a sweep split over machines whose copies differ, each once ("avx512, avx2"), those of
+        stored blocks included (empty for blocks stored before rollmotion recorded it).
     model : RollModel or None
         The model swept.
     roll_rms, velocity_rms : ndarray (n,) or None
@@ -424,8 +427,6 @@ def _check_sea_record(sea: Seaway, t_end: float) -> None:
     The correlation is computed once per seaway and duration (``first_repeat_peak``); the
     warning is given by every sweep.
     """
-    import warnings
-
     from .errors import RangeWarning
     from .waves.realisation import REPEAT_LIMIT, first_repeat_peak
 
@@ -560,6 +561,37 @@ def _result(
     )
 
 
+def _run_remote(*args: Any) -> dict[str, Any]:
+    """:func:`_run_block` as a dask task: the block's results and the worker's core build."""
+    from ._store import core_build
+
+    out = _run_block(*args)
+    out["core"] = core_build()
+    return out
+
+
+def _other_build(found: Any, index: int, block: tuple[int, int]) -> str | None:
+    """What is wrong when a dask worker computed block ``index`` with another build of the core
+    than this process's (None when it is the same): the block's bits are then not necessarily
+    those of :func:`rollmotion.simulate` here, and a store, keyed by this process's build, would
+    keep them for runs they do not belong to.
+    """
+    from ._store import core_build
+
+    here = core_build()
+    if found == here:
+        return None
+    return (f"client: block {index} (trajectories {block[0]} to {block[1] - 1}) was computed "
+            f"by a dask worker with another build of rollmotion's core ({_describe_build(found)}) "
+            f"than this process's ({_describe_build(here)})")  # fmt: skip
+
+
+def _describe_build(build: Any) -> str:
+    if not isinstance(build, Mapping):
+        return f"unrecorded: {build!r}"
+    return f"version {build.get('version')}, extension SHA-256 {str(build.get('build'))[:12]}"
+
+
 def _run_block(
     model: RollModel,
     x0: FloatArray,
@@ -678,11 +710,28 @@ class _Blocks:
                 from ._optional import require
 
                 distributed = require("dask.distributed", "dask")
-                futures = {client.submit(_run_block, *self._args(i), pure=False): i
+                futures = {client.submit(_run_remote, *self._args(i), pure=False): i
                            for i in missing}  # fmt: skip
+                warned = False
                 for future in distributed.as_completed(list(futures)):
                     index = futures[future]
                     out = future.result()
+                    other = _other_build(out.pop("core", None), index, self.blocks[index])
+                    if other and self.store is not None:
+                        raise InvalidArgumentError(
+                            f"{other}; the store is keyed by this process's build, so the block "
+                            "is not kept: install the same rollmotion (the same wheel) on every "
+                            "worker"
+                        )
+                    if other and not warned:  # once per sweep, not once per block
+                        warnings.warn(
+                            f"{other}: its results may differ from rollmotion.simulate here in "
+                            "the last bits; install the same rollmotion (the same wheel) on "
+                            "every worker",
+                            RollMotionWarning,
+                            stacklevel=4,
+                        )
+                        warned = True
                     self._save(index, out)
                     done[index] = out
                     if bar is not None:
@@ -704,6 +753,8 @@ def _assemble(
         out["t"] = parts[0]["t"]
         out["x"] = np.concatenate([p["x"] for p in parts], axis=0)
         out["v"] = np.concatenate([p["v"] for p in parts], axis=0)
-    out["isa"] = str(parts[0].get("isa", "")) if parts else ""
+    # each copy once, in block order (a stored block may come from another machine)
+    isas = dict.fromkeys(str(p.get("isa", "")) for p in parts)
+    out["isa"] = ", ".join(isa for isa in isas if isa)
     assert len(out["status"]) == n
     return _result(out, model, run)
