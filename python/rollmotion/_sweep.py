@@ -65,7 +65,8 @@ class SweepResult:
     Attributes
     ----------
     max_abs_x : ndarray (n,)
-        max |x| over the run (up to the stop).
+        max |x| over the step ends of the run (up to the stop); the peak between two step
+        ends exceeds theirs by at most dt²·max|x''|/8.
     t_capsize : ndarray (n,)
         When |x| passed ``capsize_angle`` (interpolated within the step); NaN where the ship
         stayed up.
@@ -181,7 +182,9 @@ def sweep(
     t_end, dt : float
         As for :func:`rollmotion.simulate` (same grid, same partial last step).
     capsize_angle : float, optional
-        A trajectory stops when |x| exceeds it (rad) and keeps that state.
+        A trajectory stops when |x| exceeds it (rad) and keeps that state. It is tested at the
+        step ends, as in :func:`rollmotion.simulate`: a swing past it and back within one step
+        (by at most dt²·max|x''|/8) is not seen.
     params : mapping of str to array_like (n,), optional
         One value per trajectory for any of :data:`SWEEP_PARAMS`: the damping coefficients,
         c1, c3, c5 (a polynomial restoring), the amplitude, frequency (rad/s) and phase (rad)
