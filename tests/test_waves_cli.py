@@ -146,3 +146,15 @@ def test_an_option_the_sea_does_not_use_is_refused(tmp_path, args, message):
     assert r.returncode != 0
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], r.stderr
+
+
+def test_gamma_dnv_is_dnv_rp_c205s_peak_factor_of_hs_and_tp():
+    """--gamma dnv: γ = exp(5.75 − 1.15·Tp/√Hs) for Tp/√Hs = 8.6/2 = 4.3, which the summary
+    prints; a word other than dnv is refused as one line."""
+    base = ("--exposure", "20", "--dt", "0.1", "--realisations", "2", "--capsize-angle", "0.9",
+            "--no-progress", *SHIP)  # fmt: skip
+    r = run("--hs", "4", "--tp", "8.6", "--gamma", "dnv", *base)
+    assert r.returncode == 0, r.stderr
+    assert f"JONSWAP gamma {math.exp(5.75 - 1.15 * 4.3):.4g}" in r.stdout  # 2.237
+    r = run("--hs", "4", "--tp", "8.6", "--gamma", "dnvx", *base)
+    assert r.returncode != 0 and "'dnvx': a number, or dnv" in r.stderr

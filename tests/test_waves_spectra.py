@@ -35,6 +35,36 @@ def dnv_jonswap(w, hs, tp, gamma):
     )
 
 
+# DNV-RP-C205 (2010) 3.5.5.5, as printed: γ = 5 for Tp/√Hs <= 3.6, exp(5.75 − 1.15·Tp/√Hs)
+# below 5, 1 from 5 on (Tp in s, Hs in m)
+@pytest.mark.parametrize(
+    ("hs", "tp", "gamma"),
+    [
+        (4.0, 6.0, 5.0),  # Tp/√Hs = 3
+        (4.0, 7.2, 5.0),  # 3.6: the last of γ = 5
+        (4.0, 8.6, math.exp(5.75 - 1.15 * 4.3)),  # 2.237
+        (9.0, 12.0, math.exp(5.75 - 1.15 * 4.0)),  # 3.158
+        (1.0, 4.9, math.exp(5.75 - 1.15 * 4.9)),  # 1.122
+        (4.0, 10.0, 1.0),  # 5: the first of γ = 1
+        (0.5, 16.0, 1.0),
+    ],
+)
+def test_dnv_gamma_is_dnv_rp_c205s_rule(hs, tp, gamma):
+    assert rm.waves.dnv_gamma(hs, tp) == pytest.approx(gamma, rel=1e-14)
+    s = jonswap(hs, tp, "dnv")
+    assert s.parameters["gamma"] == pytest.approx(gamma, rel=1e-14)
+    np.testing.assert_allclose(s.density, dnv_jonswap(s.frequency, hs, tp, gamma), rtol=1e-13)
+
+
+def test_dnv_gamma_refuses_what_is_not_a_sea_state_or_the_rule():
+    with pytest.raises(rm.InvalidArgumentError, match=r"hs = -1\.0"):
+        rm.waves.dnv_gamma(-1.0, 10.0)
+    with pytest.raises(rm.InvalidArgumentError, match="tp = nan"):
+        rm.waves.dnv_gamma(4.0, math.nan)
+    with pytest.raises(rm.InvalidArgumentError, match="gamma = 'DNV': a number >= 1, or 'dnv'"):
+        jonswap(4.0, 10.0, "DNV")  # type: ignore[arg-type]
+
+
 @pytest.mark.parametrize(("hs", "tp"), [(4.0, 10.0), (1.5, 6.0), (12.0, 16.0), (0.08, 1.4)])
 def test_hs_from_the_moments_within_half_a_percent(hs, tp):
     for s in (jonswap(hs, tp), pierson_moskowitz(hs, tp)):

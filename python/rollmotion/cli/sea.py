@@ -32,8 +32,9 @@ def add(sub: Any) -> None:
                      help="wave spectrum of --hs and --tp (default: jonswap)")  # fmt: skip
     sea.add_argument("--hs", type=float, help="significant wave height Hs (m)")
     sea.add_argument("--tp", type=float, help="peak period Tp (s)")
-    sea.add_argument("--gamma", type=float,
-                     help="JONSWAP peak factor (default 3.3; not with pm)")  # fmt: skip
+    sea.add_argument("--gamma", type=_gamma, metavar="GAMMA|dnv",
+                     help="JONSWAP peak factor, or dnv for DNV-RP-C205's γ of Hs and Tp "
+                     "(default 3.3; not with pm)")  # fmt: skip
     sea.add_argument("--spectrum-file", type=Path,
                      help="CSV file, columns frequency,density (a header row and # comment "
                      "lines optional), instead of --hs/--tp")  # fmt: skip
@@ -93,6 +94,16 @@ def _spectrum(args: argparse.Namespace) -> Any:
                                "--spectrum pm (a JONSWAP of γ = 1 is the PM)")  # fmt: skip
         return waves.pierson_moskowitz(args.hs, args.tp)
     return waves.jonswap(args.hs, args.tp, 3.3 if args.gamma is None else args.gamma)
+
+
+def _gamma(text: str) -> float | str:
+    """--gamma: a number, or "dnv" (the rule of rm.waves.dnv_gamma)."""
+    if text.strip().lower() == "dnv":
+        return "dnv"
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: a number, or dnv") from None
 
 
 def _numbers(row: list[str]) -> bool:
@@ -205,8 +216,10 @@ def _report(args: argparse.Namespace, spectrum: Any, excitation: Any, model: Any
     from .. import waves
 
     hours = args.exposure / 3600.0
+    peak_factor = spectrum.parameters.get("gamma")
+    gamma = "" if peak_factor is None else f", JONSWAP gamma {peak_factor:.4g}"
     lines = [
-        f"sea: Hs {spectrum.hs:.4g} m, Tp {spectrum.tp:.4g} s, Tz {spectrum.tz:.4g} s; "
+        f"sea: Hs {spectrum.hs:.4g} m, Tp {spectrum.tp:.4g} s, Tz {spectrum.tz:.4g} s{gamma}; "
         f"roll moment std {math.sqrt(excitation.variance):.4g} rad/s^2",
         *_spectral_estimates(model, excitation),
         f"{len(r)} realisations of {args.exposure:g} s ({hours:.3g} h), "

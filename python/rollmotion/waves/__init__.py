@@ -31,7 +31,7 @@ from .realisation import (
     realisations,
 )
 from .seaway import Seaway
-from .spectra import Spectrum, default_frequencies, jonswap, pierson_moskowitz
+from .spectra import Spectrum, default_frequencies, dnv_gamma, jonswap, pierson_moskowitz
 from .statistics import (
     Estimate,
     Exceedance,
@@ -60,6 +60,7 @@ __all__ = [
     "capsize_rate",
     "clopper_pearson",
     "default_frequencies",
+    "dnv_gamma",
     "draw_components",
     "encounter_frequency",
     "equivalent_linearisation",

@@ -39,6 +39,7 @@ __all__ = [
     "MAX_POINTS",
     "Spectrum",
     "default_frequencies",
+    "dnv_gamma",
     "jonswap",
     "pierson_moskowitz",
 ]
@@ -781,8 +782,56 @@ def pierson_moskowitz(hs: float, tp: float, *, frequency: ArrayLike | None = Non
     return _check_hs(_with_tail(s, 1.0, wp, pm_beyond=True), hs, "pierson_moskowitz")
 
 
+def dnv_gamma(hs: float, tp: float) -> float:
+    """DNV's peak enhancement factor of a JONSWAP sea from its Hs and Tp (DNV-RP-C205 §3.5.5.5).
+
+    .. math::
+
+        \\gamma = \\begin{cases}
+            5 & T_p/\\sqrt{H_s} \\le 3.6 \\\\
+            \\exp(5.75 - 1.15\\,T_p/\\sqrt{H_s}) & 3.6 < T_p/\\sqrt{H_s} < 5 \\\\
+            1 & T_p/\\sqrt{H_s} \\ge 5
+        \\end{cases}
+
+    with Tp in s and Hs in m (the ratio in s/√m), DNV's value "if no particular values are
+    given": steep seas get γ = 5, swell-like ones the Pierson-Moskowitz γ = 1, continuously.
+
+    Parameters
+    ----------
+    hs : float
+        Significant wave height Hs (m), > 0.
+    tp : float
+        Peak period Tp (s), > 0.
+
+    Returns
+    -------
+    float
+        γ, from 1 to 5.
+
+    Raises
+    ------
+    InvalidArgumentError
+        hs or tp not finite and > 0.
+
+    References
+    ----------
+    DNV-RP-C205, *Environmental conditions and environmental loads* (2010), §3.5.5.5.
+    """
+    hs, tp = _check_sea_state(hs, tp)
+    ratio = tp / math.sqrt(hs)
+    if ratio <= 3.6:
+        return 5.0
+    if ratio >= 5.0:
+        return 1.0
+    return math.exp(5.75 - 1.15 * ratio)
+
+
 def jonswap(
-    hs: float, tp: float, gamma: float = 3.3, *, frequency: ArrayLike | None = None
+    hs: float,
+    tp: float,
+    gamma: float | Literal["dnv"] = 3.3,
+    *,
+    frequency: ArrayLike | None = None,
 ) -> Spectrum:
     """The JONSWAP spectrum in the form of DNV-RP-C205 (3.5.5.2).
 
@@ -808,8 +857,9 @@ def jonswap(
         Significant wave height Hs (m), > 0.
     tp : float
         Peak period Tp (s), > 0.
-    gamma : float
-        Peak enhancement factor γ >= 1 (3.3 is the JONSWAP mean; DNV gives 1 to 7).
+    gamma : float or "dnv"
+        Peak enhancement factor γ >= 1 (3.3 is the JONSWAP mean; DNV gives 1 to 7), or
+        ``"dnv"``: DNV's γ of this Hs and Tp (:func:`dnv_gamma`, 1 to 5).
     frequency : array_like, optional
         Angular frequencies (rad/s, > 0, increasing); by default :func:`default_frequencies`.
 
@@ -835,6 +885,12 @@ def jonswap(
     DNV-RP-C205, *Environmental conditions and environmental loads* (2010), §3.5.5.
     """
     hs, tp = _check_sea_state(hs, tp)
+    if isinstance(gamma, str):
+        if gamma != "dnv":
+            raise InvalidArgumentError(
+                f"gamma = {gamma!r}: a number >= 1, or 'dnv' (DNV-RP-C205's γ of Hs and Tp)"
+            )
+        gamma = dnv_gamma(hs, tp)
     gamma = finite_float("gamma", gamma)
     if gamma < 1:
         raise InvalidArgumentError(f"gamma = {gamma}: must be >= 1 (1 is Pierson-Moskowitz)")
