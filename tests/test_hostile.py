@@ -759,6 +759,14 @@ _WAVES: dict[str, Case] = {
         },
         lambda s, kw: check_parametric_spectrum(s, kw, "jonswap"),
     ),
+    "waves.dnv_gamma": Case(
+        W.dnv_gamma,
+        {
+            "hs": Arg(st.floats(0.5, 10.0), hostile_real),
+            "tp": Arg(st.floats(1.0, 30.0), hostile_real),
+        },
+        lambda g, kw: expect(isinstance(g, float) and 1.0 <= g <= 5.0, g),
+    ),
     "waves.pierson_moskowitz": Case(
         lambda hs, tp, frequency: _touched(W.pierson_moskowitz(hs, tp, frequency=frequency)),
         {
