@@ -276,6 +276,80 @@ def test_explicit_start_and_min_amplitude():
     assert len(few.peak_times) < len(late.peak_times)
 
 
+def exact_peaks(zeta: float, omega_n: float, amplitude: float, count: int):
+    """Times and amplitudes of the extremes of :func:`linear_decay` after t = 0: tan(ω_d·t) =
+    -ζω_n/ω_d, so t_k = (kπ - atan(ζω_n/ω_d))/ω_d, and |x| = A·e^(-ζω_n·t_k)·|cos(ω_d·t_k)|.
+    """
+    omega_d = omega_n * math.sqrt(1 - zeta**2)
+    times = (np.arange(1, count + 1) * math.pi - math.atan(zeta * omega_n / omega_d)) / omega_d
+    return times, np.abs(linear_decay(zeta, omega_n, amplitude, times))
+
+
+@pytest.mark.parametrize("dropped", [0.02, 0.1])
+def test_dropped_samples_are_resampled_before_the_peaks(dropped):
+    # Review 23: the smoothing and the peak refinement work in samples; a record with dropped
+    # samples analysed as it was put its peaks 0.75 % (2 % dropped) and 1.9 % (10 %) of a period
+    # off, ζ 5e-4 and 2.5e-3 off, silently. Resampled by a cubic spline: 1e-5 of a period.
+    t_d, _ = periods(0.03, 1.0)
+    grid = np.arange(0.0, 30 * t_d, t_d / 50)
+    keep = np.random.default_rng(5).uniform(size=grid.size) > dropped
+    keep[0] = True
+    t = grid[keep]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rm.RangeWarning)  # a run of dropped samples, a gap
+        result = rm.decay.analyze(t, linear_decay(0.03, 1.0, 0.2, t), t_start=None)
+    times, amplitudes = exact_peaks(0.03, 1.0, 0.2, len(result.peak_times))
+    np.testing.assert_allclose(result.peak_times, times, rtol=0, atol=5e-5 * t_d)
+    np.testing.assert_allclose(result.amplitudes, amplitudes, rtol=1e-4)
+    assert result.damping_ratio == pytest.approx(0.03, rel=2e-5)
+    assert result.damped_period == pytest.approx(t_d, rel=2e-6)
+    assert result.resampled
+
+
+def test_jittered_times_are_resampled():
+    # Times jittered by ±20 % of the step, read as uniform, made ζ 3e-3 off.
+    t_d, _ = periods(0.03, 1.0)
+    grid = np.arange(0.0, 30 * t_d, t_d / 50)
+    t = grid + 0.2 * (t_d / 50) * np.random.default_rng(5).uniform(-1, 1, grid.size)
+    t[0] = 0.0
+    result = rm.decay.analyze(t, linear_decay(0.03, 1.0, 0.2, t), t_start=None)
+    assert result.damping_ratio == pytest.approx(0.03, rel=1e-5)
+    assert result.damped_period == pytest.approx(t_d, rel=1e-6)
+    assert result.resampled
+    assert not rm.decay.analyze(grid, linear_decay(0.03, 1.0, 0.2, grid)).resampled
+
+
+def test_a_gap_longer_than_the_sampling_the_analysis_needs_warns():
+    t_d, _ = periods(0.03, 1.0)
+    t = np.arange(0.0, 30 * t_d, t_d / 50)
+    x = linear_decay(0.03, 1.0, 0.2, t)
+    keep = np.abs(t - 10.3 * t_d) > t_d / 8  # a gap of a quarter period
+    gap = r"t: a gap of 1\.\d+ s in the record after t = 6[34]\."
+    with pytest.warns(rm.RangeWarning, match=gap):
+        rm.decay.analyze(t[keep], x[keep])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        keep = np.abs(t - 10.3 * t_d) > t_d / 30  # a few samples: no gap to speak of
+        rm.decay.analyze(t[keep], x[keep])
+
+
+def test_a_negative_min_amplitude_is_refused():
+    # Review 23: it was taken, and kept the extremes on the wrong side of the offset.
+    t = np.arange(0.0, 60.0, 0.01)
+    with pytest.raises(rm.InvalidArgumentError, match=r"min_amplitude = -0\.01: must be >= 0"):
+        rm.decay.analyze(t, linear_decay(0.02, 1.0, 0.2, t), min_amplitude=-0.01)
+
+
+def test_find_release_of_a_series():
+    # Review 23: find_release documented a Series without x, but x was required.
+    pd = pytest.importorskip("pandas")
+    t = np.arange(0.0, 60.0, 0.01)
+    x = np.where(t < 5.0, 0.2, linear_decay(0.02, 1.0, 0.2, t - 5.0))
+    release = rm.decay.find_release(pd.Series(x, index=t))
+    assert release == rm.decay.find_release(t, x)
+    assert t[release] == pytest.approx(5.0, abs=0.1)
+
+
 # -- the real KVLCC2 model test (not in the repository) ------------------------------------------
 def kvlcc2():
     path = shared_path("data", "kvlcc2-roll-decay", "model_test_21337.csv")

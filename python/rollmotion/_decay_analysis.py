@@ -36,7 +36,7 @@ class DecayAnalysis:
         The estimated standard deviation of the measurement noise, per sample (the noise is
         modelled as AR(1): white, or the output of a first-order low-pass sensor).
     sample_step : float
-        The record's (median) sampling step.
+        The record's (median) sampling step; that of the uniform grid when ``resampled``.
     peak_times, peak_values : ndarray
         The extremes after the release, of alternating sign, refined below the sampling step;
         values as measured (offset included).
@@ -61,6 +61,9 @@ class DecayAnalysis:
         (the local quartic fit averages it over a third of a period in a noisy record, a sixth
         otherwise), of the peaks' scatter from one to the next, and of their scatter about a
         smooth decay law (a cubic in the peak number: a beat with another mode shows there).
+    resampled : bool
+        True when the record was not uniformly sampled and was interpolated onto a uniform grid
+        of its mean step (``sample_step``) by a cubic spline before the analysis.
     damping_ratio_error, damped_period_error : float
         Standard errors of ``damping_ratio`` and ``damped_period`` (s) from the errors of the
         peaks, taken as independent: what noise and such slow wander leave in the means, not
@@ -92,6 +95,7 @@ class DecayAnalysis:
     peak_error: float = 0.0
     damping_ratio_error: float = 0.0
     damped_period_error: float = 0.0
+    resampled: bool = False
 
     @property
     def natural_frequency(self) -> float:

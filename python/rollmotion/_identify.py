@@ -45,7 +45,14 @@ from ._covariance import hac_covariance
 from ._decay_fit import DecayFit, check_damping
 from ._peaks import correlation_time
 from ._validation import finite_float, positive_int
-from .decay import DecayAnalysis, analyze_record, as_record, warn_if_not_radians
+from .decay import (
+    DecayAnalysis,
+    analyze_record,
+    as_record,
+    uniform_record,
+    warn_if_not_radians,
+    warn_of_gaps,
+)
 from .errors import ConvergenceError, InvalidArgumentError, NegativeDampingWarning, RangeWarning
 from .models import GzRestoring, Restoring, RollModel
 from .simulate import Status, Trajectory, simulate
@@ -275,8 +282,11 @@ def _fit_record(
         raise InvalidArgumentError(f"x: the record is too short ({t_raw.size} samples)")
     warn_if_not_radians(x_raw, stacklevel=4)
     scale = _check_scale(x_raw)
-    t_grid, x_grid, h, resample_note = _uniform(t_raw, x_raw)
+    t_grid, x_grid, h, resample_note = uniform_record(t_raw, x_raw)
     analysis = analyze_record(t_grid, x_grid, t_start=t_start, min_amplitude=None)
+    if resample_note is not None:
+        warn_of_gaps(t_raw, analysis, stacklevel=4)
+        analysis = dataclasses.replace(analysis, resampled=True)
     first = int(np.searchsorted(t_grid, analysis.t_start - 1e-6 * h))
     last = t_grid.size
     if t_end is not None:
@@ -334,22 +344,6 @@ def _check_table_covers(table: GzRestoring, record: _Record) -> None:
         f"rad ({math.degrees(table.max_angle):.4g} deg), where the moment is unknown (extend "
         "the table to cover the record, or start the fit later with t_start)"
     )
-
-
-def _uniform(t: FloatArray, x: FloatArray) -> tuple[FloatArray, FloatArray, float, str | None]:
-    """The record on a uniform grid: as it is when it already is one (within 1e-6 of a step),
-    otherwise interpolated by a cubic spline onto ``t0 + i·h`` with h the mean step.
-    """
-    h = float(t[-1] - t[0]) / (t.size - 1)
-    grid = t[0] + h * np.arange(t.size)
-    deviation = float(np.max(np.abs(t - grid)))
-    if deviation <= 1e-6 * h:
-        return grid, x, h, None
-    from scipy.interpolate import CubicSpline
-
-    note = (f"the record is not uniformly sampled (times up to {deviation:.3g} s off a grid of "
-            f"{h:.6g} s): interpolated onto that grid by a cubic spline")  # fmt: skip
-    return grid, np.asarray(CubicSpline(t, x)(grid)), h, note
 
 
 # -- the problem ---------------------------------------------------------------------------------

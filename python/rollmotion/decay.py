@@ -28,6 +28,7 @@ peaks (exact for a geometric decay); and the peaks kept down to a floor set by t
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from typing import Any
@@ -114,6 +115,51 @@ def warn_if_not_radians(x: FloatArray, name: str = "x", stacklevel: int = 3) -> 
         )
 
 
+#: Times within this fraction of a step of a uniform grid are a uniformly sampled record.
+UNIFORM_TOLERANCE = 1e-6
+
+
+def uniform_record(
+    t: FloatArray, x: FloatArray
+) -> tuple[FloatArray, FloatArray, float, str | None]:
+    """The record on a uniform grid ``t0 + i·h``, h the mean step: as it is (its own times)
+    when it already is one (within 1e-6 of a step), otherwise interpolated onto it by a cubic
+    spline; with a note saying so (None when not resampled).
+    """
+    h = float(t[-1] - t[0]) / (t.size - 1)
+    grid = t[0] + h * np.arange(t.size)
+    deviation = float(np.max(np.abs(t - grid)))
+    if deviation <= UNIFORM_TOLERANCE * h:
+        return t, x, h, None
+    from scipy.interpolate import CubicSpline
+
+    note = (f"the record is not uniformly sampled (times up to {deviation:.3g} s off a grid of "
+            f"{h:.6g} s): interpolated onto that grid by a cubic spline")  # fmt: skip
+    return grid, np.asarray(CubicSpline(t, x)(grid)), h, note
+
+
+def warn_of_gaps(t: FloatArray, analysis: DecayAnalysis, stacklevel: int = 3) -> None:
+    """A :class:`~rollmotion.RangeWarning` when the raw times ``t`` of a resampled record have
+    a gap after the release longer than T_d/12: coarser there than the analysis accepts, so
+    the spline, not the record, makes the peaks near it.
+    """
+    after = t[np.searchsorted(t, analysis.t_start) :]
+    if after.size < 2:
+        return
+    steps = np.diff(after)
+    i = int(np.argmax(steps))
+    limit = analysis.damped_period / MIN_SAMPLES_PER_PERIOD
+    if steps[i] > limit:
+        warnings.warn(
+            f"t: a gap of {steps[i]:.4g} s in the record after t = {after[i]:.6g} s, longer "
+            f"than T_d/{MIN_SAMPLES_PER_PERIOD} = {limit:.4g} s (T_d = "
+            f"{analysis.damped_period:.4g} s): the record is interpolated through it and the "
+            "peaks near it are the spline's guess",
+            RangeWarning,
+            stacklevel=stacklevel,
+        )
+
+
 # -- the analysis --------------------------------------------------------------------------------
 def analyze(
     t: ArrayLike,
@@ -130,9 +176,9 @@ def analyze(
         Times (s, strictly increasing) and roll angles (rad; any unit works, but angles beyond
         π/2 warn, as a record in degrees read as radians does) of the record; or a single
         pandas Series of angles indexed by time (s, not sample numbers), as
-        ``analyze(series)``. Sampling should be
-        close to uniform (the peak refinement works in samples), with at least 12 samples per
-        period.
+        ``analyze(series)``. At least 12 samples per period; a record that is not uniformly
+        sampled (dropped samples, jittered times) is interpolated by a cubic spline onto a
+        uniform grid of its mean step (``DecayAnalysis.resampled`` then says so).
     t_start : "auto", float or None
         The release (s). "auto" (default) finds it: of the largest swing between successive
         extremes, its first extreme (or the second when that lies farther from the mean), at
@@ -143,7 +189,7 @@ def analyze(
         ignored, and so is everything after the first of them. Default: the largest of five
         times the noise left in a refined peak (``DecayAnalysis.peak_error``), eight times
         the noise left in the smoothed record, and 1e-3 of the release amplitude. The peaks
-        also stop at a gap (a half-cycle lost in the noise).
+        also stop at a gap (a half-cycle lost in the noise). Must be >= 0.
 
     Returns
     -------
@@ -161,7 +207,9 @@ def analyze(
     Warns
     -----
     RangeWarning
-        Angles beyond π/2 (not radians of a ship that stays upright).
+        Angles beyond π/2 (not radians of a ship that stays upright). A gap in the times after
+        the release longer than a twelfth of the damped period (the coarsest sampling the
+        analysis takes): the resampled record there is the spline's guess.
 
     Notes
     -----
@@ -181,7 +229,15 @@ def analyze(
     """
     t_all, x_all = as_record(t, x)
     warn_if_not_radians(x_all)
-    return analyze_record(t_all, x_all, t_start=t_start, min_amplitude=min_amplitude)
+    # The smoothing, the noise model and the peak refinement work in samples: a record with
+    # dropped samples or jittered times is first put on a uniform grid (2 % of samples dropped
+    # put the peaks 0.7 % of a period off, and ζ and T_d 1e-3 off, when analysed as it was).
+    t_grid, x_grid, _, note = uniform_record(t_all, x_all)
+    result = analyze_record(t_grid, x_grid, t_start=t_start, min_amplitude=min_amplitude)
+    if note is None:
+        return result
+    warn_of_gaps(t_all, result, stacklevel=3)
+    return dataclasses.replace(result, resampled=True)
 
 
 def analyze_record(
@@ -195,6 +251,11 @@ def analyze_record(
     signal = Signal.of(x)
     start = _start_index(t, signal, t_start)
     floor = None if min_amplitude is None else finite_float("min_amplitude", min_amplitude)
+    if floor is not None and floor < 0.0:
+        # a negative floor keeps the extremes that lie on the wrong side of the offset: noise
+        raise InvalidArgumentError(
+            f"min_amplitude = {floor}: must be >= 0 (an amplitude, in the record's unit)"
+        )
     peaks = peaks_after(t, signal, start, floor, auto=t_start == "auto")
     return _summarise(t, signal, start, peaks)
 
@@ -272,7 +333,7 @@ def _mean_errors(
     )
 
 
-def find_release(t: ArrayLike, x: ArrayLike) -> int:
+def find_release(t: ArrayLike, x: ArrayLike | None = None) -> int:
     """The index of the release in a decay record: of the largest swing between successive
     extremes of the smoothed record, its first extreme (or its second when that lies farther
     from the level the decay settles to), moved to the end of a hold at that angle.
@@ -281,13 +342,13 @@ def find_release(t: ArrayLike, x: ArrayLike) -> int:
     ----------
     t : array_like
         Times (s), strictly increasing; or a pandas Series indexed by time (then no ``x``).
-    x : array_like
-        Roll angles, in any unit.
+    x : array_like, optional
+        Roll angles, in any unit (omitted when ``t`` is a Series).
 
     Returns
     -------
     int
-        The index of the release in ``t``.
+        The index of the release in ``t`` (its position, for a Series).
 
     Raises
     ------
