@@ -370,3 +370,58 @@ def test_fit_command_warns_of_degrees_and_negative_damping_on_one_line_each(tmp_
     assert "note: negative damping coefficient" in result.stdout
     lines = result.stderr.splitlines()
     assert len(lines) == 1 and "rollmotion: warning: identify: negative damping" in lines[0]
+
+
+# -- review 23: the fit's self-checks -------------------------------------------------------------
+def dop853_decay(coefficients, x0, duration, dt):
+    """A free decay of x'' + d1·x' + d2·|x'|·x' + c1·x + c3·x³ = 0 by scipy's DOP853 (rtol 1e-11),
+    independent of the package's RK4.
+    """
+    from scipy.integrate import solve_ivp
+
+    d1, d2, c1, c3 = (coefficients.get(k, 0.0) for k in ("d1", "d2", "c1", "c3"))
+
+    def rhs(_, y):
+        return [y[1], -(d1 * y[1] + d2 * abs(y[1]) * y[1]) - (c1 * y[0] + c3 * y[0] ** 3)]
+
+    t = np.arange(0.0, duration + dt / 2, dt)
+    run = solve_ivp(rhs, (0.0, t[-1]), [x0, 0.0], method="DOP853", rtol=1e-11, atol=1e-13,
+                    dense_output=True)  # fmt: skip
+    return t, run.sol(t)[0]
+
+
+def test_a_negative_coefficient_within_its_noise_of_zero_is_noted_not_warned():
+    # A pure quadratic damping fitted with d1 and d2: d1 comes out negative in about half the
+    # records, within its standard error of zero; each of those warned before review 23.
+    t, clean = dop853_decay({"d2": 0.1, "c1": 1.0, "c3": -0.4}, 0.3, 80.0, 0.05)
+    negative = 0
+    for seed in range(6):
+        x = clean + 0.003 * np.random.default_rng(seed).standard_normal(t.size)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", rm.NegativeDampingWarning)
+            fit = rm.identify(t, x)
+        d1, error = fit.coefficients["d1"], fit.standard_errors["d1"]
+        assert abs(d1) < 2.5 * error  # the truth, 0, within its noise
+        assert fit.coefficients["d2"] == pytest.approx(0.1, abs=3 * fit.standard_errors["d2"])
+        if d1 < 0:
+            negative += 1
+            assert any("indistinguishable from no such term" in n for n in fit.notes)
+            assert "<- negative damping" in fit.summary()
+    assert negative >= 2  # seeds 1 and 3 (and more): the case the test is about
+
+
+def test_a_fit_that_misses_the_record_warns():
+    # Review 23: a linear damping fitted to a strongly quadratic decay converged with an rms of
+    # 2.8 % of the amplitude, 1e4 times the noise, and said nothing.
+    t, x = dop853_decay({"d1": 0.005, "d2": 0.3, "c1": 1.0}, 0.4, 80.0, 0.05)
+    with pytest.warns(rm.ConvergenceWarning, match=r"misses the record by more than its noise: "
+                      r"rms 0\.011\d* is 2\.\d+ % of the record's amplitude"):  # fmt: skip
+        fit = rm.identify(t, x, damping="linear", restoring="c1")
+    assert any("lacks a term" in note for note in fit.notes)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        right = rm.identify(t, x, damping=("linear", "quadratic"), restoring="c1")
+        assert right.coefficients["d2"] == pytest.approx(0.3, rel=1e-5)
+        # Noise of 10 % of the amplitude: an rms of 19 %, but no more than the noise.
+        noisy = x + 0.04 * np.random.default_rng(0).standard_normal(x.size)
+        rm.identify(t, noisy, damping=("linear", "quadratic"), restoring="c1")

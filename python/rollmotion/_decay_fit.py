@@ -321,6 +321,12 @@ class DampingCheck(NamedTuple):
     checked_up_to: float
     record_range: tuple[float, float]
 
+    @property
+    def gains_energy_in_record(self) -> bool:
+        """Whether ζ_eq(A) < 0 somewhere within the record's cycle amplitudes."""
+        lo, hi = self.record_range
+        return any(a < hi and b > lo for a, b in self.amplitude_ranges)
+
     def message(self, values: dict[str, tuple[float, float]] | None = None) -> str:
         """One sentence for a person: what is negative (with ``values``: name -> (value,
         standard error)) and where the model gains energy.
@@ -333,7 +339,7 @@ class DampingCheck(NamedTuple):
         lo, hi = self.record_range
         if self.amplitude_ranges:
             where = "; ".join(f"{_angle(a)} to {_angle(b)}" for a, b in self.amplitude_ranges)
-            inside = any(a < hi and b > lo for a, b in self.amplitude_ranges)
+            inside = self.gains_energy_in_record
             scope = ("within the record's amplitudes" if inside
                      else "outside the record's amplitudes")  # fmt: skip
             effect = (f"the equivalent linear damping is negative for amplitudes {where} "

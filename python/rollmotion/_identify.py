@@ -53,7 +53,13 @@ from .decay import (
     warn_if_not_radians,
     warn_of_gaps,
 )
-from .errors import ConvergenceError, InvalidArgumentError, NegativeDampingWarning, RangeWarning
+from .errors import (
+    ConvergenceError,
+    ConvergenceWarning,
+    InvalidArgumentError,
+    NegativeDampingWarning,
+    RangeWarning,
+)
 from .models import GzRestoring, Restoring, RollModel
 from .simulate import Status, Trajectory, simulate
 
@@ -70,6 +76,9 @@ RESTORING_TERMS = {"c1": "c1", "c3": "c3", "c5": "c5"}
 MAX_PHASE_STEP = 0.1
 #: A fit whose rms exceeds this fraction of the release amplitude has not found the decay.
 MAX_RELATIVE_RMS = 0.25
+#: A negative damping coefficient is warned of when it is below -2 standard errors (or the model
+#: gains energy within the record's amplitudes); nearer zero it is only noted.
+NEGATIVE_SIGNIFICANCE = 2.0
 #: The excursions (rad) a fit accepts. The fit itself is scale-free (module doc), but the
 #: coefficients of a record of scale S go as 1/S (d2), 1/S² (d3, c3) and 1/S⁴ (c5): beyond
 #: these bounds they leave floating point, and no roll decay comes near them.
@@ -137,9 +146,15 @@ def identify(
     -----
     RangeWarning
         Angles beyond π/2: not radians of a ship that stays upright (degrees read as radians?).
+        A gap in a resampled record longer than a twelfth of the damped period.
+    ConvergenceWarning
+        The fit converged but misses the record: an rms above 2 % of the record's amplitude and
+        above five times its noise (a model that lacks a term); also in ``DecayFit.notes``.
     NegativeDampingWarning
-        A fitted damping coefficient is negative; the message says over which amplitudes the
-        model produces energy (also in ``DecayFit.notes`` and ``summary()``).
+        A fitted damping coefficient is negative by more than two standard errors, or the
+        fitted model gains energy within the record's amplitudes; the message says over which
+        amplitudes the model produces energy. Every negative coefficient, significant or not,
+        is said in ``DecayFit.notes`` and ``summary()``.
 
     Notes
     -----
@@ -536,6 +551,30 @@ def record_amplitude(analysis: DecayAnalysis) -> float:
     return max(abs(analysis.x_release), largest)
 
 
+#: A fit whose rms exceeds this fraction of the record's amplitude, and MISFIT_NOISE times the
+#: noise the analysis found, misses the record visibly: its model lacks a term.
+MISFIT_FRACTION = 0.02
+MISFIT_NOISE = 5.0
+
+
+def _misfit(rms: float, analysis: DecayAnalysis, correlation: float) -> str | None:
+    """What to say of a fit that converged but misses the record by much more than its noise
+    (a linear damping fitted to a quadratic decay: 3 % of the amplitude, 1e4 times the noise),
+    or None.
+    """
+    amplitude = record_amplitude(analysis)
+    if rms <= MISFIT_FRACTION * amplitude or rms <= MISFIT_NOISE * analysis.noise:
+        return None
+    return (
+        f"the fitted decay misses the record by more than its noise: rms {rms:.3g} is "
+        f"{100 * rms / amplitude:.3g} % of the record's amplitude and "
+        f"{rms / max(analysis.noise, 1e-300):.3g} times the noise of the record "
+        f"({analysis.noise:.3g}), the residuals correlated over {correlation:.2g} s: the model "
+        "lacks a term (compare fits with other damping and restoring terms), or the record is "
+        "not a free decay from t_start"
+    )
+
+
 # -- the result ----------------------------------------------------------------------------------
 def _result(record: _Record, problem: _Problem, solution: Any) -> DecayFit:
     """The :class:`DecayFit` in the record's own units, with its HAC standard errors and a
@@ -554,12 +593,25 @@ def _result(record: _Record, problem: _Problem, solution: Any) -> DecayFit:
     check = check_damping(model, (float(np.min(amplitudes)), float(np.max(amplitudes))))
     if check is not None:
         every = model.coefficients()
-        message = check.message({n: (every[n], float(errors[names.index(n)]))
-                                 for n in check.negative})  # fmt: skip
+        values = {n: (every[n], float(errors[names.index(n)])) for n in check.negative}
+        message = check.message(values)
+        # A coefficient within its noise of zero (a pure quadratic damping fitted with d1 gives
+        # d1 < 0 in half the records) is said in the notes, not warned of, unless the model
+        # then gains energy within the record's own amplitudes.
+        significant = any(v < -NEGATIVE_SIGNIFICANCE * e for v, e in values.values())
+        if not significant:
+            message += (f" (within {NEGATIVE_SIGNIFICANCE:g} standard errors of zero: "
+                        "indistinguishable from no such term)")  # fmt: skip
         notes.append(message)
-        warnings.warn(f"identify: {message}", NegativeDampingWarning, stacklevel=3)
+        if significant or check.gains_energy_in_record:
+            warnings.warn(f"identify: {message}", NegativeDampingWarning, stacklevel=3)
     h = record.h
     residual = record.scale * solution.fun
+    correlation = h * correlation_time(solution.fun, solution.fun.size // 4)
+    misfit = _misfit(float(np.sqrt(np.mean(residual**2))), analysis, correlation)
+    if misfit is not None:
+        notes.append(misfit)
+        warnings.warn(f"identify: {misfit}", ConvergenceWarning, stacklevel=3)
     return DecayFit(
         model=model,
         x0=float(p[0]),
@@ -585,7 +637,7 @@ def _result(record: _Record, problem: _Problem, solution: Any) -> DecayFit:
         notes=tuple(notes),
         substeps=problem.substeps,
         covariance=matrix,
-        residual_correlation_time=h * correlation_time(solution.fun, solution.fun.size // 4),
+        residual_correlation_time=correlation,
         hac_bandwidth=covariance.bandwidth,
         damping_check=check,
     )
