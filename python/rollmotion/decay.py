@@ -124,8 +124,11 @@ def uniform_record(
 ) -> tuple[FloatArray, FloatArray, float, str | None]:
     """The record on a uniform grid ``t0 + i·h``, h the mean step: as it is (its own times)
     when it already is one (within 1e-6 of a step), otherwise interpolated onto it by a cubic
-    spline; with a note saying so (None when not resampled).
+    spline; with a note saying so (None when not resampled). A record of fewer than two
+    samples is returned as it is (its length is refused downstream, by name).
     """
+    if t.size < 2:
+        return t, x, 0.0, None
     h = float(t[-1] - t[0]) / (t.size - 1)
     grid = t[0] + h * np.arange(t.size)
     deviation = float(np.max(np.abs(t - grid)))
