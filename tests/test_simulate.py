@@ -258,3 +258,40 @@ def test_a_start_beyond_the_gz_table_warns_and_ends_out_of_range_as_in_a_sweep()
         # a capsize angle below x0 wins, as in the sweep
         first = rm.simulate(model, 0.6, 0.0, t_end=10.0, dt=0.01, capsize_angle=0.4)
         assert first.status is rm.Status.CAPSIZED
+
+
+def test_a_step_beyond_rk4_stability_warns_and_the_growth_it_states_is_true() -> None:
+    # review 23: dt = 3 s on x'' + x = 0 (ω0·dt = 3 > 2√2) was a silent, growing answer
+    undamped = rm.RollModel(rm.Damping(), rm.Restoring(c1=1.0))
+    stated = r"^dt = 3\.0 s: a step of 3 s is beyond RK4's stability at upright .* grows 1\.505 "
+    with pytest.warns(rm.RangeWarning, match=stated + r"times a step.*dt < 2\.828 s$"):
+        traj = rm.simulate(undamped, 0.1, 0.0, t_end=30.0, dt=3.0)
+    # RK4's amplification |R(3i)| = |1 - 9/2 + 81/24 + i(3 - 27/6)|: the amplitude after 10 steps
+    growth = abs(complex(1 - 4.5 + 81 / 24, 3 - 4.5))
+    amplitude = math.hypot(traj.x[-1], traj.v[-1])
+    assert amplitude == pytest.approx(0.1 * growth**10, rel=1e-12)  # the exact solution: 0.1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.RangeWarning)
+        rm.simulate(undamped, 0.1, 0.0, t_end=30.0, dt=2.82)  # just inside 2√2 = 2.8284
+    # a dt beyond t_end is one step of t_end: 10 s at ω0 = √0.3 (|λ|·h = 5.48)
+    soft = rm.RollModel(rm.Damping(), rm.Restoring(c1=0.3, c3=-0.1))
+    with pytest.warns(rm.RangeWarning, match=r"^dt = 1e\+300 s: a step of 10 s .*dt < 5\.16"):
+        rm.simulate(soft, 0.1, 0.0, t_end=10.0, dt=1e300)
+    # a stiff linear damping (real λ = -49.98 1/s): RK4's real-axis limit 2.785
+    with pytest.warns(rm.RangeWarning, match=r"λ = -49\.98\+0i .*dt < 0\.05573 s$"):
+        rm.simulate(rm.RollModel(rm.Damping(50.0), rm.Restoring(1.0)), 0.1, 0.0, t_end=1.0,
+                    dt=0.1)  # fmt: skip
+    # the stiffest instant of a Mathieu term: k = c1·(1 + |h|) = 1.5, dt < 2√2/√1.5 = 2.309 s
+    mathieu = rm.RollModel(rm.Damping(), rm.Restoring(1.0), parametric=rm.Parametric(0.5, 0.2))
+    with pytest.warns(rm.RangeWarning, match=r"dt < 2\.309 s$"):
+        rm.simulate(mathieu, 0.1, 0.0, t_end=10.0, dt=2.4)
+
+
+def test_a_wave_frequency_the_step_does_not_resolve_warns() -> None:
+    forced = rm.RollModel(rm.Damping(0.1), rm.Restoring(1.0), rm.Harmonics([0.1, 0.1], [0.5, 40.0]))
+    with pytest.warns(rm.RangeWarning, match=r"^dt = 0\.1 s: .* frequency 40 rad/s .*W·h = 4 > "
+                      r"2\.83.*dt < 0\.07071 s$"):  # fmt: skip
+        rm.simulate(forced, 0.0, 0.0, t_end=1.0, dt=0.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.RangeWarning)
+        rm.simulate(forced, 0.0, 0.0, t_end=1.0, dt=0.07)

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import cmath
 import enum
+import math
 import os
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -14,8 +17,8 @@ from numpy.typing import NDArray
 
 from . import _rollcore
 from ._validation import positive_int, real_number
-from .errors import InvalidArgumentError
-from .models import RollModel
+from .errors import InvalidArgumentError, RangeWarning
+from .models import Harmonic, Harmonics, RollModel
 
 if TYPE_CHECKING:
     import pandas
@@ -258,6 +261,13 @@ def simulate(
         run ends at once, OUT_OF_RANGE at t = 0 with NaN in ``a`` and ``restoring``, as the
         same state does in :func:`rollmotion.sweep` (whose status says it, per trajectory).
         Leaving the table later in the run is told by the status alone.
+
+        A step beyond RK4's stability at upright: λ² + d1·λ + k = 0 (k = R0'(0), with
+        |a|·R1'(0) added for a parametric term) has a root with |R(λ·h)| > 1 where
+        |e^(λ·h)| <= 1, R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 and h = min(dt, t_end), the
+        longest step taken (for an undamped roll: ω0·h > 2√2); or a wave or encounter
+        frequency W with W·h > 2√2, fewer than 2.2 steps a period. The run is then not an
+        approximation of the equation (a small roll grows by |R(λ·h)| every step).
     """
     if not isinstance(model, RollModel):
         raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
@@ -273,6 +283,7 @@ def simulate(
         "max_bytes": positive_int("max_bytes", max_bytes),
     }
     out = _rollcore.simulate(model._core, x0, v0, **kwargs)
+    _check_step(model, kwargs["dt"], kwargs["t_end"])
     if out.status == Status.OUT_OF_RANGE.value and abs(x0) > model.max_angle:
         _warn_outside_the_table(x0, model.max_angle)
     t, x, v, a, restoring, damping = out.rows[:, : out.len]
@@ -289,12 +300,66 @@ def simulate(
     )
 
 
+#: RK4 is stable on the imaginary axis for |λ·h| <= 2√2: |R(iy)|² = 1 - y⁶/72 + y⁸/576.
+RK4_IMAGINARY_LIMIT = 2.0 * math.sqrt(2.0)
+
+
+def _rk4_growth(z: complex) -> float:
+    """|R(z)|, RK4's amplification of y' = λ·y over one step, z = λ·h."""
+    return abs(1 + z * (1 + z * (1 / 2 + z * (1 / 6 + z / 24))))
+
+
+def _check_step(model: RollModel, dt: float, t_end: float) -> None:
+    """The RangeWarning of a step beyond RK4's stability at upright or that does not resolve
+    a wave or encounter frequency (see :func:`simulate`, Warns).
+    """
+    h = min(dt, t_end)  # a dt beyond t_end is one step of t_end
+    if not h > 0:
+        return
+    k = float(model.restoring.stiffness(0.0))
+    p = model.parametric
+    if p is not None:  # the stiffest instant of R0'(0) + a·cos(ωe·t + φe)·R1'(0)
+        r1 = model.restoring if p.restoring is None else p.restoring
+        k += abs(p.amplitude * float(r1.stiffness(0.0)))
+    d1 = model.damping.linear
+    root = cmath.sqrt(d1 * d1 - 4 * k)
+    for lam in ((-d1 + root) / 2, (-d1 - root) / 2):
+        # only a mode that does not grow in the equation itself: RK4 should not make it grow
+        if lam.real <= 0 and _rk4_growth(lam * h) > 1 + 1e-12:
+            low, high = 0.0, h  # the largest stable step, by bisection on |R(λ·h)| = 1
+            for _ in range(60):
+                middle = (low + high) / 2
+                low, high = (middle, high) if _rk4_growth(lam * middle) <= 1 else (low, middle)
+            warnings.warn(
+                f"dt = {dt!r} s: a step of {h:.6g} s is beyond RK4's stability at upright "
+                f"(λ = {lam.real:.4g}{lam.imag:+.4g}i 1/s of λ² + d1·λ + R'(0) = 0, "
+                f"|λ|·h = {abs(lam) * h:.4g}, RK4's limit 2.83 for an undamped roll): a small "
+                f"roll grows {_rk4_growth(lam * h):.4g} times a step, the result is not a "
+                f"solution of the equation; take dt < {low:.4g} s",
+                RangeWarning,
+                stacklevel=3,
+            )
+            return
+    frequencies = [] if model.forcing is None else list(_frequencies(model.forcing))
+    if p is not None:
+        frequencies.append(p.frequency)
+    top = max(frequencies, default=0.0)
+    if top * h > RK4_IMAGINARY_LIMIT:
+        warnings.warn(
+            f"dt = {dt!r} s: a step of {h:.6g} s does not resolve the frequency {top:.6g} rad/s "
+            f"of the wave or encounter (W·h = {top * h:.4g} > 2.83, fewer than 2.2 steps a "
+            f"period): the result is not a solution of the equation; take dt < "
+            f"{RK4_IMAGINARY_LIMIT / top:.4g} s",
+            RangeWarning,
+            stacklevel=3,
+        )
+
+
+def _frequencies(forcing: Harmonic | Harmonics) -> tuple[float, ...]:
+    return (forcing.frequency,) if isinstance(forcing, Harmonic) else forcing.frequency
+
+
 def _warn_outside_the_table(x0: float, last: float) -> None:
-    import math
-    import warnings
-
-    from .errors import RangeWarning
-
     warnings.warn(
         f"x0 = {x0:.6g} rad ({math.degrees(x0):.4g} deg): beyond the GZ table's last angle "
         f"{last:.6g} rad ({math.degrees(last):.4g} deg), where the restoring moment is unknown; "
