@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import pickle
+import warnings
 
 import numpy as np
 import pytest
@@ -153,6 +154,26 @@ def test_to_polynomial_fits_a_quintic_table() -> None:
     assert ship().to_polynomial().max_angle == ship().angle_of_vanishing_stability
 
 
+def test_a_poor_polynomial_fit_warns_with_its_true_error() -> None:
+    # review 23: c1 alone over the whole curve was off by 89 % of the largest moment, silently
+    table = ship()
+    x = np.linspace(0.0, table.angle_of_vanishing_stability, 200_001)
+    peak = float(np.max(np.abs(table.moment(x))))
+    with pytest.warns(rm.ConvergenceWarning, match=r"^to_polynomial: the fit of c1 over \[0, "
+                      r"1\.343\] rad is off the GZ curve by up to 0\.1319 1/s², 89\.2% of its "
+                      r"largest moment 0\.1479 1/s² \(tol = 0\.1\).*add terms"):  # fmt: skip
+        line = table.to_polynomial(terms=("c1",))
+    # the error it states is the sampled one (to 1e-6) and the ratio is against the true peak
+    sampled = float(np.max(np.abs(table.moment(x) - line.restoring.moment(x))))
+    assert sampled <= line.max_error <= sampled * (1 + 1e-6)
+    assert line.max_error / peak == pytest.approx(0.8917, abs=1e-4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        quintic = table.to_polynomial()  # 8.8 % of the peak: within tol = 0.1
+        table.to_polynomial(terms=("c1",), tol=0.95)
+    assert 0.087 < quintic.max_error / peak < 0.089
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
@@ -161,6 +182,9 @@ def test_to_polynomial_fits_a_quintic_table() -> None:
         ({"terms": ("c2",)}, "terms = ('c2',): must be distinct names"),
         ({"terms": ("c1", "c1")}, "terms = ('c1', 'c1')"),
         ({"terms": ()}, "terms = (): must be distinct"),
+        ({"tol": -0.1}, "tol = -0.1: must be finite and >= 0"),
+        ({"tol": math.nan}, "tol = nan: must be finite and >= 0"),
+        ({"tol": True}, "tol = True: must be a real number, not a bool"),
     ],
 )  # fmt: skip
 def test_bad_polynomial_fits_are_refused(kwargs: dict[str, object], message: str) -> None:

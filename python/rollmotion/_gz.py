@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
 from ._validation import float_array, real_number, shown
-from .errors import InvalidArgumentError, RangeWarning
+from .errors import ConvergenceWarning, InvalidArgumentError, RangeWarning
 
 if TYPE_CHECKING:
     from .models import Restoring
@@ -319,6 +319,8 @@ class GzRestoring:
         self,
         max_angle: float | None = None,
         terms: tuple[str, ...] = ("c1", "c3", "c5"),
+        *,
+        tol: float = 0.1,
     ) -> PolynomialFit:
         """The polynomial restoring closest to this curve in least squares over [0, max_angle].
 
@@ -334,6 +336,9 @@ class GzRestoring:
             the first angle, has no default: pass it).
         terms : tuple of str
             Any of "c1", "c3", "c5".
+        tol : float
+            The largest ``max_error`` relative to max |R_gz| over the range before a
+            :class:`~rollmotion.ConvergenceWarning` is issued (0.1: 10 %), >= 0.
 
         Returns
         -------
@@ -345,7 +350,14 @@ class GzRestoring:
         ------
         InvalidArgumentError
             ``max_angle`` out of range (or not given for a curve with no range of stability),
-            or unknown or repeated terms.
+            unknown or repeated terms, or ``tol`` not finite and >= 0.
+
+        Warns
+        -----
+        ConvergenceWarning
+            ``max_error`` beyond ``tol`` times the curve's largest moment on the range: the
+            polynomial is not the curve (a straight line over a whole GZ curve, a quintic over
+            one with several bends), and what is computed with it is not the ship's.
         """
         from .models import Restoring
 
@@ -354,6 +366,9 @@ class GzRestoring:
             raise InvalidArgumentError(
                 f"terms = {terms!r}: must be distinct names among 'c1', 'c3', 'c5'"
             )
+        tolerance = real_number("tol", tol)
+        if not (math.isfinite(tolerance) and tolerance >= 0):
+            raise InvalidArgumentError(f"tol = {shown(tolerance)}: must be finite and >= 0")
         if max_angle is None:
             vanishing = self.angle_of_vanishing_stability
             if vanishing == 0.0:
@@ -382,11 +397,22 @@ class GzRestoring:
         coefficients = {"c1": 0.0, "c3": 0.0, "c5": 0.0}
         coefficients.update(zip(names, solution.tolist()))
         fitted = Restoring(**coefficients)
-        return PolynomialFit(fitted, self._max_error(fitted, edges), top)
+        max_error, peak = self._max_error(fitted, edges)
+        if max_error > tolerance * peak:
+            warnings.warn(
+                f"to_polynomial: the fit of {', '.join(names)} over [0, {top:.4g}] rad is off "
+                f"the GZ curve by up to {max_error:.4g} 1/s², {max_error / peak:.1%} of its "
+                f"largest moment {peak:.4g} 1/s² (tol = {tolerance:g}); c1 = "
+                f"{coefficients['c1']:.4g} 1/s² against the curve's R'(0) = "
+                f"{float(self.stiffness(0.0)):.4g}: add terms or shorten max_angle",
+                ConvergenceWarning,
+                stacklevel=2,
+            )
+        return PolynomialFit(fitted, max_error, top)
 
-    def _max_error(self, fitted: Restoring, edges: FloatArray) -> float:
+    def _max_error(self, fitted: Restoring, edges: FloatArray) -> tuple[float, float]:
         """Max |R_gz − R_poly| on [edges[0], edges[-1]]: 64 samples per interval, the largest
-        refined by a bounded scalar search around it.
+        refined by a bounded scalar search around it; and max |R_gz| on the same samples.
         """
         from scipy.optimize import minimize_scalar
 
@@ -399,6 +425,7 @@ class GzRestoring:
 
         values = error(samples)
         best = float(values.max())
+        peak = float(np.max(np.abs(self.moment(samples))))
         for i in np.argsort(values)[-3:]:
             low, high = samples[max(i - 1, 0)], samples[min(i + 1, samples.size - 1)]
             if high > low:
@@ -406,7 +433,7 @@ class GzRestoring:
                                         bounds=(low, high), method="bounded",
                                         options={"xatol": 1e-12})  # fmt: skip
                 best = max(best, -float(found.fun))
-        return best
+        return best, peak
 
     def __repr__(self) -> str:
         return (
