@@ -106,6 +106,18 @@ BAD_FILES = {
     "typo.toml": "[restoring]\nc1 = 1\n[parametric]\namplitud = 0.1\nfrequency = 1\n" + RUN,
     "lone.toml": "[restoring]\nc1 = 1\n[parametric]\namplitude = 0.1\n" + RUN,
     "ftype.toml": "[restoring]\nc1 = 1\n[[forcing]]\namplitude = 'x'\nfrequency = 1\n" + RUN,
+    # review 23: TOML's nan and inf were refused by a flat name the file does not use ("d1 = nan")
+    "nan.toml": "[damping]\nlinear = nan\n[restoring]\nc1 = 1\n" + RUN,
+    "inf.toml": "[restoring]\nc1 = 1\n[initial]\nx0 = inf\n[run]\nt_end = 2\ndt = 0.1\n",
+    "big.toml": "[restoring]\nc1 = 1" + "0" * 400 + "\n" + RUN,
+    "periods.toml": "[restoring]\ngz_table = 'gz.csv'\nnatural_frequency = 0.5\n"
+    "natural_period = 10\n" + RUN,
+    "units.toml": "[restoring]\ngz_table = 'gz.csv'\nunits = 'degrees'\nnatural_frequency = 0.5\n"
+    + RUN,
+    # a header naming gz twice took the first; a row with a cell more than the header, silently
+    "dup.toml": "[restoring]\ngz_table = 'dup.csv'\nnatural_frequency = 0.5\n" + RUN,
+    "extra.toml": "[restoring]\ngz_table = 'extra.csv'\nnatural_frequency = 0.5\n" + RUN,
+    "empty.toml": "[restoring]\ngz_table = ''\nnatural_frequency = 0.5\n" + RUN,
 }
 
 
@@ -125,12 +137,30 @@ BAD_FILES = {
         ("ftype.toml", [], "[forcing[0]] amplitude = 'x': must be a number"),
         ("gz.toml", ["--c3", "-0.1"], "[restoring] gz_table and c3"),
         ("components.toml", ["--amplitude", "0.1"], "--amplitude: [[forcing]] gives 2 components"),
+        ("nan.toml", [], "--config nan.toml: [damping] linear = nan: must be a finite number"),
+        ("inf.toml", [], "--config inf.toml: [initial] x0 = inf: must be a finite number"),
+        (
+            "big.toml",
+            [],
+            "[restoring] c1 = 1.000000e+400 (an integer of 401 digits): must be a finite number",
+        ),
+        (
+            "periods.toml",
+            [],
+            "[restoring] natural_frequency = 0.5 and natural_period = 10: give one of them",
+        ),
+        ("units.toml", [], "[restoring] gz_table = 'gz.csv': units = 'degrees': must be 'rad'"),
+        ("dup.toml", [], "'dup.csv': column 'gz' appears 2 times in the header (angle, gz, gz)"),
+        ("extra.toml", [], "'extra.csv': line 3: 3 cells, the header has 2"),
+        ("empty.toml", [], "[restoring] gz_table = '': must name a CSV file"),
     ],
 )
 def test_bad_model_files_are_one_clear_line(tmp_path, config, extra, message):
     (tmp_path / "gz.csv").write_text("angle,gz\n0,0\n0.3,0.1\n0.6,0.15\n")
     (tmp_path / "text.csv").write_text("angle,gz\n0,0\n0.3,abc\n0.6,0.15\n")
     (tmp_path / "shifted.csv").write_text("angle,gz\n0,0.1\n0.3,0.1\n0.6,0.15\n")
+    (tmp_path / "dup.csv").write_text("angle,gz,gz\n0,0,0\n0.3,0.1,0.2\n0.6,0.15,0.3\n")
+    (tmp_path / "extra.csv").write_text("angle,gz\n0,0\n0.3,0.1,0.2\n0.6,0.15\n")
     (tmp_path / "gz.toml").write_text(
         "[restoring]\ngz_table = 'gz.csv'\nnatural_frequency = 0.5\n" + RUN
     )

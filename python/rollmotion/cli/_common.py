@@ -5,6 +5,7 @@ grid of initial states.
 from __future__ import annotations
 
 import argparse
+import math
 import re
 from collections.abc import Mapping
 from pathlib import Path
@@ -226,9 +227,26 @@ def _check_scalar(value: Any, spec: type, where: str) -> str | None:
         ok = False
     elif spec is float:
         ok = isinstance(value, (int, float))
+        # TOML writes nan, inf and integers of any size: refused here by the key that holds
+        # them, not later by a flat name ("d1 = nan") the file does not use
+        if ok and not _finite(value):
+            return f"{_key(where)} = {_shown(value)}: must be a finite number"
     else:
         ok = isinstance(value, spec)
     return None if ok else f"{_key(where)} = {value!r}: must be {_KINDS.get(spec, spec)}"
+
+
+def _finite(value: float) -> bool:
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:  # an integer beyond the range of a float
+        return False
+
+
+def _shown(value: Any) -> str:
+    from .._validation import shown
+
+    return shown(value)
 
 
 def _key(where: str) -> str:

@@ -24,7 +24,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from ..errors import RollMotionError
+from ..errors import InvalidArgumentError, RollMotionError
 
 COEFFICIENT_OPTIONS = {
     # option: (TOML table, TOML key, help)
@@ -131,13 +131,23 @@ def _gz_restoring(args: argparse.Namespace, table: dict[str, Any], coefficients:
                          "coefficients, not both")  # fmt: skip
     from ..models import Restoring
 
+    if not table["gz_table"].strip():
+        raise CommandError("[restoring] gz_table = '': must name a CSV file (relative to the "
+                           "TOML file)")  # fmt: skip
     base = Path(args.config).parent if getattr(args, "config", None) else Path()
     path = base / table["gz_table"]
     columns = (table.get("angle_column", "angle"), table.get("gz_column", "gz"))
+    if "natural_frequency" in table and "natural_period" in table:
+        raise CommandError(f"[restoring] natural_frequency = {table['natural_frequency']!r} and "
+                           f"natural_period = {table['natural_period']!r}: give one of them "
+                           "(rad/s, or s), not both")  # fmt: skip
     angle, gz = _read_columns(path, columns)
-    return Restoring.from_gz(angle, gz, natural_frequency=table.get("natural_frequency"),
-                             natural_period=table.get("natural_period"), gm=table.get("gm"),
-                             units=table.get("units", "rad"))  # fmt: skip
+    try:
+        return Restoring.from_gz(angle, gz, natural_frequency=table.get("natural_frequency"),
+                                 natural_period=table.get("natural_period"), gm=table.get("gm"),
+                                 units=table.get("units", "rad"))  # fmt: skip
+    except InvalidArgumentError as err:  # said of the file's [restoring] keys or its table
+        raise CommandError(f"[restoring] gz_table = {str(path)!r}: {err}") from None
 
 
 def csv_rows(path: Path, where: str) -> list[tuple[int, list[str]]]:
@@ -169,8 +179,15 @@ def _read_columns(path: Path, names: tuple[str, str]) -> tuple[list[float], list
         found = ", ".join(header) or "none"
         raise CommandError(f"{where}: no column {absent[0]!r} (columns: {found}; set "
                            "angle_column / gz_column)")  # fmt: skip
+    twice = [name for name in names if header.count(name) > 1]
+    if twice:  # which of the two was meant is not ours to guess
+        raise CommandError(f"{where}: column {twice[0]!r} appears {header.count(twice[0])} "
+                           f"times in the header ({', '.join(header)})")  # fmt: skip
     columns: tuple[list[float], list[float]] = ([], [])
     for line, row in rows[1:]:
+        if len(row) > len(header):  # a cell with no column: a row shifted, or a stray comma
+            raise CommandError(f"{where}: line {line}: {len(row)} cells, the header has "
+                               f"{len(header)}")  # fmt: skip
         for index, name in enumerate(names):
             cell = row[header.index(name)].strip() if header.index(name) < len(row) else ""
             try:
