@@ -75,6 +75,10 @@ def test_units_follow_the_columns():
         ({"units": ["s"]}, r"units = .*: must map"),
         ({"notes": "a note"}, r"notes = 'a note': must be a sequence of str"),
         ({"notes": [1.0]}, r"notes = .*: must be a sequence of str"),
+        # review 23: a bad format was a bare ValueError or TypeError when the table was printed
+        ({"formats": {"t": ".9q"}}, r"^formats\['t'\] = '\.9q': not a format spec of a float"),
+        ({"formats": {"t": 3}}, r"^formats\['t'\] = 3: not a format spec"),
+        ({"formats": [".3f"]}, r"^formats = \['\.3f'\]: must map column names"),
     ],
 )
 def test_bad_units_and_notes_are_refused(kwargs, message):
@@ -99,3 +103,14 @@ def test_a_note_with_any_line_break_stays_in_comment_lines():
     assert all(line.startswith("#") for line in text.splitlines()[1:-1])
     frame = pd.read_csv(io.StringIO(text), comment="#")
     assert frame.shape == (1, 2) and frame["a"][0] == 1.0 and frame["b"][0] == 2.0
+
+
+@pytest.mark.parametrize("name", ["a,b", 'a"b', "#a", "a\nb", ""])
+def test_a_column_name_that_would_break_the_csv_header_is_refused(name, tmp_path):
+    # review 23: "a,b" was written as two header cells over one column of values
+    with pytest.raises(rm.InvalidArgumentError, match=r"^columns: the name .* must be non-empty"):
+        rm.Table("T", {name: [1.0], "c": [2.0]})
+    table = rm.Table("T", {"a b": [1.0], "c": [2.0]}, formats={"c": ".3f"})
+    table.to_csv(tmp_path / "t.csv")
+    assert (tmp_path / "t.csv").read_text().splitlines()[0].split(",") == ["a b", "c"]
+    assert "2.000" in table.to_text()

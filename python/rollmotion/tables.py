@@ -42,9 +42,11 @@ class Table:
     Raises
     ------
     InvalidArgumentError
-        A title that is not a str, column names that are not str, values that are not numbers,
-        columns of different lengths, notes that are not str, or units that are not str or
-        name no column.
+        A title that is not a str, column names that are not str (or are empty, or hold a
+        comma, a quote, '#' or a line break, which would break the CSV header), values that are
+        not numbers, columns of different lengths, formats that are not a format spec of a
+        float, notes that are not str, or units that are not str or name no
+        column.
     """
 
     title: str
@@ -62,6 +64,14 @@ class Table:
             raise InvalidArgumentError(
                 f"columns = {shown(self.columns)}: must map column names (str) to arrays"
             )
+        for name in self.columns:
+            # the CSV header is written as is: a comma, quote, '#' or line break would split or
+            # hide the column when it is read back
+            if not name or any(c in name for c in ',"#\r\n'):
+                raise InvalidArgumentError(
+                    f"columns: the name {name!r} must be non-empty, without a comma, a quote, "
+                    "'#' or a line break (it heads a CSV column)"
+                )
         columns = {
             name: float_array(f"columns[{name!r}]", v, finite=False)
             for name, v in self.columns.items()
@@ -80,6 +90,7 @@ class Table:
                 f"units = {shown(self.units)}: must map column names to units (str)"
             )
         object.__setattr__(self, "units", {n: self.units[n] for n in columns if n in self.units})
+        object.__setattr__(self, "formats", _checked_formats(self.formats))
 
     @classmethod
     def from_columns(
@@ -261,6 +272,28 @@ class Table:
 
     def __str__(self) -> str:
         return self.to_text()
+
+
+def _checked_formats(formats: object) -> dict[str, str]:
+    """``formats`` as a dict of a column's name to a format spec that formats a float."""
+    if not isinstance(formats, Mapping):
+        raise InvalidArgumentError(f"formats = {shown(formats)}: must map column names to "
+                                   "format specs (str)")  # fmt: skip
+    # a format of a column not (yet) there is kept: with_columns may add the column
+    bad = next(((n, spec) for n, spec in formats.items() if not _formats_a_float(spec)), None)
+    if bad is not None:
+        raise InvalidArgumentError(
+            f"formats[{bad[0]!r}] = {shown(bad[1])}: not a format spec of a float (e.g. '.6g')"
+        )
+    return dict(formats)
+
+
+def _formats_a_float(spec: object) -> bool:
+    try:
+        format(1.0, spec)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return False
+    return isinstance(spec, str)
 
 
 def _csv_number(value: float) -> str:
