@@ -340,3 +340,45 @@ def test_the_count_of_scalar_states_does_not_depend_on_the_order_of_params() -> 
         assert second.x_end[j] == one.x[-1]
     # all scalars: one trajectory
     assert len(rm.sweep(SOFT, 0.1, 0.0, t_end=1.0, dt=0.1, params={"d1": 0.1, "d2": 0.2})) == 1
+
+
+# -- a step RK4 does not take (review 23: simulate warned, sweep did not) -------------------------
+def _told(call):
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = call()
+    told = [w for w in caught if issubclass(w.category, rm.RangeWarning)]
+    assert all(w.filename == __file__ for w in told), [w.filename for w in told]
+    return result, [str(w.message) for w in told]
+
+
+def test_a_step_beyond_rk4s_stability_is_warned_of_for_the_stiffest_trajectory():
+    """x'' + c1·x = 0 grows under RK4 for √c1·h > 2√2 (|R(iy)|² = 1 − y⁶/72 + y⁸/576), and an
+    overdamped roll for d1·h beyond 2.785 on the real axis; the sweep is told as simulate is."""
+    free = rm.RollModel(rm.Damping(linear=0.0), rm.Restoring(c1=1.0))
+    x0 = np.full(3, 0.1)
+    r, told = _told(lambda: rm.sweep(free, x0, 0.0, t_end=30.0, dt=3.0))
+    assert len(told) == 1 and "beyond RK4's stability" in told[0]
+    assert r.max_abs_x.max() > 1.0, "the growth the warning names"  # 0.1 rad grew
+    # per trajectory: c1 up to 9 (ω0·h = 3 > 2.83) warns, up to 7.8 (2.79) does not
+    for top, warned in ((9.0, 1), (7.8, 0)):
+        params = {"c1": np.linspace(0.5, top, 3)}
+        _, told = _told(lambda p=params: rm.sweep(free, x0, 0.0, t_end=10.0, dt=1.0, params=p))
+        assert len(told) == warned, (top, told)
+    # an overdamped roll: d1 = 10, k = 1, λ = −9.899 1/s, |λ|·h = 2.97 at h = 0.3 s
+    params = {"d1": np.array([0.1, 1.0, 10.0])}
+    _, told = _told(lambda: rm.sweep(free, x0, 0.0, t_end=3.0, dt=0.3, params=params))
+    assert len(told) == 1 and "λ = -9.899" in told[0], told
+    _, told = _told(lambda: rm.sweep(free, x0, 0.0, t_end=3.0, dt=0.25, params=params))
+    assert told == []
+
+
+def test_a_wave_frequency_the_step_does_not_resolve_is_warned_of():
+    ship = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1.0), rm.Harmonic(0.1, 0.8))
+    params = {"frequency": np.array([0.5, 6.0])}  # 6 rad/s at dt = 0.5 s: W·h = 3 > 2.83
+    _, told = _told(lambda: rm.sweep(ship, np.zeros(2), 0.0, t_end=5.0, dt=0.5, params=params))
+    assert len(told) == 1 and "does not resolve the frequency 6 rad/s" in told[0], told
+    _, told = _told(lambda: rm.sweep(ship, np.zeros(2), 0.0, t_end=5.0, dt=0.4, params=params))
+    assert told == []

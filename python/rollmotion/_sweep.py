@@ -280,6 +280,7 @@ def sweep(
     if sea is not None:
         _check_sea_bytes(sea, n, output_bytes, kwargs)
     x0_arr, v0_arr, param_arrays = _inputs(x0, v0, params, n)
+    _check_step(model, param_arrays, kwargs["dt"], kwargs["t_end"])
     if sea is not None:
         _check_sea_restoring(sea, model, param_arrays)
         _check_sea_record(sea, kwargs["t_end"])
@@ -319,6 +320,38 @@ def _block_size(
         workers = max(1, len(client.scheduler_info().get("workers", {})))
         block = min(block, max(64, -(-n // (4 * workers))))
     return block
+
+
+def _check_step(
+    model: RollModel, params: list[tuple[str, FloatArray]], dt: float, t_end: float
+) -> None:
+    """:func:`rollmotion.simulate`'s RangeWarning of a step beyond RK4's stability at upright,
+    or of a wave or encounter frequency it does not resolve, for the sweep's stiffest
+    trajectory: c1, the frequencies and |parametric_amplitude| of ``params`` at their largest,
+    with d1 at either end (a large d1 has its own limit, |λ|·h <= 2.78 on the real axis).
+    """
+    from .simulate import _check_step as check
+
+    given = {name: a for name, a in params if a.size}
+    if not all(np.isfinite(a).all() for a in given.values()):
+        return  # the core refuses them, by name
+    worst: dict[str, float] = {}
+    for name in ("c1", "frequency", "parametric_frequency"):
+        if name in given:
+            worst[name] = float(given[name].max())
+    if "parametric_amplitude" in given:
+        a = given["parametric_amplitude"]
+        worst["parametric_amplitude"] = float(a[np.argmax(np.abs(a))])
+    ends = [{}] if "d1" not in given else [{"d1": float(given["d1"].min())},
+                                            {"d1": float(given["d1"].max())}]  # fmt: skip
+    for end in ends:
+        values = {**worst, **end}
+        try:
+            stiffest = model.replace(**values) if values else model
+        except InvalidArgumentError:
+            return  # values the model does not take: the core refuses them, by name
+        if check(stiffest, dt, t_end, stacklevel=4):
+            return
 
 
 def _check_values(

@@ -312,13 +312,13 @@ def _rk4_growth(z: complex) -> float:
     return abs(1 + z * (1 + z * (1 / 2 + z * (1 / 6 + z / 24))))
 
 
-def _check_step(model: RollModel, dt: float, t_end: float) -> None:
+def _check_step(model: RollModel, dt: float, t_end: float, *, stacklevel: int = 3) -> bool:
     """The RangeWarning of a step beyond RK4's stability at upright or that does not resolve
-    a wave or encounter frequency (see :func:`simulate`, Warns).
+    a wave or encounter frequency (see :func:`simulate`, Warns); whether it was given.
     """
     h = min(dt, t_end)  # a dt beyond t_end is one step of t_end
     if not h > 0:
-        return
+        return False
     k = float(model.restoring.stiffness(0.0))
     p = model.parametric
     if p is not None:  # the stiffest instant of R0'(0) + a·cos(ωe·t + φe)·R1'(0)
@@ -340,9 +340,9 @@ def _check_step(model: RollModel, dt: float, t_end: float) -> None:
                 f"roll grows {_rk4_growth(lam * h):.4g} times a step, the result is not a "
                 f"solution of the equation; take dt < {low:.4g} s",
                 RangeWarning,
-                stacklevel=3,
+                stacklevel=stacklevel,
             )
-            return
+            return True
     frequencies = [] if model.forcing is None else list(_frequencies(model.forcing))
     if p is not None:
         frequencies.append(p.frequency)
@@ -354,8 +354,10 @@ def _check_step(model: RollModel, dt: float, t_end: float) -> None:
             f"period): the result is not a solution of the equation; take dt < "
             f"{RK4_IMAGINARY_LIMIT / top:.4g} s",
             RangeWarning,
-            stacklevel=3,
+            stacklevel=stacklevel,
         )
+        return True
+    return False
 
 
 def _frequencies(forcing: Harmonic | Harmonics) -> tuple[float, ...]:
