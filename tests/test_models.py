@@ -162,3 +162,34 @@ def test_from_coefficients_refuses_an_incomplete_forcing():
         rm.RollModel.from_coefficients(c1=1.0, amplitude=0.1)  # not a silent heeling moment
     with pytest.raises(rm.InvalidArgumentError, match="amplitude and frequency missing"):
         rm.RollModel.from_coefficients(c1=1.0, phase=0.3)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            lambda d: d["damping"].update(lnear=0.1),
+            r"description\['damping'\]: unknown key 'lnear'",
+        ),
+        (lambda d: d.update(forcings=None), r"description: unknown key 'forcings'"),
+        (lambda d: d.pop("restoring"), r"description: the key 'restoring' is missing"),
+        (
+            lambda d: d["restoring"].pop("c1"),
+            r"description\['restoring'\]: the key 'c1' is missing",
+        ),
+        (lambda d: d["restoring"].update(kind="table"), r"\['kind'\] = 'table': 'polynomial' or"),
+        (lambda d: d["forcing"].pop("phase"), r"description\['forcing'\]: the key 'phase'"),
+        (lambda d: d.update(damping=[0.1]), r"description\['damping'\] = \[0.1\]: must be a dict"),
+        (lambda d: d["parametric"].update(restoring={"c1": 1.0, "c7": 2.0}), r"unknown key 'c7'"),
+    ],
+)
+def test_from_dict_names_a_misspelt_missing_or_unknown_key(change, message):
+    """RollModel.from_dict raised a bare TypeError for a misspelt damping key and KeyError
+    for a missing part (review 23); every fault is now an InvalidArgumentError naming it."""
+    model = rm.RollModel(rm.Damping(0.1), rm.Restoring(1.0, -1.0), rm.Harmonic(0.1, 0.8),
+                         parametric=rm.Parametric(0.2, 1.9))  # fmt: skip
+    d = model.to_dict()
+    assert rm.RollModel.from_dict(d) == model
+    change(d)
+    with pytest.raises(rm.InvalidArgumentError, match=message):
+        rm.RollModel.from_dict(d)

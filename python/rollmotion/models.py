@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Union
 
@@ -634,9 +635,35 @@ def _restoring_description(r: Restoring | GzRestoring) -> dict[str, Any]:
             "natural_frequency": r.natural_frequency, "gm": r.gm}  # fmt: skip
 
 
-def _restoring_from(d: dict[str, Any]) -> Restoring | GzRestoring:
-    if d.get("kind") == "gz":
+def _described(
+    where: str, d: Any, required: tuple[str, ...], optional: tuple[str, ...] = ()
+) -> dict[str, Any]:
+    """``d``, a part of a :meth:`RollModel.to_dict` description, checked to be a mapping with
+    every ``required`` key and no key beyond ``optional`` (a misspelt key would otherwise be
+    a bare TypeError, or be dropped).
+    """
+    if not isinstance(d, Mapping):
+        raise InvalidArgumentError(f"{where} = {shown(d)}: must be a dict (as to_dict writes it)")
+    known = (*required, *optional)
+    unknown = [k for k in d if k not in known]
+    if unknown:
+        raise InvalidArgumentError(
+            f"{where}: unknown key {unknown[0]!r} (its keys are {', '.join(known)})"
+        )
+    missing = [k for k in required if k not in d]
+    if missing:
+        raise InvalidArgumentError(f"{where}: the key {missing[0]!r} is missing")
+    return dict(d)
+
+
+def _restoring_from(d: Any, where: str) -> Restoring | GzRestoring:
+    kind = d.get("kind", "polynomial") if isinstance(d, Mapping) else None
+    if kind == "gz":
+        d = _described(where, d, ("kind", "angle", "gz", "natural_frequency", "gm"))
         return GzRestoring(tuple(d["angle"]), tuple(d["gz"]), d["natural_frequency"], d["gm"])
+    if kind is not None and kind != "polynomial":
+        raise InvalidArgumentError(f"{where}['kind'] = {shown(kind)}: 'polynomial' or 'gz'")
+    d = _described(where, d, ("c1",), ("kind", "c3", "c5"))
     return Restoring(d["c1"], d.get("c3", 0.0), d.get("c5", 0.0))
 
 
@@ -990,20 +1017,28 @@ class RollModel(_Reduced):
         Raises
         ------
         InvalidArgumentError
-            A value that is not valid for its part of the model.
-        KeyError
-            A required part (``damping``, ``restoring``) or field is missing.
+            A value that is not valid for its part of the model; a part that is not a dict, a
+            required part (``damping``, ``restoring``) or field missing, or a key it does not
+            have (named, with the keys it has).
         """
+        top = _described("description", description, ("damping", "restoring"),
+                         ("forcing", "parametric"))  # fmt: skip
         forcing: Harmonic | Harmonics | None = None
-        f = description.get("forcing")
-        if f is not None:
+        if top.get("forcing") is not None:
+            f = _described("description['forcing']", top["forcing"],
+                           ("amplitude", "frequency", "phase"), ("kind",))  # fmt: skip
             forcing = Harmonics(tuple(f["amplitude"]), tuple(f["frequency"]), tuple(f["phase"]))
             if f.get("kind") == "harmonic":
                 forcing = forcing[0]
         parametric = None
-        p = description.get("parametric")
-        if p is not None:
-            r1 = None if p.get("restoring") is None else _restoring_from(p["restoring"])
+        if top.get("parametric") is not None:
+            p = _described("description['parametric']", top["parametric"],
+                           ("amplitude", "frequency", "phase"), ("restoring",))  # fmt: skip
+            r1 = None
+            if p.get("restoring") is not None:
+                r1 = _restoring_from(p["restoring"], "description['parametric']['restoring']")
             parametric = Parametric(p["amplitude"], p["frequency"], p["phase"], r1)
-        return cls(Damping(**description["damping"]), _restoring_from(description["restoring"]),
-                   forcing, parametric)  # fmt: skip
+        damping = _described("description['damping']", top["damping"], (),
+                             ("linear", "quadratic", "cubic", "square"))  # fmt: skip
+        restoring = _restoring_from(top["restoring"], "description['restoring']")
+        return cls(Damping(**damping), restoring, forcing, parametric)
