@@ -114,6 +114,22 @@ def test_a_table_in_degrees_read_as_radians_warns() -> None:
         rm.Restoring.from_gz(np.arange(0, 81, 10.0), gz, natural_period=12.0, gm=1.0)
 
 
+def test_a_table_in_radians_passed_as_degrees_warns_as_the_reverse_does() -> None:
+    """units="deg" took a table in radians (0..1.571, "90°" as 1.571°) and one past 180°
+    without a word, where units="rad" warns of the reverse (review 23)."""
+    gz = [0, 0.18, 0.38, 0.55, 0.60, 0.50, 0.30, 0.05, -0.2]
+    with pytest.warns(rm.RangeWarning, match=r"last angle 1\.396 deg .* below π: is the table "
+                      r"in radians\? Pass units='rad'"):  # fmt: skip
+        rm.Restoring.from_gz(np.deg2rad(np.arange(0, 81, 10.0)), gz, natural_period=12.0,
+                             units="deg")  # fmt: skip
+    with pytest.warns(rm.RangeWarning, match=r"last angle 200 deg .* beyond 180 deg"):
+        rm.Restoring.from_gz(np.linspace(0, 200, 9), gz, natural_period=12.0, units="deg")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.RangeWarning)
+        for last in (3.2, 90.0, 180.0, 181.7):  # degrees a GZ table can end at
+            rm.Restoring.from_gz(np.linspace(0, last, 9), gz, natural_period=12.0, units="deg")
+
+
 @pytest.mark.filterwarnings("error::rollmotion.RangeWarning")
 @pytest.mark.parametrize("last", [math.pi / 2, math.pi, 3.1416, 1.01 * math.pi])
 def test_a_table_in_radians_to_180_degrees_does_not_warn(last: float) -> None:

@@ -88,6 +88,23 @@ def _check_scale(omega: float, gm: float, given: bool, levers: FloatArray, last:
     )
 
 
+def _warn_unlikely_degrees(last: float) -> None:
+    """The RangeWarning of a table in deg whose last angle is beyond 180° (where a GZ curve
+    ends) or within π (a table in radians passed as degrees: 1.571 for 90°).
+    """
+    if last > math.degrees(DEGREES_LIMIT):
+        why = "beyond 180 deg, where a GZ curve ends"
+    elif last <= DEGREES_LIMIT:
+        why = "below π: is the table in radians? Pass units='rad'"
+    else:
+        return
+    warnings.warn(
+        f"angle: the table's last angle {last:.4g} deg (units='deg') is {why}",
+        RangeWarning,
+        stacklevel=4,
+    )
+
+
 def _warn_degrees(last: float, slope_gm: float | None) -> None:
     """The RangeWarning of a table in rad whose last angle is beyond π (from_table)."""
     gm = "" if slope_gm is None else (
@@ -183,7 +200,9 @@ class GzRestoring:
         -----
         RangeWarning
             With ``units="rad"``, a last angle beyond π (by more than 1 %): a table in degrees
-            read as radians (pass ``units="deg"``).
+            read as radians (pass ``units="deg"``). With ``units="deg"``, a last angle beyond
+            180° (by more than 1 %), or below 3.17° (π·1.01: a table in radians passed as
+            degrees).
         """
         if units not in ("rad", "deg"):
             raise InvalidArgumentError(f"units = {units!r}: must be 'rad' or 'deg'")
@@ -209,6 +228,8 @@ class GzRestoring:
         _check_scale(omega, core.gm, given is not None, levers, float(angles[-1]))
         if units == "rad" and angles[-1] > DEGREES_LIMIT:
             _warn_degrees(float(angles[-1]), None if given is not None else core.gm)
+        if units == "deg":
+            _warn_unlikely_degrees(float(np.rad2deg(angles[-1])))
         return cls(tuple(angles.tolist()), tuple(levers.tolist()), omega, core.gm)
 
     # -- moments -------------------------------------------------------------------------------
