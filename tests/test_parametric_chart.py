@@ -6,6 +6,7 @@ bad input."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -302,3 +303,23 @@ def test_bad_model() -> None:
         rm.stability_chart("ship", [2.0], [0.1])  # type: ignore[arg-type]
     with pytest.raises(rm.InvalidArgumentError, match=r"R0'\(0\) = -1.0: must be > 0"):
         rm.stability_chart(rm.RollModel(restoring=rm.Restoring(c1=-1.0)), [2.0], [0.1])
+
+
+def test_a_tongue_between_two_stable_columns_is_warned_of() -> None:
+    # ζ = 0.01, r from 0.3 in steps of 0.1: at h = 1 the 4th tongue (r = 0.426..0.481) and the
+    # 5th (0.344..0.379) fall between columns that are both stable; the chart showed nothing
+    model = rm.RollModel(rm.Damping(linear=2 * 0.01 * 0.6), rm.Restoring(c1=K0))
+    ratio, h = np.linspace(0.3, 3.0, 28), np.linspace(0.0, 1.0, 11)
+    with pytest.warns(rm.ConvergenceWarning, match=r"neighbouring columns .* r = 0\.3\.\.0\.4 "
+                      r"\(max\|μ\| = 1\.9\d* at 0\.3\d*\); r = 0\.4\.\.0\.5 \(max\|μ\| = "
+                      r"2\.0\d* at 0\.4\d*\) \(refine frequency_ratio there\)"):  # fmt: skip
+        chart = rm.stability_chart(model, ratio, h)
+    assert chart.unstable[-1, 0] and not chart.unstable[:, 1:3].any()  # 0.3: the 6th tongue
+    # DOP853: upright is unstable between the columns r = 0.4 and 0.5 (|μ| = 2.05 at 0.455)
+    m = dop853_monodromy(0.012, K0, 1.0, 0.455 * 0.6, 0.0)
+    assert max(abs(np.linalg.eigvals(m))) == pytest.approx(2.05, abs=0.01)
+    # ten times finer, every tongue has a column: no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.ConvergenceWarning)
+        fine = rm.stability_chart(model, np.linspace(0.3, 3.0, 271), h)
+    assert fine.unstable[-1, (fine.frequency_ratio > 0.42) & (fine.frequency_ratio < 0.49)].any()

@@ -544,7 +544,10 @@ def stability_chart(
     Warns
     -----
     ConvergenceWarning
-        ``steps_per_period`` too few for an error estimate below 1e-6.
+        ``steps_per_period`` too few for an error estimate below 1e-6; or a tongue the grid's
+        columns miss: at the top amplitude, upright unstable at some of 7 ratios probed between
+        two neighbouring columns, in a run that reaches neither column's unstable cell (the
+        n-th tongue is O(a^n) wide, so a coarse ratio grid can step over a high one entirely).
 
     Examples
     --------
@@ -595,8 +598,74 @@ def stability_chart(
         mult = _multipliers(tr, det)
     overflow = ~np.isfinite(monodromy).all(axis=(-2, -1)) | ~np.isfinite(mult).all(axis=-1)
     mult[overflow] = (np.inf, np.nan)
-    return StabilityChart(ratio, amp, mult, monodromy, steps, float(errors.max()),
-                          lin.natural_frequency, lin.d1, lin.k1_per_amplitude, lin)  # fmt: skip
+    chart = StabilityChart(ratio, amp, mult, monodromy, steps, float(errors.max()),
+                           lin.natural_frequency, lin.d1, lin.k1_per_amplitude, lin)  # fmt: skip
+    _warn_missed_tongues(chart)
+    return chart
+
+
+#: Ratios probed inside each interval of the ratio grid, at the top amplitude, for a tongue
+#: that falls between two columns (the n-th tongue is O(a^n) wide).
+_PROBES = 8
+
+
+def _warn_missed_tongues(chart: StabilityChart) -> None:
+    """A ConvergenceWarning where the top row of the chart is unstable at ratios between two
+    neighbouring columns, in a run of ratios that reaches neither column's own unstable cell: a
+    tongue (widest at the top amplitude) that the grid's columns miss, absent from the chart
+    (r = 0.3..3 in steps of 0.1, h <= 1, ζ = 0.01: the 4th and 5th tongues, |μ| = 2.05 and
+    1.99, between columns).
+    """
+    ratio, top = chart.frequency_ratio, float(chart.amplitude[-1])
+    if ratio.size < 2 or top <= 0.0 or chart.damping < 0:
+        return
+    fraction = np.arange(1, _PROBES) / _PROBES
+    probe = ratio[:-1, None] + np.diff(ratio)[:, None] * fraction  # (intervals, probes)
+    largest = np.zeros(probe.shape)
+    margin = np.full(probe.shape, -np.inf)
+    # the left column's steps: RK4's error only falls with the ratio (θ ∝ 1/r)
+    levels = chart.steps_per_period[:-1]
+    for n in np.unique(levels):
+        rows = np.flatnonzero(levels == n)
+        cells = probe[rows].ravel()
+        _, tr, det = _Monodromies(chart._lin, int(n)).trace_det(cells, np.full(cells.size, top))
+        period = 2.0 * math.pi / (cells * chart.natural_frequency)
+        with np.errstate(all="ignore"):
+            margin[rows] = _margin(tr, np.exp(-chart.damping * period)).reshape(rows.size, -1)
+            largest[rows] = np.abs(_multipliers(tr, det)[:, 0]).reshape(rows.size, -1)
+    column = chart.unstable[-1]
+    missed: list[tuple[int, NDArray[np.bool_]]] = []
+    for j in np.flatnonzero((margin > 0).any(axis=1)):
+        # the probes' unstable runs; a run touching an unstable column is that column's tongue
+        flags = margin[j] > 0
+        alone = flags.copy()
+        if column[j]:  # the run from the left column on
+            alone[: _run_length(flags)] = False
+        if column[j + 1]:
+            alone[flags.size - _run_length(flags[::-1]) :] = False
+        if alone.any():
+            missed.append((int(j), alone))
+    if not missed:
+        return
+    named = []
+    for i, lone in missed[:5]:
+        k = int(np.argmax(np.where(lone, largest[i], -1.0)))
+        named.append(f"r = {ratio[i]:.6g}..{ratio[i + 1]:.6g} (max|μ| = {largest[i, k]:.4g} at "
+                     f"{probe[i, k]:.6g})")  # fmt: skip
+    more = f"; and {len(missed) - 5} more" if len(missed) > 5 else ""
+    warnings.warn(
+        f"stability_chart: at the top amplitude a = {top:g} upright is unstable between "
+        "neighbouring columns of frequency_ratio, in a tongue narrower than the grid's step "
+        f"that the chart misses: {'; '.join(named)}{more} (refine frequency_ratio there)",
+        ConvergenceWarning,
+        stacklevel=3,
+    )
+
+
+def _run_length(flags: NDArray[np.bool_]) -> int:
+    """The number of leading True values of ``flags``."""
+    false = np.flatnonzero(~flags)
+    return int(false[0]) if false.size else int(flags.size)
 
 
 def _quantised(steps: int) -> int:
