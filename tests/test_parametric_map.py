@@ -176,6 +176,7 @@ def test_tables_and_plot(tmp_path) -> None:
         ({"t_end": math.inf}, r"t_end = inf: the duration must be finite and >= 0"),
         ({"dt": 0.0}, "dt = 0.0: must be finite and > 0"),
         ({"capsize_angle": math.nan}, "capsize_angle"),
+        ({"x0": []}, r"^x0: must hold at least one initial angle$"),  # was named as v0's fault
     ],
 )
 def test_bad_input_is_named(kwargs: dict, match: str) -> None:

@@ -715,9 +715,9 @@ def parametric_roll(
     Raises
     ------
     InvalidArgumentError
-        Not a RollModel, R0'(0) <= 0, a bad grid, disturbances of different lengths, a bad run
-        (``t_end``, ``dt``, ``settle``, also once rounded to a multiple of ``dt``), a bad
-        ``capsize_angle``, or ``steady_rtol`` <= 0.
+        Not a RollModel, R0'(0) <= 0, a bad grid, no disturbance or disturbances of different
+        lengths, a bad run (``t_end``, ``dt``, ``settle``, also once rounded to a multiple of
+        ``dt``), a bad ``capsize_angle``, or ``steady_rtol`` <= 0.
 
     Warns
     -----
@@ -744,6 +744,8 @@ def parametric_roll(
     amp = _grid("amplitude", amplitude, low=0.0, strict=False)
     scalar = np.ndim(x0) == 0
     x0s = float_array("x0", x0)
+    if x0s.size == 0:  # else named as v0's fault ("must have one per x0 (0)")
+        raise InvalidArgumentError("x0: must hold at least one initial angle")
     v0s = float_array("v0", v0)
     if v0s.size == 1 and x0s.size > 1:
         v0s = np.full(x0s.size, float(v0s[0]))
