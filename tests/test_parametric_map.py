@@ -603,3 +603,44 @@ def test_a_roll_lingering_by_the_ghost_of_a_fold_is_not_steady() -> None:
     m = rm.parametric_roll(ship, [2.204], [0.15], x0=start[0], v0=start[1], t_end=300.0, dt=0.1,
                            settle=100.0)  # fmt: skip
     assert m.steady[0, 0]
+
+
+def test_runs_that_leave_the_gz_table_are_warned_of_counted_and_drawn(tmp_path) -> None:
+    # GZ = x·(1 - (x/60°)²) m to 70°, GM 1 m, Tn 14 s; at r = 1.8, a = 0.6 the roll passes the
+    # table's 70° at t = 62.6 s (DOP853 below); the map said "0 capsized" and drew a blank cell
+    from scipy.integrate import solve_ivp
+    from scipy.interpolate import PchipInterpolator
+
+    deg = np.arange(0, 71, 5.0)
+    x = np.radians(deg)
+    gz = x * (1 - (x / math.radians(60)) ** 2)
+    wn = 2 * math.pi / 14
+    ship = rm.RollModel(
+        rm.Damping(linear=0.01, quadratic=0.1),
+        rm.Restoring.from_gz(deg, gz, natural_frequency=wn, gm=1.0, units="deg"),
+    )
+    with pytest.warns(rm.RangeWarning, match=r"1 of 2 runs left the GZ table's range at 1\.222 "
+                      r"rad \(70 deg\), short of any capsize_angle \(r = 1\.8, a = 0\.6, x0 = "
+                      r"0\.05 rad\): no amplitude"):  # fmt: skip
+        m = rm.parametric_roll(ship, [1.8, 2.0], [0.6], x0=0.05, t_end=600.0, dt=0.05,
+                               settle=400.0)  # fmt: skip
+    assert m.status.tolist() == [[3, 0]] and m.out_of_range.tolist() == [[True, False]]
+    assert math.isnan(m.steady_amplitude[0, 0]) and not m.capsized.any()
+    assert "0 capsized, 1 left the GZ table" in repr(m)
+    odd = PchipInterpolator(np.concatenate([-x[:0:-1], x]), np.concatenate([-gz[:0:-1], gz]))
+    we = 1.8 * wn
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        r0 = wn**2 * float(odd(np.clip(y[0], -x[-1], x[-1])))
+        return [y[1], -0.01 * y[1] - 0.1 * abs(y[1]) * y[1] - r0 * (1 + 0.6 * math.cos(we * t))]
+
+    def beyond(t: float, y: np.ndarray) -> float:
+        return abs(y[0]) - x[-1]
+
+    beyond.terminal = True  # type: ignore[attr-defined]
+    run = solve_ivp(rhs, (0, 600), [0.05, 0.0], method="DOP853", rtol=1e-11, atol=1e-13,
+                    events=beyond)  # fmt: skip
+    assert run.status == 1 and 60 < run.t_events[0][0] < 65  # 62.6 s
+    pytest.importorskip("matplotlib")
+    figure = m.plot(tmp_path / "map.png")
+    assert "left the GZ table or overflowed: grey" in figure.axes[0].get_title()

@@ -129,6 +129,20 @@ class ParametricRollMap:
         return np.asarray(self.status == _CAPSIZED)
 
     @property
+    def non_finite(self) -> NDArray[np.bool_]:
+        """Cells whose run overflowed (a softening polynomial past its vanishing angle without
+        ``capsize_angle``): no amplitude.
+        """
+        return np.asarray(self.status == _NON_FINITE)
+
+    @property
+    def out_of_range(self) -> NDArray[np.bool_]:
+        """Cells whose run left the GZ table's angles short of any ``capsize_angle``: no
+        amplitude, not counted as capsized.
+        """
+        return np.asarray(self.status == _OUT_OF_RANGE)
+
+    @property
     def steady_amplitude_deg(self) -> FloatArray:
         """``steady_amplitude`` (rad) in degrees."""
         return np.asarray(np.degrees(self.steady_amplitude))
@@ -211,9 +225,12 @@ class ParametricRollMap:
         return draw(self, path, chart=chart, units=units)
 
     def __repr__(self) -> str:
+        # the runs that stopped otherwise than by capsizing: "0 capsized" alone hid them
+        stopped = [f", {n} {what}" for n, what in ((int(self.non_finite.sum()), "non-finite"),
+                   (int(self.out_of_range.sum()), "left the GZ table")) if n]  # fmt: skip
         return (f"ParametricRollMap({self.x0.size} disturbances x {self.amplitude.size} "
                 f"amplitudes x {self.frequency_ratio.size} ratios, "
-                f"{int(self.capsized.sum())} capsized, "
+                f"{int(self.capsized.sum())} capsized{''.join(stopped)}, "
                 f"{int((~self.steady & (self.status == 0)).sum())} not settled)")  # fmt: skip
 
 
@@ -461,6 +478,30 @@ class _Check:
             message = "; also ".join(parts)
             warnings.warn(f"parametric_roll: {message} (see ParametricRollMap.steady)",
                           ConvergenceWarning, stacklevel=3)  # fmt: skip
+
+
+def _warn_out_of_range(model: RollModel, status: NDArray[np.uint8],
+                       cells: tuple[FloatArray, FloatArray, FloatArray]) -> None:  # fmt: skip
+    """A RangeWarning naming the runs that left the GZ table (as :func:`rollmotion.response_sweep`
+    gives): no amplitude (NaN), and not counted as capsized.
+    """
+    from ..errors import RangeWarning
+
+    beyond = np.flatnonzero(status == _OUT_OF_RANGE)
+    if beyond.size == 0:
+        return
+    table = float(model.max_angle)
+    listed = "; ".join(f"r = {cells[0][k]:.4g}, a = {cells[1][k]:.4g}, x0 = {cells[2][k]:.4g} rad"
+                       for k in beyond[:5])  # fmt: skip
+    more = f"; and {beyond.size - 5} more" if beyond.size > 5 else ""
+    warnings.warn(
+        f"parametric_roll: {beyond.size} of {status.size} runs left the GZ table's range at "
+        f"{table:.4g} rad ({math.degrees(table):.4g} deg), short of any capsize_angle ({listed}"
+        f"{more}): no amplitude (NaN), not counted as capsized (see ParametricRollMap."
+        "out_of_range); give a capsize_angle within the table, or extend it",
+        RangeWarning,
+        stacklevel=3,
+    )
 
 
 def _upright_exponents(lin: Linearisation, check: _Check, settled: NDArray[np.bool_],
@@ -721,6 +762,9 @@ def parametric_roll(
 
     Warns
     -----
+    RangeWarning
+        Runs that left the GZ table's range short of any ``capsize_angle`` (their number and
+        the first five): no amplitude, not counted as capsized (``out_of_range``).
     ConvergenceWarning
         Runs that completed but did not pass the steadiness check (their number, the worst
         five with max |x| over both halves; for those that failed only the test against the
@@ -789,6 +833,7 @@ def parametric_roll(
     steady = settled & (check.landau(exponent, own) <= rtol)
     check.warn(completed, settled, steady, exponent, own,
                (r.ravel(), a.ravel(), x0s[d].ravel()))  # fmt: skip
+    _warn_out_of_range(base, status, (r.ravel(), a.ravel(), x0s[d].ravel()))
     amplitude_out = np.where(completed, np.maximum(first, second), np.nan)
     change = np.where(completed, second - first, np.nan)
 

@@ -83,9 +83,9 @@ def stability_chart(chart: StabilityChart, path: str | os.PathLike[str] | None =
 def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | None = None, *,
                     chart: bool = True, units: str = "deg") -> Figure:  # fmt: skip
     """Heat maps of the steady roll amplitude, one panel per initial disturbance, capsized cells
-    in black, cells that did not settle (``ParametricRollMap.steady`` False)
-    marked (still growing: a red cross, still decaying: a white dot), with the boundary of the
-    linear chart's unstable set drawn over them.
+    in black, runs that left the GZ table or overflowed in grey, cells that did not settle
+    (``ParametricRollMap.steady`` False) marked (still growing: a red cross, still decaying: a
+    white dot), with the boundary of the linear chart's unstable set drawn over them.
 
     Parameters
     ----------
@@ -117,6 +117,8 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
         (result.x0.size, result.amplitude.size, result.frequency_ratio.size)
     )
     capsized = result.capsized.reshape(amplitude.shape)
+    # overflowed, or left the GZ table: no amplitude either, but no capsize (blank before)
+    stopped = ((result.status != 0) & ~result.capsized).reshape(amplitude.shape)
     unsettled = (~result.steady & (result.status == 0)).reshape(amplitude.shape)
     growing = unsettled & (result.amplitude_change > 0).reshape(amplitude.shape)
     if units == "deg":
@@ -134,7 +136,12 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
         if capsized[k].any():
             ax.pcolormesh(r, a, np.where(capsized[k], 1.0, np.nan), shading="nearest",
                           cmap="Greys", vmin=0.0, vmax=1.0)  # fmt: skip
+        if stopped[k].any():
+            ax.pcolormesh(r, a, np.where(stopped[k], 0.5, np.nan), shading="nearest",
+                          cmap="Greys", vmin=0.0, vmax=1.0)  # fmt: skip
         notes = ["capsized: black"] if capsized[k].any() else []
+        if stopped[k].any():
+            notes.append("left the GZ table or overflowed: grey")
         marks = []
         for cells, marker, colour, note in (
             (growing[k], "x", "tab:red", "× growing"),
