@@ -323,3 +323,19 @@ def test_a_tongue_between_two_stable_columns_is_warned_of() -> None:
         warnings.simplefilter("error", rm.ConvergenceWarning)
         fine = rm.stability_chart(model, np.linspace(0.3, 3.0, 271), h)
     assert fine.unstable[-1, (fine.frequency_ratio > 0.42) & (fine.frequency_ratio < 0.49)].any()
+
+
+def test_a_grid_of_more_than_2_to_the_26_cells_is_refused_at_once() -> None:
+    # 1e5 x 1e5 cells: a Python loop over the columns (3 s), then numpy's MemoryError for
+    # 298 GiB; with 1e9 columns (the CLI's --ratio 0.5 3 1e9) the loop ran for hours
+    ratio = np.linspace(0.5, 3.0, 100_000)
+    with pytest.raises(rm.InvalidArgumentError, match=r"amplitude x frequency_ratio = 100000 x "
+                       r"100000 = 10000000000 cells: more than 67108864 \(2\^26"):  # fmt: skip
+        rm.stability_chart(undamped(), ratio, np.linspace(0.0, 1.0, 100_000))
+    # one column per ratio is fine: the steps of 1e5 columns in one pass
+    chart = rm.stability_chart(undamped(), ratio, [0.5])
+    assert chart.steps_per_period.shape == (100_000,)
+    # each column's default, rounded up by at most 12.5 % (8 levels per octave)
+    for j in (0, 50_000, 99_999):
+        default = rm.parametric.default_steps_per_period([ratio[j]], 0.5)
+        assert default <= chart.steps_per_period[j] <= 1.125 * default

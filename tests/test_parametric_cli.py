@@ -50,9 +50,14 @@ def test_parametric_writes_the_map_and_the_plot(tmp_path) -> None:
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["chart", "--c1", "0.25", "--ratio", "1", "2", "0"], "N must be an integer >= 1"),
+        (
+            ["chart", "--c1", "0.25", "--ratio", "1", "2", "0"],
+            "N must be an integer from 1 to 67108864",
+        ),
         (["chart", "--c1", "0.25", "--ratio", "2", "1", "3"], "must be strictly increasing"),
         (["chart", "--d1", "0.1"], "--c1 is required"),
+        # 1e9 columns: a loop over them ran for hours
+        (["chart", "--c1", "0.25", "--ratio", "0.5", "3", "1e9"], "N must be an integer from 1"),
         (["parametric", "--c1", "0.25", "--t-end", "10", "--dt", "0"], "dt = 0.0"),
         (
             ["parametric", "--c1", "0.25", "--t-end", "10", "--dt", "0.1", "--settle", "20"],

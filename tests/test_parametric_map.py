@@ -177,10 +177,16 @@ def test_tables_and_plot(tmp_path) -> None:
         ({"dt": 0.0}, "dt = 0.0: must be finite and > 0"),
         ({"capsize_angle": math.nan}, "capsize_angle"),
         ({"x0": []}, r"^x0: must hold at least one initial angle$"),  # was named as v0's fault
+        (
+            {"x0": [0.01, 0.1], "frequency_ratio": np.linspace(1, 3, 6000)},
+            r"x0 x amplitude x frequency_ratio = 2 x 6000 x 6000 = 72000000 runs: more than",
+        ),
     ],
 )
 def test_bad_input_is_named(kwargs: dict, match: str) -> None:
     args = {"frequency_ratio": [1.5, 2.0], "amplitude": [0.1], "t_end": 50.0, "dt": 0.1, **kwargs}
+    if "runs: more than" in match:
+        args["amplitude"] = np.linspace(0, 1, 6000)
     with pytest.raises(rm.InvalidArgumentError, match=match):
         rm.parametric_roll(SHIP, **args)
 

@@ -26,11 +26,15 @@ def grid(args: argparse.Namespace) -> tuple[Any, Any]:
     """The ratio and amplitude arrays of the options."""
     import numpy as np
 
+    from ..parametric._chart import MAX_CELLS
+
     out = []
     for option, (low, high, n) in (("--ratio", args.ratio),
                                    ("--amplitude-range", args.amplitude_range)):  # fmt: skip
-        if n != int(n) or n < 1:
-            raise CommandError(f"{option} {low:g} {high:g} {n:g}: N must be an integer >= 1")
+        if n != int(n) or not 1 <= n <= MAX_CELLS:  # before linspace allocates N values
+            raise CommandError(
+                f"{option} {low:g} {high:g} {n:g}: N must be an integer from 1 to {MAX_CELLS}"
+            )
         out.append(np.linspace(low, high, int(n)))
     return out[0], out[1]
 

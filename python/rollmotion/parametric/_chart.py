@@ -48,6 +48,9 @@ _TARGET = 1e-11
 _MIN_STEPS = 64
 #: The largest frequency ratio ωe/ω0 of a grid (far beyond any tongue of interest).
 MAX_RATIO = 1e3
+#: The most cells (amplitudes x ratios, times disturbances for a map) of one grid: 2^26, about
+#: 10 GiB at the peak (150 B a cell measured for the chart, 145 B a run for the map).
+MAX_CELLS = 1 << 26
 _MAX_STEPS = 1 << 20
 
 
@@ -539,7 +542,8 @@ def stability_chart(
     ------
     InvalidArgumentError
         Not a RollModel, R0'(0) <= 0, an empty, non-finite, non-positive (ratio), negative
-        (amplitude) or unsorted grid, or a bad ``steps_per_period``.
+        (amplitude) or unsorted grid, one of more than 2^26 cells, or a bad
+        ``steps_per_period``.
 
     Warns
     -----
@@ -560,18 +564,28 @@ def stability_chart(
     lin = linearisation(model)
     ratio = _grid("frequency_ratio", frequency_ratio, low=0.0, strict=True, high=MAX_RATIO)
     amp = _grid("amplitude", amplitude, low=0.0, strict=False)
+    if amp.size * ratio.size > MAX_CELLS:  # about 150 B a cell at the peak
+        raise InvalidArgumentError(
+            f"amplitude x frequency_ratio = {amp.size} x {ratio.size} = "
+            f"{amp.size * ratio.size} cells: more than {MAX_CELLS} (2^26, about 10 GiB at the "
+            "peak); split the grid"
+        )
     relative = float(amp[-1]) * abs(lin.k1_per_amplitude / lin.k0)
     damping = abs(lin.d1) / lin.natural_frequency
-    if steps_per_period is None:
-        steps = np.array([_quantised(default_steps_per_period([r], relative, damping))
-                          for r in ratio])  # fmt: skip
+    default_steps_per_period(ratio, relative, damping)  # refuses a grid too stiff for RK4
+    # ln θ of every column at once (a loop over the columns took hours for 1e9 of them)
+    log_theta = _log_theta(1.0, relative, damping) - np.log(ratio)
+    if steps_per_period is None:  # default_steps_per_period of each column, quantised
+        log_steps = (5.0 * log_theta - math.log(120.0 * _TARGET)) / 4.0
+        raw = np.ceil(np.exp(np.minimum(log_steps, math.log(_MAX_STEPS)))).astype(np.int64)
+        raw = np.clip(raw + raw % 2, _MIN_STEPS, _MAX_STEPS)
+        levels, which = np.unique(raw, return_inverse=True)
+        steps = np.array([_quantised(int(n)) for n in levels], dtype=np.int64)[which.ravel()]
     else:
         given = integer("steps_per_period", steps_per_period, low=16, high=_MAX_STEPS)
         if given % 2:
             raise InvalidArgumentError(f"steps_per_period = {given}: must be even")
-        default_steps_per_period(ratio, relative, damping)  # refuses a grid too stiff for RK4
         steps = np.full(ratio.size, given)
-    log_theta = np.array([_log_theta(r, relative, damping) for r in ratio])
     errors = np.exp(np.minimum(5 * log_theta - np.log(120.0 * steps.astype(float) ** 4), 700.0))
     if errors.max() > 1e-6:
         j = int(np.argmax(errors))

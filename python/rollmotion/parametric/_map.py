@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import finite_float, float_array, real_number
 from ..errors import ConvergenceWarning, InvalidArgumentError
 from ..models import Harmonic, Harmonics, Parametric, RollModel
-from ._chart import MAX_RATIO, Linearisation, _csv_text, _grid, upright_exponents
+from ._chart import MAX_CELLS, MAX_RATIO, Linearisation, _csv_text, _grid, upright_exponents
 
 if TYPE_CHECKING:
     import pandas
@@ -757,8 +757,9 @@ def parametric_roll(
     ------
     InvalidArgumentError
         Not a RollModel, R0'(0) <= 0, a bad grid, no disturbance or disturbances of different
-        lengths, a bad run (``t_end``, ``dt``, ``settle``, also once rounded to a multiple of
-        ``dt``), a bad ``capsize_angle``, or ``steady_rtol`` <= 0.
+        lengths, more than 2^26 runs (disturbances x cells), a bad run (``t_end``, ``dt``,
+        ``settle``, also once rounded to a multiple of ``dt``), a bad ``capsize_angle``, or
+        ``steady_rtol`` <= 0.
 
     Warns
     -----
@@ -795,6 +796,12 @@ def parametric_roll(
         v0s = np.full(x0s.size, float(v0s[0]))
     if v0s.size != x0s.size:
         raise InvalidArgumentError(f"v0 has {v0s.size} values: must have one per x0 ({x0s.size})")
+    if x0s.size * amp.size * ratio.size > MAX_CELLS:  # before the grids are laid out
+        raise InvalidArgumentError(
+            f"x0 x amplitude x frequency_ratio = {x0s.size} x {amp.size} x {ratio.size} = "
+            f"{x0s.size * amp.size * ratio.size} runs: more than {MAX_CELLS} (2^26, about "
+            "10 GiB); split the grid"
+        )
     t_end = real_number("t_end", t_end)
     dt = real_number("dt", dt)
     if not (math.isfinite(dt) and dt > 0):
