@@ -48,6 +48,9 @@ _TARGET = 1e-11
 _MIN_STEPS = 64
 #: The largest frequency ratio ωe/ω0 of a grid (far beyond any tongue of interest).
 MAX_RATIO = 1e3
+#: The most cells (amplitudes x ratios, times disturbances for a map) of one grid: 2^26, about
+#: 10 GiB at the peak (150 B a cell measured for the chart, 145 B a run for the map).
+MAX_CELLS = 1 << 26
 _MAX_STEPS = 1 << 20
 
 
@@ -539,12 +542,16 @@ def stability_chart(
     ------
     InvalidArgumentError
         Not a RollModel, R0'(0) <= 0, an empty, non-finite, non-positive (ratio), negative
-        (amplitude) or unsorted grid, or a bad ``steps_per_period``.
+        (amplitude) or unsorted grid, one of more than 2^26 cells, or a bad
+        ``steps_per_period``.
 
     Warns
     -----
     ConvergenceWarning
-        ``steps_per_period`` too few for an error estimate below 1e-6.
+        ``steps_per_period`` too few for an error estimate below 1e-6; or a tongue the grid's
+        columns miss: at the top amplitude, upright unstable at some of 7 ratios probed between
+        two neighbouring columns, in a run that reaches neither column's unstable cell (the
+        n-th tongue is O(a^n) wide, so a coarse ratio grid can step over a high one entirely).
 
     Examples
     --------
@@ -557,18 +564,28 @@ def stability_chart(
     lin = linearisation(model)
     ratio = _grid("frequency_ratio", frequency_ratio, low=0.0, strict=True, high=MAX_RATIO)
     amp = _grid("amplitude", amplitude, low=0.0, strict=False)
+    if amp.size * ratio.size > MAX_CELLS:  # about 150 B a cell at the peak
+        raise InvalidArgumentError(
+            f"amplitude x frequency_ratio = {amp.size} x {ratio.size} = "
+            f"{amp.size * ratio.size} cells: more than {MAX_CELLS} (2^26, about 10 GiB at the "
+            "peak); split the grid"
+        )
     relative = float(amp[-1]) * abs(lin.k1_per_amplitude / lin.k0)
     damping = abs(lin.d1) / lin.natural_frequency
-    if steps_per_period is None:
-        steps = np.array([_quantised(default_steps_per_period([r], relative, damping))
-                          for r in ratio])  # fmt: skip
+    default_steps_per_period(ratio, relative, damping)  # refuses a grid too stiff for RK4
+    # ln θ of every column at once (a loop over the columns took hours for 1e9 of them)
+    log_theta = _log_theta(1.0, relative, damping) - np.log(ratio)
+    if steps_per_period is None:  # default_steps_per_period of each column, quantised
+        log_steps = (5.0 * log_theta - math.log(120.0 * _TARGET)) / 4.0
+        raw = np.ceil(np.exp(np.minimum(log_steps, math.log(_MAX_STEPS)))).astype(np.int64)
+        raw = np.clip(raw + raw % 2, _MIN_STEPS, _MAX_STEPS)
+        levels, which = np.unique(raw, return_inverse=True)
+        steps = np.array([_quantised(int(n)) for n in levels], dtype=np.int64)[which.ravel()]
     else:
         given = integer("steps_per_period", steps_per_period, low=16, high=_MAX_STEPS)
         if given % 2:
             raise InvalidArgumentError(f"steps_per_period = {given}: must be even")
-        default_steps_per_period(ratio, relative, damping)  # refuses a grid too stiff for RK4
         steps = np.full(ratio.size, given)
-    log_theta = np.array([_log_theta(r, relative, damping) for r in ratio])
     errors = np.exp(np.minimum(5 * log_theta - np.log(120.0 * steps.astype(float) ** 4), 700.0))
     if errors.max() > 1e-6:
         j = int(np.argmax(errors))
@@ -595,8 +612,74 @@ def stability_chart(
         mult = _multipliers(tr, det)
     overflow = ~np.isfinite(monodromy).all(axis=(-2, -1)) | ~np.isfinite(mult).all(axis=-1)
     mult[overflow] = (np.inf, np.nan)
-    return StabilityChart(ratio, amp, mult, monodromy, steps, float(errors.max()),
-                          lin.natural_frequency, lin.d1, lin.k1_per_amplitude, lin)  # fmt: skip
+    chart = StabilityChart(ratio, amp, mult, monodromy, steps, float(errors.max()),
+                           lin.natural_frequency, lin.d1, lin.k1_per_amplitude, lin)  # fmt: skip
+    _warn_missed_tongues(chart)
+    return chart
+
+
+#: Ratios probed inside each interval of the ratio grid, at the top amplitude, for a tongue
+#: that falls between two columns (the n-th tongue is O(a^n) wide).
+_PROBES = 8
+
+
+def _warn_missed_tongues(chart: StabilityChart) -> None:
+    """A ConvergenceWarning where the top row of the chart is unstable at ratios between two
+    neighbouring columns, in a run of ratios that reaches neither column's own unstable cell: a
+    tongue (widest at the top amplitude) that the grid's columns miss, absent from the chart
+    (r = 0.3..3 in steps of 0.1, h <= 1, ζ = 0.01: the 4th and 5th tongues, |μ| = 2.05 and
+    1.99, between columns).
+    """
+    ratio, top = chart.frequency_ratio, float(chart.amplitude[-1])
+    if ratio.size < 2 or top <= 0.0 or chart.damping < 0:
+        return
+    fraction = np.arange(1, _PROBES) / _PROBES
+    probe = ratio[:-1, None] + np.diff(ratio)[:, None] * fraction  # (intervals, probes)
+    largest = np.zeros(probe.shape)
+    margin = np.full(probe.shape, -np.inf)
+    # the left column's steps: RK4's error only falls with the ratio (θ ∝ 1/r)
+    levels = chart.steps_per_period[:-1]
+    for n in np.unique(levels):
+        rows = np.flatnonzero(levels == n)
+        cells = probe[rows].ravel()
+        _, tr, det = _Monodromies(chart._lin, int(n)).trace_det(cells, np.full(cells.size, top))
+        period = 2.0 * math.pi / (cells * chart.natural_frequency)
+        with np.errstate(all="ignore"):
+            margin[rows] = _margin(tr, np.exp(-chart.damping * period)).reshape(rows.size, -1)
+            largest[rows] = np.abs(_multipliers(tr, det)[:, 0]).reshape(rows.size, -1)
+    column = chart.unstable[-1]
+    missed: list[tuple[int, NDArray[np.bool_]]] = []
+    for j in np.flatnonzero((margin > 0).any(axis=1)):
+        # the probes' unstable runs; a run touching an unstable column is that column's tongue
+        flags = margin[j] > 0
+        alone = flags.copy()
+        if column[j]:  # the run from the left column on
+            alone[: _run_length(flags)] = False
+        if column[j + 1]:
+            alone[flags.size - _run_length(flags[::-1]) :] = False
+        if alone.any():
+            missed.append((int(j), alone))
+    if not missed:
+        return
+    named = []
+    for i, lone in missed[:5]:
+        k = int(np.argmax(np.where(lone, largest[i], -1.0)))
+        named.append(f"r = {ratio[i]:.6g}..{ratio[i + 1]:.6g} (max|μ| = {largest[i, k]:.4g} at "
+                     f"{probe[i, k]:.6g})")  # fmt: skip
+    more = f"; and {len(missed) - 5} more" if len(missed) > 5 else ""
+    warnings.warn(
+        f"stability_chart: at the top amplitude a = {top:g} upright is unstable between "
+        "neighbouring columns of frequency_ratio, in a tongue narrower than the grid's step "
+        f"that the chart misses: {'; '.join(named)}{more} (refine frequency_ratio there)",
+        ConvergenceWarning,
+        stacklevel=3,
+    )
+
+
+def _run_length(flags: NDArray[np.bool_]) -> int:
+    """The number of leading True values of ``flags``."""
+    false = np.flatnonzero(~flags)
+    return int(false[0]) if false.size else int(flags.size)
 
 
 def _quantised(steps: int) -> int:
