@@ -73,6 +73,21 @@ def test_published_data_is_the_papers_transcription():
             np.testing.assert_array_equal(packaged[name], original[name])
 
 
+def test_published_hpm_errors_are_the_printed_differences():
+    """Table 1's absolute HPM error is |HPM - numerical| of its own row, to the last printed digit
+    (1e-9), once the t = 1.0 row's swapped digits are corrected (printed 0.000019545, 9.1e-8 off).
+    """
+    # review 23: the t = 1.0 misprint was not corrected, nor said anywhere
+    for corrected in (True, False):
+        pub = rm.paper.published_table(1, corrected=corrected)
+        off = np.abs(pub["abs_err_hpm"] - np.abs(pub["hpm"] - pub["numerical"]))
+        assert np.all(off[:-1] < 1e-9)
+        assert (off[-1] < 1e-9) == corrected
+    assert rm.paper.published_table(1, corrected=False)["abs_err_hpm"][-1] == 0.000019545
+    pub2 = rm.paper.published_table(2)
+    np.testing.assert_allclose(pub2["abs_err"], np.abs(pub2["hpm"] - pub2["numerical"]), atol=1e-9)
+
+
 def test_published_cwm_errors_are_reproduced():
     """The paper's CWM error column is |CWM - RK4| to its printed rounding."""
     table = rm.paper.table1()
@@ -119,3 +134,9 @@ def test_figures_label_the_differences_with_their_unit(tmp_path, monkeypatch):
 def test_published_table_corrected_must_be_a_bool(corrected):
     with pytest.raises(rm.InvalidArgumentError, match=r"corrected = .*: must be True or False"):
         rm.paper.published_table(1, corrected=corrected)
+
+
+def test_reference_solution_beyond_its_limit_names_the_time_as_a_number():
+    # review 23: the message read "t[1] = np.float64(20000.0): beyond 10000 s"
+    with pytest.raises(rm.InvalidArgumentError, match=r"^t\[1\] = 20000\.0: beyond 10000 s"):
+        rm.paper.reference_solution(rm.paper.example1(), np.array([0.0, 2e4]))

@@ -175,8 +175,12 @@ def example2(damping: DampingKind = "paper") -> Example:
                    np.round(np.arange(11) * 0.1, 10), 10.0)  # fmt: skip
 
 
-#: Printed values that the errata correct: (table, column, t) -> corrected value.
+#: Printed values that the errata correct: (table, column, t) -> corrected value. Table 1's
+#: t = 1.0 absolute error is printed 0.000019545, with two digits swapped: its own row gives
+#: |0.80972 - 0.809739454| = 0.000019454, as every other row of that column is |HPM - numerical|
+#: to the last digit (not in the ERRATA, which the tables' values do not need).
 PUBLISHED_CORRECTIONS: dict[tuple[int, str, float], float] = {
+    (1, "abs_err_hpm", 1.0): 0.000019454,
     (2, "numerical", 0.6): -0.249683043,
 }
 
@@ -192,7 +196,9 @@ def published_table(
     number : {1, 2}
         The table.
     corrected : bool
-        Apply the errata (Table 2's t = 0.6 row); False gives the columns as printed.
+        Apply the errata (``PUBLISHED_CORRECTIONS``: Table 2's numerical value at t = 0.6
+        and Table 1's absolute HPM error at t = 1.0); False gives the columns as printed.
+        (Table 1's HPM value at t = 0.9, printed "084468", is transcribed 0.84468 in both.)
 
     Returns
     -------
@@ -459,8 +465,8 @@ def reference_solution(example: Example, t: NDArray[np.float64]) -> NDArray[np.f
         raise InvalidArgumentError(f"t = {shown(t)}: must be times >= 0, increasing strictly")
     if times[-1] > MAX_REFERENCE_TIME:
         raise InvalidArgumentError(
-            f"t[{times.size - 1}] = {times[-1]!r}: beyond {MAX_REFERENCE_TIME:g} s, where the "
-            "reference (DOP853 at rtol 1e-13) takes minutes"
+            f"t[{times.size - 1}] = {float(times[-1])!r}: beyond {MAX_REFERENCE_TIME:g} s, "
+            "where the reference (DOP853 at rtol 1e-13) takes minutes"
         )
     if times[-1] == 0.0:
         return np.full(times.size, example.x0)
