@@ -216,3 +216,13 @@ def test_bad_strict_and_t_end_are_named() -> None:
         multistage.error_estimate(-1.0)
     with pytest.raises(InvalidArgumentError, match=r"^t_end = nan"):
         multistage.error_estimate(math.nan)
+
+
+def test_an_overflowing_estimate_is_inf_relative_to_an_overflowing_amplitude() -> None:
+    # review 23: x0 = v0 = 1e308 gave "estimated error inf rad ... (nan of the amplitude inf rad)"
+    model = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=4.0))
+    with pytest.warns(rm.errors.ConvergenceWarning, match=r"\(inf of the amplitude inf rad\)"):
+        series = rm.hpm(model, 1e308, 1e308, order=1)
+        series.x([0.0, 1.0])
+    estimate = series.error_estimate(1.0)
+    assert estimate.relative == math.inf and not estimate.acceptable

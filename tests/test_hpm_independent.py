@@ -104,3 +104,100 @@ def test_physical_damping_converges_with_harmonics() -> None:
     assert errors[2] < 1e-7
     assert errors[0] > errors[1] > errors[2]
     assert errors[1] / errors[2] > 20  # about (301/31)² = 94 for an O(1/K²) truncation
+
+
+def _cascade(model: rm.RollModel, x0: float, v0: float, order: int, t: Array) -> Array:
+    """x0 ... x_(order-1) at ``t`` (one row each), integrated together by DOP853 as the linear
+    equations L[x_k] = -[p^(k-1)] N(x0 + p·x1 + ..., t) that define them, the coefficients of p
+    taken numerically in the right-hand side by truncated power series (no quasi-polynomials).
+    """
+    damping, restoring = model.damping, model.restoring
+    assert isinstance(restoring, rm.Restoring) and damping.quadratic == 0
+    d1, s2, d3 = damping.linear, damping.square, damping.cubic
+    c1, c3, c5 = restoring.c1, restoring.c3, restoring.c5
+    f = model.forcing
+    m, w, ph = (np.zeros(1) if f is None else np.atleast_1d(np.asarray(getattr(f, name), float))
+                for name in ("amplitude", "frequency", "phase"))  # fmt: skip
+    par = model.parametric
+    r1 = None if par is None else (par.restoring or model.restoring)
+
+    def mul(a: Array, b: Array) -> Array:  # the product of two power series in p, truncated
+        return np.array([np.dot(a[: i + 1], b[i::-1]) for i in range(a.size)])
+
+    def rhs(time: float, y: Array) -> Array:
+        x, v = y[0::2], y[1::2]
+        x2 = mul(x, x)
+        x3, v2 = mul(x2, x), mul(v, v)
+        x5 = mul(x3, x2)
+        n = s2 * v2 + d3 * mul(v2, v) + c3 * x3 + c5 * x5
+        if par is not None and isinstance(r1, rm.Restoring):
+            n += par.amplitude * math.cos(par.frequency * time + par.phase) * (
+                r1.c1 * x + r1.c3 * x3 + r1.c5 * x5)  # fmt: skip
+        acc = -d1 * v - c1 * x
+        acc[0] += float(np.sum(m * np.cos(w * time + ph)))
+        acc[1:] -= n[:-1]
+        out = np.empty_like(y)
+        out[0::2], out[1::2] = v, acc
+        return out
+
+    y0 = np.zeros(2 * order)
+    y0[:2] = x0, v0
+    sol = solve_ivp(rhs, (0.0, float(t[-1])), y0, method="DOP853", rtol=1e-13, atol=1e-16,
+                    t_eval=t)  # fmt: skip
+    assert sol.success
+    return np.asarray(sol.y[0::2])
+
+
+HIGH_ORDER_CASES: dict[str, tuple[Callable[[], rm.RollModel], float, float, float]] = {
+    "example1": (lambda: rm.paper.example1().model, 1.0, 0.0, 20.0),
+    "cubic damping": (lambda: _model(0.1, 1.0, d3=0.05, c3=-0.3, c5=0.02), 0.4, 0.2, 15.0),
+    "three components, two of one frequency": (
+        lambda: rm.RollModel(rm.paper.example1().model.damping, rm.paper.example1().model.restoring,
+                             forcing=rm.Harmonics((0.02, 0.03, 0.01), (0.7, 0.7, 1.3),
+                                                  (0.1, -1.0, 2.0))),
+        0.3, 0.1, 20.0),
+    "Mathieu near 2·wd": (
+        lambda: rm.RollModel(rm.paper.example1().model.damping, rm.paper.example1().model.restoring,
+                             parametric=rm.Parametric(0.2, 1.25, 0.3)),
+        0.3, 0.0, 10.0),
+    "separate R1": (
+        lambda: rm.RollModel(rm.paper.example1().model.damping, rm.paper.example1().model.restoring,
+                             parametric=rm.Parametric(0.5, 0.9, 0.0, rm.Restoring(0.1, -0.05))),
+        0.3, 0.0, 10.0),
+    "critically damped, forced": (
+        lambda: _model(2.0, 1.0, c3=0.5, amplitude=0.1, frequency=0.5), 0.5, 0.0, 10.0),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", sorted(HIGH_ORDER_CASES))
+def test_series_to_order_5_equal_the_integrated_cascade(name: str) -> None:
+    """Harmonics of three components (two of one frequency; to x3), the Mathieu term and cubic
+    damping (to x4): the exact series equal the integrated equations within 1e-10 of the
+    largest term.
+    """
+    # review 23: the independent check above stops at x2, without Harmonics or Parametric
+    make, x0, v0, t_end = HIGH_ORDER_CASES[name]
+    model = make()
+    t = np.linspace(0.0, t_end, 201)
+    top = 4 if isinstance(model.forcing, rm.Harmonics) else 5  # its order 5 takes 5 s
+    xs = _cascade(model, x0, v0, top, t)
+    for order in (3, top):
+        series = rm.hpm(model, x0, v0, order=order, rtol=math.inf)
+        # Near 2·wd the Mathieu series holds terms of 7e3 that cancel (1e-11 of rounding).
+        rounding = 1e-14 * float(np.sum(np.abs(series.terms["amplitude"])))
+        err = float(np.max(np.abs(series.x(t) - xs[:order].sum(axis=0))))
+        assert err < 1e-10 * float(np.max(np.abs(xs))) + rounding, f"{name}, {order}: {err:.2e}"
+
+
+@pytest.mark.xfail(strict=True, reason="the core prunes terms below 1e-17 of x0's largest "
+                   "coefficient whatever their power of t, so a secular series loses its high "
+                   "orders (review 23; fix in rollcore hpm/expand.rs)")  # fmt: skip
+def test_secular_series_keep_their_high_orders() -> None:
+    """x'' + x + 0.1·x³ = 0.05·cos t from x = 0.1: x4 grows as t^8 with coefficients of 1e-18
+    and reaches 5e-10 at t = 10 s (5e-5 at 30 s); the core drops them (x4 5e-10 off at 10 s).
+    """
+    model = _model(0.0, 1.0, c3=0.1, amplitude=0.05, frequency=1.0)
+    t = np.linspace(0.0, 10.0, 101)
+    xs = _cascade(model, 0.1, 0.0, 5, t)
+    got = rm.hpm(model, 0.1, 0.0, order=5, rtol=math.inf).x(t)
+    assert float(np.max(np.abs(got - xs.sum(axis=0)))) < 1e-12

@@ -15,7 +15,12 @@ exactly in the Rust core (no symbolic algebra, no quadrature): the square, cubic
 by truncated power series in p, |v|·v by Fourier series in the phase of the sinusoid x0 with
 ``harmonics`` harmonics. ``order`` counts the terms: ``order=2`` is the paper's two-term HPM
 x0 + x1. A multistage series (``stage=h``) restarts every h seconds from the state reached and
-stays accurate over a whole decay.
+stays accurate over a whole decay. Terms whose coefficient is below 1e-17 of x0's largest are
+dropped as they appear, whatever their power of t: where secular terms c·t^m grow (undamped, or
+forced at the natural frequency) a single-stage series loses its high orders after some periods
+(x'' + x + 0.1·x³ = 0.05·cos t from x = 0.1: orders 5 and 6 no better than order 4, 4.9e-5 rad
+over 0-30 s where the full order-6 series is within 3e-7). The error estimate measures the
+series as built, so it shows this; stages avoid it.
 
 The wave moment may have any number of components (:class:`~rollmotion.Harmonics`): they are
 superposed in x0, exactly. The parametric term of :class:`~rollmotion.Parametric` (R1 = R0, the
@@ -250,7 +255,11 @@ class HpmErrorEstimate:
         Where it is reached (s).
     amplitude : float
         The amplitude of the estimated true motion (rad): the largest √(x² + (x'/ω)²),
-        ω = √c1, and at least half the size of the linear solution's terms.
+        ω = √c1, and at least half the size of the linear solution's terms. A linear spring
+        weak against the nonlinear one overstates it by about max|x'|/(ω·max|x|), and ``rtol``
+        with it (c1 = 1e-6, c3 = 1, d1 = 0.1 from x = 0.1, over 10 s: 4.2 rad for a motion of
+        0.1 rad, so that an error of 1.8 % of the motion is not warned of); judge
+        such a series by ``max_error``.
     rounding : float
         The rounding floor included in ``max_error``, 128·ε·Σ|c| over the series' terms (rad).
     t_start, t_end : float
@@ -269,10 +278,13 @@ class HpmErrorEstimate:
 
     @property
     def relative(self) -> float:
-        """``max_error / amplitude`` (0 for a series that is exactly zero)."""
+        """``max_error / amplitude`` (0 for a series that is exactly zero; inf where the error
+        overflows, even when the amplitude does too).
+        """
         if self.max_error == 0:
             return 0.0
-        return self.max_error / self.amplitude if self.amplitude > 0 else math.inf
+        ratio = self.max_error / self.amplitude if self.amplitude > 0 else math.inf
+        return math.inf if math.isnan(ratio) else ratio  # inf / inf
 
     @property
     def acceptable(self) -> bool:
