@@ -52,6 +52,33 @@ def test_closed_forms() -> None:
         paper.closed_form(3)  # type: ignore[arg-type]
 
 
+def test_eq23_is_the_two_term_series_from_x0_042() -> None:
+    """Eq. (23) as printed, (amplitude, decay, frequency, phase) of each group, is the exact
+    two-term series of Example 2 from x(0) = 0.42 to the last printed digit; from Table 2's
+    x(0) = 0.25 its e^(-0.1t) group has another phase (0.2565, not 0.64011).
+    """
+    # review 23: closed_form said Eq. (23)'s phases agree with the series from 0.25
+    printed = [(0.3475, 0.3, 4.999, -1.6108), (0.00116, 0.3, 14.997, -0.09001),
+               (-0.01765, 0.2, 0.0, 0.0), (0.00588, 0.2, 9.998, 3.11492),
+               (0.5689, 0.1, 4.999, 0.64011)]  # fmt: skip
+
+    def terms(x0: float) -> list[tuple[float, ...]]:
+        table = rm.hpm(paper.example2().model, x0, 0.0, order=2).terms_of(0, merged=True)
+        names = ("amplitude", "decay", "frequency", "phase")
+        return list(zip(*(np.asarray(table[name]) for name in names), strict=True))
+
+    def half_unit(value: float) -> float:  # half a unit of the last printed digit
+        text = repr(abs(value))
+        return 0.5 * 10.0 ** -(len(text.split(".")[1]) if "." in text else 0)
+
+    got = terms(0.42)
+    assert len(got) == len(printed)
+    for want, have in zip(printed, got, strict=True):
+        for w, h in zip(want, have, strict=True):
+            assert abs(h - w) <= half_unit(w) + 1e-12, (want, have)
+    assert abs(terms(0.25)[-1][3] - 0.256482) < 1e-6
+
+
 @pytest.mark.parametrize(
     ("example", "kind", "order", "stage", "bound"),
     [

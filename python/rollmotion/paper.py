@@ -398,8 +398,10 @@ def closed_form(number: Literal[1, 2], digits: int = 6) -> str:
     """The corrected closed form of the paper's two-term HPM: Eq. (21) for Example 1, Eq. (23)
     for Example 2 (paper damping), terms of one exponent merged.
 
-    Eq. (21) prints e^(-0.01t) for the group that decays as e^(-0.04t); Eq. (23) does not meet
-    x(0) = 0.25 (its frequencies and phases agree with the exact series, not its amplitudes).
+    Eq. (21) prints e^(-0.01t) for the group that decays as e^(-0.04t). Eq. (23) does not meet
+    x(0) = 0.25: it is this exact series from x(0) = 0.42 (every amplitude and phase to its
+    printed digits, 0.5689·e^(-0.1t)·cos(4.999t + 0.64011) included), while Table 2 and this
+    function start from Eq. (22)'s l = 0.25 (there that group is 0.269851·cos(4.999t + 0.256482)).
 
     Parameters
     ----------
