@@ -344,3 +344,16 @@ def test_strict_raises_on_every_evaluation_over_a_span_that_failed() -> None:
     with pytest.warns(rm.ConvergenceWarning):
         loose = rm.hpm(model, 0.9, 0.0, order=4).x([20.0])[0]
     assert abs(loose - exact[1]) > 0.5
+
+
+@pytest.mark.parametrize(("x0", "v0", "order"), [(1e308, 0.0, 1), (0.0, 1e308, 1),
+                                                 (1e308, 1e307, 2)])  # fmt: skip
+def test_a_series_whose_coefficients_overflow_is_refused(x0: float, v0: float,
+                                                         order: int) -> None:  # fmt: skip
+    # review 23: x0 = 1e308 gave x = 0 at every time, v0 = 1e308 NaN, silently with rtol = inf
+    model = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=4.0, c3=0.1))
+    with pytest.raises(rm.InvalidArgumentError, match=r"^x0 = .*: the HPM series overflows"):
+        rm.hpm(model, x0, v0, order=order, rtol=math.inf)
+    # a large state whose terms stay finite is still built, and exact at t = 0
+    series = rm.hpm(model, 1e300, 0.0, order=1, rtol=math.inf)
+    assert float(series.x(0.0)) == pytest.approx(1e300, rel=1e-12)

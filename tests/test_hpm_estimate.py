@@ -220,9 +220,8 @@ def test_bad_strict_and_t_end_are_named() -> None:
 
 def test_an_overflowing_estimate_is_inf_relative_to_an_overflowing_amplitude() -> None:
     # review 23: x0 = v0 = 1e308 gave "estimated error inf rad ... (nan of the amplitude inf rad)"
-    model = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=4.0))
-    with pytest.warns(rm.errors.ConvergenceWarning, match=r"\(inf of the amplitude inf rad\)"):
-        series = rm.hpm(model, 1e308, 1e308, order=1)
-        series.x([0.0, 1.0])
-    estimate = series.error_estimate(1.0)
+    # (such a state is now refused; an estimate can still overflow with its amplitude)
+    estimate = rm.HpmErrorEstimate(max_error=math.inf, t_max_error=0.5, amplitude=math.inf,
+                                   rounding=0.0, t_start=0.0, t_end=1.0, rtol=1e-2)  # fmt: skip
     assert estimate.relative == math.inf and not estimate.acceptable
+    assert "(inf of the amplitude inf rad)" in str(estimate)

@@ -176,8 +176,9 @@ def hpm(
         An argument out of its domain (named in the message), a GZ-table restoring (R0 or the
         parametric R1: fit a polynomial with ``GzRestoring.to_polynomial()``), a series that
         would hold more
-        than :data:`MAX_TERMS` terms or take more than :data:`MAX_PRODUCTS` products, or stages
-        beyond :data:`MAX_TOTAL_TERMS` (named by ``stage`` and the time).
+        than :data:`MAX_TERMS` terms or take more than :data:`MAX_PRODUCTS` products, stages
+        beyond :data:`MAX_TOTAL_TERMS` (named by ``stage`` and the time), or a state whose
+        series overflows (a coefficient, x(0) or x'(0) not finite; named by x0 and v0).
     ConvergenceError
         With ``strict=True``, a series whose error estimate exceeds ``rtol``.
 
@@ -225,9 +226,28 @@ def hpm(
     strict = flag("strict", strict)
     core = _rollcore.HpmCore(model._core, x0, v0, order=order, stage=stage, harmonics=k,
                              **limits)  # fmt: skip
+    _refuse_overflow(core, x0, v0)
     series = HpmSeries(model, x0, v0, order, stage, k, rtol, strict, core)
     series._check(0.0, 0.0, stacklevel=3)
     return series
+
+
+def _refuse_overflow(core: Any, x0: float, v0: float) -> None:
+    """Refuses a series with a coefficient that overflowed: it is inf or NaN at every time
+    (x0 = 1e308 of a linear model gave x = 0 everywhere, v0 = 1e308 NaN; with ``rtol=inf``
+    without a word).
+    """
+    raw = core.terms(0)
+    own = np.asarray(raw["order"]) >= 0  # the merged rows (order -1) repeat them
+    finite = np.isfinite(np.asarray(raw["c_re"])) & np.isfinite(np.asarray(raw["c_im"]))
+    bad = np.flatnonzero(own & ~finite)
+    start = np.concatenate([core.evaluate(q, np.zeros(1))[0] for q in ("x", "v")])
+    if bad.size or not np.all(np.isfinite(start)):
+        where = f"a coefficient of x{int(raw['order'][bad[0]])}" if bad.size else "x(0) or x'(0)"
+        raise InvalidArgumentError(
+            f"x0 = {x0!r}, v0 = {v0!r}: the HPM series overflows ({where} is not finite); "
+            "scale the state or the model's coefficients, or use RK4 (simulate)"
+        )
 
 
 def _rtol(value: Any) -> float:
