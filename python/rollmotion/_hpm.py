@@ -15,7 +15,12 @@ exactly in the Rust core (no symbolic algebra, no quadrature): the square, cubic
 by truncated power series in p, |v|·v by Fourier series in the phase of the sinusoid x0 with
 ``harmonics`` harmonics. ``order`` counts the terms: ``order=2`` is the paper's two-term HPM
 x0 + x1. A multistage series (``stage=h``) restarts every h seconds from the state reached and
-stays accurate over a whole decay.
+stays accurate over a whole decay. Terms whose coefficient is below 1e-17 of x0's largest are
+dropped as they appear, whatever their power of t: where secular terms c·t^m grow (undamped, or
+forced at the natural frequency) a single-stage series loses its high orders after some periods
+(x'' + x + 0.1·x³ = 0.05·cos t from x = 0.1: orders 5 and 6 no better than order 4, 4.9e-5 rad
+over 0-30 s where the full order-6 series is within 3e-7). The error estimate measures the
+series as built, so it shows this; stages avoid it.
 
 The wave moment may have any number of components (:class:`~rollmotion.Harmonics`): they are
 superposed in x0, exactly. The parametric term of :class:`~rollmotion.Parametric` (R1 = R0, the
@@ -171,8 +176,9 @@ def hpm(
         An argument out of its domain (named in the message), a GZ-table restoring (R0 or the
         parametric R1: fit a polynomial with ``GzRestoring.to_polynomial()``), a series that
         would hold more
-        than :data:`MAX_TERMS` terms or take more than :data:`MAX_PRODUCTS` products, or stages
-        beyond :data:`MAX_TOTAL_TERMS` (named by ``stage`` and the time).
+        than :data:`MAX_TERMS` terms or take more than :data:`MAX_PRODUCTS` products, stages
+        beyond :data:`MAX_TOTAL_TERMS` (named by ``stage`` and the time), or a state whose
+        series overflows (a coefficient, x(0) or x'(0) not finite; named by x0 and v0).
     ConvergenceError
         With ``strict=True``, a series whose error estimate exceeds ``rtol``.
 
@@ -220,9 +226,28 @@ def hpm(
     strict = flag("strict", strict)
     core = _rollcore.HpmCore(model._core, x0, v0, order=order, stage=stage, harmonics=k,
                              **limits)  # fmt: skip
+    _refuse_overflow(core, x0, v0)
     series = HpmSeries(model, x0, v0, order, stage, k, rtol, strict, core)
     series._check(0.0, 0.0, stacklevel=3)
     return series
+
+
+def _refuse_overflow(core: Any, x0: float, v0: float) -> None:
+    """Refuses a series with a coefficient that overflowed: it is inf or NaN at every time
+    (x0 = 1e308 of a linear model gave x = 0 everywhere, v0 = 1e308 NaN; with ``rtol=inf``
+    without a word).
+    """
+    raw = core.terms(0)
+    own = np.asarray(raw["order"]) >= 0  # the merged rows (order -1) repeat them
+    finite = np.isfinite(np.asarray(raw["c_re"])) & np.isfinite(np.asarray(raw["c_im"]))
+    bad = np.flatnonzero(own & ~finite)
+    start = np.concatenate([core.evaluate(q, np.zeros(1))[0] for q in ("x", "v")])
+    if bad.size or not np.all(np.isfinite(start)):
+        where = f"a coefficient of x{int(raw['order'][bad[0]])}" if bad.size else "x(0) or x'(0)"
+        raise InvalidArgumentError(
+            f"x0 = {x0!r}, v0 = {v0!r}: the HPM series overflows ({where} is not finite); "
+            "scale the state or the model's coefficients, or use RK4 (simulate)"
+        )
 
 
 def _rtol(value: Any) -> float:
@@ -250,7 +275,11 @@ class HpmErrorEstimate:
         Where it is reached (s).
     amplitude : float
         The amplitude of the estimated true motion (rad): the largest √(x² + (x'/ω)²),
-        ω = √c1, and at least half the size of the linear solution's terms.
+        ω = √c1, and at least half the size of the linear solution's terms. A linear spring
+        weak against the nonlinear one overstates it by about max|x'|/(ω·max|x|), and ``rtol``
+        with it (c1 = 1e-6, c3 = 1, d1 = 0.1 from x = 0.1, over 10 s: 4.2 rad for a motion of
+        0.1 rad, so that an error of 1.8 % of the motion is not warned of); judge
+        such a series by ``max_error``.
     rounding : float
         The rounding floor included in ``max_error``, 128·ε·Σ|c| over the series' terms (rad).
     t_start, t_end : float
@@ -269,10 +298,13 @@ class HpmErrorEstimate:
 
     @property
     def relative(self) -> float:
-        """``max_error / amplitude`` (0 for a series that is exactly zero)."""
+        """``max_error / amplitude`` (0 for a series that is exactly zero; inf where the error
+        overflows, even when the amplitude does too).
+        """
         if self.max_error == 0:
             return 0.0
-        return self.max_error / self.amplitude if self.amplitude > 0 else math.inf
+        ratio = self.max_error / self.amplitude if self.amplitude > 0 else math.inf
+        return math.inf if math.isnan(ratio) else ratio  # inf / inf
 
     @property
     def acceptable(self) -> bool:
