@@ -225,3 +225,23 @@ def test_an_overflowing_estimate_is_inf_relative_to_an_overflowing_amplitude() -
                                    rounding=0.0, t_start=0.0, t_end=1.0, rtol=1e-2)  # fmt: skip
     assert estimate.relative == math.inf and not estimate.acceptable
     assert "(inf of the amplitude inf rad)" in str(estimate)
+
+
+def test_a_weak_linear_spring_does_not_hide_the_error_in_an_inflated_amplitude() -> None:
+    """The relative error was taken of √(x² + (x'/ω)²) with ω = √c1: with c1 = 1e-6 and c3 = 1
+    the "amplitude" of a decay from 0.1 rad was 4.16 rad, and an error of 1.8 % of the motion
+    gave no warning (review 23). ω is now the larger of √|c1| and the nonlinear stiffness's
+    root at the largest |x|."""
+    model = rm.RollModel(rm.Damping(linear=0.1), rm.Restoring(c1=1e-6, c3=1.0))
+    t = np.linspace(0.0, 10.0, 201)
+    rhs = lambda _, y: [y[1], -0.1 * y[1] - 1e-6 * y[0] - y[0] ** 3]  # noqa: E731
+    exact = solve_ivp(rhs, (0.0, 10.0), [0.1, 0.0], method="DOP853", rtol=1e-12, atol=1e-14,
+                      t_eval=t).y[0]  # fmt: skip
+    with pytest.warns(ConvergenceWarning, match=r"of the amplitude 0\.1 rad"):
+        series = rm.hpm(model, 0.1, 0.0, order=3)
+        x = series.x(t)
+    true = float(np.max(np.abs(x - exact)))
+    assert true == pytest.approx(1.77e-3, rel=0.01)  # 1.8 % of the motion's 0.1 rad
+    estimate = series.error_estimate()
+    assert estimate.amplitude == pytest.approx(0.1, rel=0.01)
+    assert estimate.relative == pytest.approx(true / 0.1, rel=0.05)

@@ -275,11 +275,10 @@ class HpmErrorEstimate:
         Where it is reached (s).
     amplitude : float
         The amplitude of the estimated true motion (rad): the largest √(x² + (x'/ω)²),
-        ω = √c1, and at least half the size of the linear solution's terms. A linear spring
-        weak against the nonlinear one overstates it by about max|x'|/(ω·max|x|), and ``rtol``
-        with it (c1 = 1e-6, c3 = 1, d1 = 0.1 from x = 0.1, over 10 s: 4.2 rad for a motion of
-        0.1 rad, so that an error of 1.8 % of the motion is not warned of); judge
-        such a series by ``max_error``.
+        ω² the larger of |c1| and the nonlinear stiffness 3·|c3|·x² + 5·|c5|·x⁴ at the
+        series' largest |x| (so that a linear spring weak against the cubic one does not
+        inflate it: c1 = 1e-6, c3 = 1 from 0.1 rad gave 4.2 rad with ω = √c1), and at least
+        half the size of the linear solution's terms.
     rounding : float
         The rounding floor included in ``max_error``, 128·ε·Σ|c| over the series' terms (rad).
     t_start, t_end : float

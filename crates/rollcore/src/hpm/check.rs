@@ -126,6 +126,21 @@ pub fn fastest_rate(model: &HpmModel, roots: f64, x_amp: f64, v_amp: f64) -> f64
         .max(model.fastest_frequency())
 }
 
+/// The ω (1/s) of the amplitude `√(x² + (x'/ω)²)` of a series sampled at `x`: √|c1|, or the
+/// root of the nonlinear stiffness `3·|c3|·x² + 5·|c5|·x⁴` at the largest |x| where that is
+/// larger. With √|c1| alone a linear spring weak against the cubic one inflated the amplitude
+/// (c1 = 1e-6, c3 = 1 from 0.1 rad: 4.16 rad), and so hid an error of 1.8 % of the motion.
+fn amplitude_rate(model: &HpmModel, x: &[f64]) -> f64 {
+    let r = &model.restoring;
+    let largest = x
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let x2 = largest * largest;
+    let nonlinear = 3.0 * r.c3.abs() * x2 + 5.0 * r.c5.abs() * x2 * x2;
+    r.c1.abs().max(nonlinear).sqrt().max(f64::MIN_POSITIVE)
+}
+
 /// `R(x + e, t) - R(x, t)` without cancellation, `q` = q(t): `ΔR0 + q·ΔR1`.
 fn restoring_difference(model: &HpmModel, x: f64, e: f64, q: f64) -> f64 {
     let r0 = polynomial_difference(&model.restoring, x, e);
@@ -237,7 +252,7 @@ impl Segment<'_> {
                 - damping_difference(model, v[i], w)
                 - restoring_difference(model, x[i], e, q[i])
         };
-        let omega = model.restoring.c1.abs().sqrt().max(f64::MIN_POSITIVE);
+        let omega = amplitude_rate(model, &x);
         let amplitude = |i: usize, e: f64, w: f64| (x[i] + e).hypot((v[i] + w) / omega);
         let mut estimate = Estimate::start(
             self.t0 + taus[0],
