@@ -6,6 +6,7 @@ within four of the fit's own standard errors."""
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import numpy as np
@@ -64,3 +65,23 @@ def test_noisy_decays_are_identified(decay, kind, level):
     rms = np.sqrt(np.mean(np.square(errors), axis=0))
     np.testing.assert_array_less(rms, ACCURACY[kind, level])
     assert np.max(np.abs(scores)) < 4.0
+
+
+@pytest.mark.parametrize(("seed", "fault"), [(1, "does not complete"), (3, "c1 = -32")])
+def test_a_fit_lost_in_noise_names_the_noise_not_a_fixed_restoring(seed: int, fault: str) -> None:
+    """At noise 20 % of a decay's amplitude the fit runs astray (x0 = 21 rad with an offset
+    cancelling it, or c1 < 0): an error, whose message blamed "a fixed restoring that does not
+    fit it, or a GZ table" that was never given (review 23). It now names the noise."""
+    from scipy.integrate import solve_ivp
+
+    t = np.arange(0.0, 80.0 + 1e-9, 0.05)
+    rhs = lambda _, y: [y[1], -0.02 * y[1] - 0.1 * abs(y[1]) * y[1] - y[0] + 0.4 * y[0] ** 3]  # noqa: E731
+    x = solve_ivp(rhs, (0.0, 80.0), [0.3, 0.0], t_eval=t, method="DOP853", rtol=1e-11,
+                  atol=1e-13).y[0]  # fmt: skip
+    noisy = x + 0.06 * np.random.default_rng(seed).standard_normal(t.size)
+    with pytest.raises(rm.ConvergenceError, match=fault) as caught:
+        rm.identify(t, noisy)
+    message = str(caught.value)
+    assert "GZ table" not in message and "fixed restoring" not in message, message
+    noise = re.search(r"too noisy to fit \(its noise is ([\d.]+) % of its amplitude\)", message)
+    assert noise and 18 < float(noise.group(1)) < 24, message  # the noise added: 0.06 of 0.3

@@ -508,7 +508,7 @@ def _check_solution(problem: _Problem, solution: Any, max_nfev: int) -> None:
     if c1 <= 0:
         raise ConvergenceError(
             f"identify: the fit went to c1 = {c1:.3g} <= 0, no restoring moment: the record "
-            "is not a decay of this model"
+            f"is not a decay of this model, or {_noise_text(problem)}"
         )
     _check_run(problem, solution.x)
     # The record's own amplitude, not the fitted x0: a fit that went astray can make x0 as
@@ -537,12 +537,29 @@ def _check_run(problem: _Problem, p: FloatArray) -> None:
         return
     window = (problem.record.t.size - 1) * problem.record.h
     scale = problem.record.scale
+    fixed = problem.space.fixed
+    # name the likely cause: what the fit could not change, or the record's noise
+    if isinstance(fixed, GzRestoring):
+        why = "the GZ table does not cover it, or does not fit it"
+    elif fixed is not None:
+        why = "the fixed restoring does not fit it"
+    else:
+        why = "the restoring terms fitted do not describe it"
     raise ConvergenceError(
         f"identify: the fitted decay does not complete: its simulation ended {run.status} at "
         f"t = {run.t_status:.4g} s of the {window:.4g} s window (x0 = {scale * p[0]:.4g}, "
-        f"offset = {scale * p[2]:.4g}); the record is not a decay of this model (a fixed "
-        "restoring that does not fit it, or a GZ table that does not cover it)"
+        f"offset = {scale * p[2]:.4g}); the record is not a decay of this model ({why}), or "
+        f"{_noise_text(problem)}"
     )
+
+
+def _noise_text(problem: _Problem) -> str:
+    """ "too noisy to fit (its noise is N % of its amplitude)", for the errors of a fit that
+    went astray (at 20 % noise a free fit ran to x0 = 25 rad, or to c1 < 0).
+    """
+    analysis = problem.record.analysis
+    noise = analysis.noise / max(record_amplitude(analysis), 1e-300)
+    return f"too noisy to fit (its noise is {100 * noise:.3g} % of its amplitude)"
 
 
 def record_amplitude(analysis: DecayAnalysis) -> float:
