@@ -554,8 +554,9 @@ def _check_run(problem: _Problem, p: FloatArray) -> None:
 
 
 def _noise_text(problem: _Problem) -> str:
-    """ "too noisy to fit (its noise is N % of its amplitude)", for the errors of a fit that
-    went astray (at 20 % noise a free fit ran to x0 = 25 rad, or to c1 < 0).
+    """The clause that names the record's noise, for the errors of a fit that went astray (at
+    20 % noise a free fit ran to x0 = 21 rad, or to c1 < 0): "too noisy to fit (its noise is
+    N % of its amplitude)".
     """
     analysis = problem.record.analysis
     noise = analysis.noise / max(record_amplitude(analysis), 1e-300)
