@@ -45,14 +45,7 @@ from ._covariance import hac_covariance
 from ._decay_fit import DecayFit, check_damping
 from ._peaks import correlation_time
 from ._validation import finite_float, positive_int
-from .decay import (
-    DecayAnalysis,
-    analyze_record,
-    as_record,
-    uniform_record,
-    warn_if_not_radians,
-    warn_of_gaps,
-)
+from .decay import DecayAnalysis, analyze_resampled, as_record, warn_if_not_radians
 from .errors import (
     ConvergenceError,
     ConvergenceWarning,
@@ -297,11 +290,9 @@ def _fit_record(
         raise InvalidArgumentError(f"x: the record is too short ({t_raw.size} samples)")
     warn_if_not_radians(x_raw, stacklevel=4)
     scale = _check_scale(x_raw)
-    t_grid, x_grid, h, resample_note = uniform_record(t_raw, x_raw)
-    analysis = analyze_record(t_grid, x_grid, t_start=t_start, min_amplitude=None)
-    if resample_note is not None:
-        warn_of_gaps(t_raw, analysis, stacklevel=4)
-        analysis = dataclasses.replace(analysis, resampled=True)
+    t_grid, x_grid, h, resample_note, analysis = analyze_resampled(
+        t_raw, x_raw, t_start=t_start, min_amplitude=None, stacklevel=4
+    )
     first = int(np.searchsorted(t_grid, analysis.t_start - 1e-6 * h))
     last = t_grid.size
     if t_end is not None:

@@ -235,12 +235,29 @@ def analyze(
     # The smoothing, the noise model and the peak refinement work in samples: a record with
     # dropped samples or jittered times is first put on a uniform grid (2 % of samples dropped
     # put the peaks 0.7 % of a period off, and ζ and T_d 1e-3 off, when analysed as it was).
-    t_grid, x_grid, _, note = uniform_record(t_all, x_all)
-    result = analyze_record(t_grid, x_grid, t_start=t_start, min_amplitude=min_amplitude)
-    if note is None:
-        return result
-    warn_of_gaps(t_all, result, stacklevel=3)
-    return dataclasses.replace(result, resampled=True)
+    *_, result = analyze_resampled(t_all, x_all, t_start=t_start, min_amplitude=min_amplitude)
+    return result
+
+
+def analyze_resampled(
+    t: FloatArray,
+    x: FloatArray,
+    *,
+    t_start: Any,
+    min_amplitude: float | None,
+    stacklevel: int = 3,
+) -> tuple[FloatArray, FloatArray, float, str | None, DecayAnalysis]:
+    """:func:`analyze_record` of the record put on a uniform grid by :func:`uniform_record`:
+    the grid's times and angles, its step, the resampling note (None when the record already
+    was uniform) and the analysis, marked ``resampled`` and with :func:`warn_of_gaps`'s
+    warning when it was not (``stacklevel`` counted from the caller, as ``warnings.warn``).
+    """
+    t_grid, x_grid, h, note = uniform_record(t, x)
+    analysis = analyze_record(t_grid, x_grid, t_start=t_start, min_amplitude=min_amplitude)
+    if note is not None:
+        warn_of_gaps(t, analysis, stacklevel=stacklevel + 1)
+        analysis = dataclasses.replace(analysis, resampled=True)
+    return t_grid, x_grid, h, note, analysis
 
 
 def analyze_record(
