@@ -189,15 +189,31 @@ def test_series_to_order_5_equal_the_integrated_cascade(name: str) -> None:
         assert err < 1e-10 * float(np.max(np.abs(xs))) + rounding, f"{name}, {order}: {err:.2e}"
 
 
-@pytest.mark.xfail(strict=True, reason="the core prunes terms below 1e-17 of x0's largest "
-                   "coefficient whatever their power of t, so a secular series loses its high "
-                   "orders (review 23; fix in rollcore hpm/expand.rs)")  # fmt: skip
 def test_secular_series_keep_their_high_orders() -> None:
     """x'' + x + 0.1·x³ = 0.05·cos t from x = 0.1: x4 grows as t^8 with coefficients of 1e-18
-    and reaches 5e-10 at t = 10 s (5e-5 at 30 s); the core drops them (x4 5e-10 off at 10 s).
+    and reaches 5e-10 at t = 10 s (5e-5 at 30 s). Pruned by |c| alone (before review 23's fix)
+    they were dropped and x4 was 5e-10 off at 10 s; pruned by |c|·H^m they stay.
     """
     model = _model(0.0, 1.0, c3=0.1, amplitude=0.05, frequency=1.0)
     t = np.linspace(0.0, 10.0, 101)
     xs = _cascade(model, 0.1, 0.0, 5, t)
     got = rm.hpm(model, 0.1, 0.0, order=5, rtol=math.inf).x(t)
     assert float(np.max(np.abs(got - xs.sum(axis=0)))) < 1e-12
+
+
+def test_secular_series_improve_with_order_over_thirty_seconds() -> None:
+    """The same model over 0-30 s against DOP853 (rtol 1e-13): each order gains, as a series
+    without pruning losses must (measured 4.7e-5, 7.3e-6, 3.1e-7, 6.7e-8 rad at orders 4-7;
+    with the old pruning orders 5-7 stayed at 4.9e-5), and the estimate tracks the error.
+    """
+    model = _model(0.0, 1.0, c3=0.1, amplitude=0.05, frequency=1.0)
+    t = np.linspace(0.0, 30.0, 1501)
+    sol = solve_ivp(lambda t, y: [y[1], -y[0] - 0.1 * y[0] ** 3 + 0.05 * np.cos(t)], (0.0, 30.0),
+                    [0.1, 0.0], method="DOP853", rtol=1e-13, atol=1e-16, t_eval=t)  # fmt: skip
+    bounds = {4: 6e-5, 5: 1e-5, 6: 4e-7, 7: 1e-7}
+    for order, bound in bounds.items():
+        series = rm.hpm(model, 0.1, 0.0, order=order, rtol=math.inf)
+        err = float(np.max(np.abs(series.x(t) - sol.y[0])))
+        assert err < bound, f"order {order}: {err:.2e}"
+        estimate = series.error_estimate(30.0).max_error
+        assert 0.5 * err < estimate < 2.0 * err, f"order {order}: {estimate:.2e} for {err:.2e}"

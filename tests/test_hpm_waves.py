@@ -24,13 +24,17 @@ FACTOR = 2.0
 
 
 def _dop853(model: rm.RollModel, x0: float, v0: float, t: Array) -> Array:
-    """x(t) by DOP853 at rtol 1e-12, the model's own acceleration (every term, direct cosines)."""
+    """x(t) by DOP853 at rtol 1e-13, the model's own acceleration (every term, direct cosines).
+
+    At rtol 1e-12 its own error (3.6e-13) exceeds the resonant case's at order 5 (9.1e-14 against
+    DOP853 at rtol 2.2e-14, the least it takes).
+    """
 
     def rhs(time: float, y: Array) -> list[float]:
         return [float(y[1]), float(model.acceleration(time, y[0], y[1]))]
 
-    sol = solve_ivp(rhs, (0.0, float(t[-1])), [x0, v0], method="DOP853", rtol=1e-12,
-                    atol=1e-14, t_eval=t)  # fmt: skip
+    sol = solve_ivp(rhs, (0.0, float(t[-1])), [x0, v0], method="DOP853", rtol=1e-13,
+                    atol=1e-16, t_eval=t)  # fmt: skip
     assert sol.success
     return np.asarray(sol.y[0])
 
@@ -60,12 +64,12 @@ SEPARATE_R1 = dataclasses.replace(
 )
 
 # name: (model, x0, v0, stage, t_end, bound on the true error at order 5). Measured (rad):
-# single 8.0e-9, three 3.1e-8, resonant 3.7e-9, Example 1 alone 3.3e-9, Mathieu 2.8e-9,
-# separate R1 1.8e-10.
+# single 8.0e-9, three 3.1e-8, resonant 1.0e-13 (3.7e-9 when terms were pruned by |c| alone,
+# whatever their t^m), Example 1 alone 3.3e-9, Mathieu 2.8e-9, separate R1 1.8e-10.
 CASES = {
     "one component": (SINGLE, 0.2, 0.1, None, 30.0, 3e-8),
     "three components": (THREE, 0.2, 0.1, None, 30.0, 1e-7),
-    "three components, one resonant, undamped": (RESONANT, 0.1, 0.0, None, 20.0, 1e-8),
+    "three components, one resonant, undamped": (RESONANT, 0.1, 0.0, None, 20.0, 3e-13),
     "example 1": (EX1, 1.0, 0.0, None, 100.0, 1e-8),
     "example 1 with Mathieu a = 0.2, h = 1 s": (MATHIEU, 1.0, 0.0, 1.0, 100.0, 1e-8),
     "separate R1, h = 0.5 s": (SEPARATE_R1, 0.2, 0.1, 0.5, 30.0, 1e-9),

@@ -15,12 +15,13 @@ exactly in the Rust core (no symbolic algebra, no quadrature): the square, cubic
 by truncated power series in p, |v|·v by Fourier series in the phase of the sinusoid x0 with
 ``harmonics`` harmonics. ``order`` counts the terms: ``order=2`` is the paper's two-term HPM
 x0 + x1. A multistage series (``stage=h``) restarts every h seconds from the state reached and
-stays accurate over a whole decay. Terms whose coefficient is below 1e-17 of x0's largest are
-dropped as they appear, whatever their power of t: where secular terms c·t^m grow (undamped, or
-forced at the natural frequency) a single-stage series loses its high orders after some periods
-(x'' + x + 0.1·x³ = 0.05·cos t from x = 0.1: orders 5 and 6 no better than order 4, 4.9e-5 rad
-over 0-30 s where the full order-6 series is within 3e-7). The error estimate measures the
-series as built, so it shows this; stages avoid it.
+stays accurate over a whole decay. A term c·t^m·e^(st) is dropped as it appears when its size
+over the series' horizon H, |c|·H^m, is below 1e-17 of x0's largest coefficient: H is the stage
+length h, or ten periods of the linear operator for a single stage, so that secular terms
+(undamped, or forced at the natural frequency) keep their high orders (x'' + x + 0.1·x³ =
+0.05·cos t from x = 0.1 over 0-30 s: 4.7e-5, 7.3e-6, 3.1e-7 and 6.7e-8 rad at orders 4 to 7).
+Beyond the horizon a dropped term may grow past the rounding; the error estimate measures the
+series as built, so it shows this.
 
 The wave moment may have any number of components (:class:`~rollmotion.Harmonics`): they are
 superposed in x0, exactly. The parametric term of :class:`~rollmotion.Parametric` (R1 = R0, the

@@ -269,7 +269,7 @@ fn uniform_step(taus: &[f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hpm::qpoly::Term;
+    use crate::hpm::qpoly::{Prune, Term};
 
     #[test]
     fn lattice_path_matches_direct_exponentials() {
@@ -297,7 +297,7 @@ mod tests {
                 e: exps.intern(s.conj()),
             });
         }
-        let q = QuasiPoly::from_terms(terms, 0.0);
+        let q = QuasiPoly::from_terms(terms, Prune::NONE);
         let compiled = Compiled::new(&q, &exps);
         let lattice = compiled.lattice.as_ref().expect("a lattice");
         assert_eq!((lattice.kmax, lattice.jmax), (5, 5));
@@ -342,7 +342,7 @@ mod tests {
                     e: r,
                 },
             ],
-            0.0,
+            Prune::NONE,
         );
         let compiled = Compiled::new(&q, &exps);
         assert_eq!(compiled.groups.len(), 2);

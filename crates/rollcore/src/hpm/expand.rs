@@ -19,13 +19,22 @@ use super::cost::{Ledger, MARGIN};
 use super::fourier::{SinusoidSeries, single_sinusoid, sinusoid_series};
 use super::linear::LinearOperator;
 use super::model::HpmModel;
-use super::qpoly::{C64, Exponents, QuasiPoly, Term};
+use super::qpoly::{C64, Exponents, Prune, QuasiPoly, Term};
 use crate::error::{Result, RollError};
 use crate::model::{Harmonic, Restoring};
 
-/// Terms with |c| below this fraction of the largest coefficient of x0 are dropped as they
-/// appear (they are below the rounding of the sum).
+/// Terms whose size over the stage's horizon (|c|·H^m, [`Prune`]) is below this fraction of
+/// the largest coefficient of x0 are dropped as they appear (they are below the rounding of the
+/// sum there).
 pub const PRUNE_RELATIVE: f64 = 1e-17;
+
+/// The pruning horizon of a single-stage series, in periods 2π/|r| of its linear operator's
+/// slower root. Beyond it a term dropped there may exceed the rounding (its error estimate,
+/// from the residual of the series as built, then shows it). Ten periods keep every term that
+/// matters in the 30 s of a forced undamped series at ω = 1 rad/s; 300 (the span of
+/// [`super::linear::NEAR_RESONANCE_PERIODS`]) cost a three-component forced series of order 5
+/// three times its terms (24118 against 8680 at one period).
+pub const SINGLE_STAGE_PERIODS: f64 = 10.0;
 
 /// Exponents closer than this fraction of the operator's scale (|d1| + √|c1| + W) are one.
 pub const EXPONENT_TOLERANCE: f64 = 1e-10;
@@ -76,7 +85,7 @@ impl Work<'_> {
 
     fn mul(&mut self, a: &QuasiPoly, b: &QuasiPoly, exps: &mut Exponents) -> Result<QuasiPoly> {
         self.charge(a, b)?;
-        Ok(a.mul(b, exps, 0.0))
+        Ok(a.mul(b, exps, Prune::NONE))
     }
 }
 
@@ -93,6 +102,9 @@ pub struct StageSpec {
     pub max_terms: usize,
     /// The most term products the build may take.
     pub max_products: u64,
+    /// The longest |t - t0| (s) the stage is evaluated at: h for a multistage series, None for
+    /// a single stage (then [`SINGLE_STAGE_PERIODS`] natural periods). Terms are pruned over it.
+    pub horizon: Option<f64>,
 }
 
 /// The terms x0 ... x_(order-1) of one stage, in local time τ = t - t0.
@@ -137,7 +149,7 @@ fn cauchy(
     lo: usize,
     same: bool,
     exps: &mut Exponents,
-    prune: f64,
+    prune: Prune,
     work: &mut Work<'_>,
 ) -> Result<QuasiPoly> {
     let mut terms: Vec<Term> = Vec::new();
@@ -164,7 +176,7 @@ impl Powers {
         j: usize,
         fifth: bool,
         exps: &mut Exponents,
-        prune: f64,
+        prune: Prune,
         work: &mut Work<'_>,
     ) -> Result<()> {
         self.p2.push(cauchy(x, x, j, 0, true, exps, prune, work)?);
@@ -228,7 +240,7 @@ fn forcing_terms(model: &HpmModel, t0: f64, exps: &mut Exponents) -> QuasiPoly {
     for h in &model.forcing {
         terms.extend(cosine_terms(h, t0, exps));
     }
-    QuasiPoly::from_terms(terms, 0.0)
+    QuasiPoly::from_terms(terms, Prune::NONE)
 }
 
 /// The parametric cosine `q(τ) = a·cos(We·(t0 + τ) + pe)` as a quasi-polynomial, with R1.
@@ -243,7 +255,10 @@ fn parametric_terms(
         frequency: p.frequency,
         phase: p.phase,
     };
-    Some((QuasiPoly::from_terms(cosine_terms(&h, t0, exps), 0.0), p.r1))
+    Some((
+        QuasiPoly::from_terms(cosine_terms(&h, t0, exps), Prune::NONE),
+        p.r1,
+    ))
 }
 
 /// The coefficients of N that the expansion needs, read once from the model.
@@ -337,7 +352,7 @@ struct Expansion<'a> {
     v_powers: Powers,
     /// `[p^j] W²`, `W = V - v0` (for |V|·V).
     w2: Vec<QuasiPoly>,
-    prune: f64,
+    prune: Prune,
     work: Work<'a>,
     /// What each order cost, and its floor.
     ledger: Ledger,
@@ -512,9 +527,14 @@ pub fn build_stage(
     let mut exps = exponent_table(model);
     let op = LinearOperator::new(model.damping.linear, model.restoring.c1, &mut exps);
     let force = forcing_terms(model, spec.t0, &mut exps);
-    let x0 = op.solve(&force, x_init, v_init, &exps, 0.0);
+    let x0 = op.solve(&force, x_init, v_init, &exps, Prune::NONE);
     let v0 = x0.derivative(&exps);
-    let prune = PRUNE_RELATIVE * x0.max_abs().max(v0.max_abs());
+    let horizon = spec.horizon.unwrap_or_else(|| {
+        // The slower root: an overdamped operator's longer time scale.
+        let slowest = op.roots[0].norm().min(op.roots[1].norm());
+        SINGLE_STAGE_PERIODS * std::f64::consts::TAU / slowest
+    });
+    let prune = Prune::new(PRUNE_RELATIVE * x0.max_abs().max(v0.max_abs()), horizon);
     let sinusoid = abs_damping_series(model, &v0, spec.harmonics, &mut exps)?;
     let parametric = parametric_terms(model, spec.t0, &mut exps);
     let mut expansion = Expansion {
@@ -571,7 +591,7 @@ impl StageSeries {
     #[must_use]
     pub fn sum(&self) -> QuasiPoly {
         let parts: Vec<(C64, &QuasiPoly)> = self.orders.iter().map(|q| (real(1.0), q)).collect();
-        QuasiPoly::linear_combination(&parts, 0.0)
+        QuasiPoly::linear_combination(&parts, Prune::NONE)
     }
 
     /// The number of terms of x0 ... x_(order-1).

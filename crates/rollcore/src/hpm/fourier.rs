@@ -13,7 +13,7 @@
 //! `V = v0 + W`, `W = p·v1 + p²·v2 + ...`, and the sign of V taken as that of v0,
 //! `|V|·V = |v0|·v0 + 2|v0|·W + sign(v0)·W²` exactly, so every order needs only these three.
 
-use super::qpoly::{C64, Exponents, QuasiPoly, Term};
+use super::qpoly::{C64, Exponents, Prune, QuasiPoly, Term};
 use std::f64::consts::PI;
 
 /// The default number of harmonics K. The coefficients of |cos θ|·cos θ fall as 8/(π k³), so the
@@ -103,9 +103,9 @@ pub fn sinusoid_series(u: C64, r: C64, harmonics: usize, exps: &mut Exponents) -
         }
     }
     SinusoidSeries {
-        abs_times: QuasiPoly::from_terms(abs_times, 0.0),
-        abs: QuasiPoly::from_terms(abs, 0.0),
-        sign: QuasiPoly::from_terms(sign, 0.0),
+        abs_times: QuasiPoly::from_terms(abs_times, Prune::NONE),
+        abs: QuasiPoly::from_terms(abs, Prune::NONE),
+        sign: QuasiPoly::from_terms(sign, Prune::NONE),
     }
 }
 

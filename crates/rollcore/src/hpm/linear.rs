@@ -11,7 +11,7 @@
 //! t². The homogeneous part `A·e^(r1 t) + B·e^(r2 t)` (or `(A + B·t)·e^(r t)`) then meets the
 //! initial conditions.
 
-use super::qpoly::{C64, Exponents, QuasiPoly, Term};
+use super::qpoly::{C64, Exponents, Prune, QuasiPoly, Term};
 
 /// `L[y] = y'' + d1·y' + c1·y` with its roots interned in an exponent table.
 #[derive(Debug, Clone, Copy)]
@@ -168,7 +168,7 @@ impl LinearOperator {
                 }
             }
         }
-        QuasiPoly::from_terms(terms, 0.0)
+        QuasiPoly::from_terms(terms, Prune::NONE)
     }
 
     /// The solution of `L[y] = rhs`, `y(0) = y0`, `y'(0) = v0`.
@@ -179,7 +179,7 @@ impl LinearOperator {
         y0: f64,
         v0: f64,
         exps: &Exponents,
-        prune: f64,
+        prune: Prune,
     ) -> QuasiPoly {
         let p = self.particular(rhs, exps);
         let dy = C64::new(y0, 0.0) - p.at_zero();
@@ -219,7 +219,7 @@ impl LinearOperator {
                 (C64::new(self.d1, 0.0), &dy),
                 (C64::new(self.c1, 0.0), y),
             ],
-            0.0,
+            Prune::NONE,
         )
     }
 }
@@ -238,15 +238,15 @@ mod tests {
                 m,
                 e,
             }],
-            0.0,
+            Prune::NONE,
         );
-        let y = op.solve(&rhs, 0.3, -0.4, &exps, 0.0);
+        let y = op.solve(&rhs, 0.3, -0.4, &exps, Prune::NONE);
         let residual = QuasiPoly::linear_combination(
             &[
                 (C64::new(1.0, 0.0), &op.apply(&y, &exps)),
                 (C64::new(-1.0, 0.0), &rhs),
             ],
-            0.0,
+            Prune::NONE,
         );
         for t in [0.0, 0.5, 2.0, 5.0] {
             assert!(

@@ -139,6 +139,45 @@ impl Exponents {
     }
 }
 
+/// Which terms a sum drops as below its rounding: `c·t^m·e^(s·t)` with
+///
+/// ```text
+/// |c|·max(1, H)^m <= floor,   H the longest |t| the series is meant for (s)
+/// ```
+///
+/// so that a secular term, small at t = 1 but grown by t^m over the horizon, is kept. Without
+/// the weight a forced undamped series from x = 0.1 lost its t^8 terms of 1e-18 and was 3e-10
+/// rad off at t = 10 s, where its truncation error is 4e-12.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Prune {
+    floor: f64,
+    horizon: f64,
+}
+
+impl Prune {
+    /// Drops only exact zeros.
+    pub const NONE: Self = Self {
+        floor: 0.0,
+        horizon: 1.0,
+    };
+
+    /// Drops terms below `floor` (the coefficients' unit) over [-`horizon`, `horizon`] s.
+    #[must_use]
+    pub fn new(floor: f64, horizon: f64) -> Self {
+        Self {
+            floor,
+            horizon: horizon.max(1.0),
+        }
+    }
+
+    /// Whether `c·t^m·e^(s·t)` is kept. H^m may overflow to infinity: the term is then kept.
+    #[must_use]
+    pub fn keeps(self, c: C64, m: u32) -> bool {
+        let weight = self.horizon.powi(i32::try_from(m).unwrap_or(i32::MAX));
+        c.norm() * weight > self.floor
+    }
+}
+
 /// `Σ c·t^m·e^(s·t)`, terms sorted by (exponent index, power) and merged.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct QuasiPoly {
@@ -152,10 +191,9 @@ impl QuasiPoly {
         Self::default()
     }
 
-    /// Terms merged: equal (exponent, power) summed, sorted, and those with |c| <= `prune`
-    /// dropped.
+    /// Terms merged: equal (exponent, power) summed, sorted, and those `prune` drops dropped.
     #[must_use]
-    pub fn from_terms(mut terms: Vec<Term>, prune: f64) -> Self {
+    pub fn from_terms(mut terms: Vec<Term>, prune: Prune) -> Self {
         terms.sort_unstable_by_key(|t| (t.e, t.m));
         let mut out: Vec<Term> = Vec::with_capacity(terms.len());
         for t in terms {
@@ -164,14 +202,14 @@ impl QuasiPoly {
                 _ => out.push(t),
             }
         }
-        out.retain(|t| t.c.norm() > prune);
+        out.retain(|t| prune.keeps(t.c, t.m));
         Self { terms: out }
     }
 
-    fn from_map(map: IndexMap<u64, C64>, prune: f64) -> Self {
+    fn from_map(map: IndexMap<u64, C64>, prune: Prune) -> Self {
         let mut terms: Vec<Term> = map
             .into_iter()
-            .filter(|(_, c)| c.norm() > prune)
+            .filter(|(key, c)| prune.keeps(*c, *key as u32))
             .map(|(key, c)| Term {
                 c,
                 e: (key >> 32) as u32,
@@ -194,7 +232,7 @@ impl QuasiPoly {
 
     /// `Σ_i weight_i · q_i`, merged.
     #[must_use]
-    pub fn linear_combination(parts: &[(C64, &QuasiPoly)], prune: f64) -> Self {
+    pub fn linear_combination(parts: &[(C64, &QuasiPoly)], prune: Prune) -> Self {
         let mut terms = Vec::with_capacity(parts.iter().map(|(_, q)| q.len()).sum());
         for (w, q) in parts {
             if *w != C64::new(0.0, 0.0) {
@@ -206,7 +244,7 @@ impl QuasiPoly {
 
     /// `self + other`.
     #[must_use]
-    pub fn add(&self, other: &QuasiPoly, prune: f64) -> Self {
+    pub fn add(&self, other: &QuasiPoly, prune: Prune) -> Self {
         let one = C64::new(1.0, 0.0);
         Self::linear_combination(&[(one, self), (one, other)], prune)
     }
@@ -225,7 +263,7 @@ impl QuasiPoly {
 
     /// `self·other`: `(a·t^m·e^(st))·(b·t^n·e^(rt)) = ab·t^(m+n)·e^((s+r)t)`, merged.
     #[must_use]
-    pub fn mul(&self, other: &QuasiPoly, exps: &mut Exponents, prune: f64) -> Self {
+    pub fn mul(&self, other: &QuasiPoly, exps: &mut Exponents, prune: Prune) -> Self {
         let mut acc: IndexMap<u64, C64> = IndexMap::default();
         acc.reserve(self.len().max(other.len()) * 2);
         for a in &self.terms {
@@ -255,7 +293,7 @@ impl QuasiPoly {
                 });
             }
         }
-        Self::from_terms(terms, 0.0)
+        Self::from_terms(terms, Prune::NONE)
     }
 
     /// q(0) (only the terms with m = 0 contribute).
@@ -292,6 +330,43 @@ mod tests {
     }
 
     #[test]
+    fn pruning_weighs_a_term_by_its_growth_over_the_horizon() {
+        // 1e-18·t^8 is 1e-10 at t = 10 s: kept over a 10 s horizon, dropped over 1 s.
+        let over_ten = Prune::new(1e-17, 10.0);
+        assert!(over_ten.keeps(c(1e-18, 0.0), 8));
+        assert!(!over_ten.keeps(c(1e-18, 0.0), 0));
+        assert!(!Prune::new(1e-17, 1.0).keeps(c(1e-18, 0.0), 8));
+        // A horizon below 1 s never prunes more than the floor alone.
+        assert!(Prune::new(1e-17, 0.1).keeps(c(2e-17, 0.0), 3));
+        // H^m overflowing keeps every non-zero term, and drops zeros and NaN.
+        let huge = Prune::new(1e-17, 1e300);
+        assert!(huge.keeps(c(1e-300, 0.0), 2));
+        assert!(!huge.keeps(c(0.0, 0.0), 2));
+        assert!(!huge.keeps(c(f64::NAN, 0.0), 2));
+        assert!(!Prune::NONE.keeps(c(0.0, 0.0), 0));
+        assert!(Prune::NONE.keeps(c(1e-300, 0.0), 0));
+        let merged = QuasiPoly::from_terms(
+            vec![
+                Term {
+                    c: c(1e-18, 0.0),
+                    m: 8,
+                    e: 0,
+                },
+                Term {
+                    c: c(1e-18, 0.0),
+                    m: 0,
+                    e: 0,
+                },
+            ],
+            over_ten,
+        );
+        assert_eq!(
+            merged.terms.iter().map(|t| t.m).collect::<Vec<_>>(),
+            vec![8]
+        );
+    }
+
+    #[test]
     fn interning_merges_close_values_across_cells() {
         let mut exps = Exponents::new(1e-12);
         let a = exps.intern(c(0.5, -1.0));
@@ -323,7 +398,7 @@ mod tests {
                     e: s2,
                 },
             ],
-            0.0,
+            Prune::NONE,
         );
         let q = QuasiPoly::from_terms(
             vec![
@@ -338,9 +413,9 @@ mod tests {
                     e: s1,
                 },
             ],
-            0.0,
+            Prune::NONE,
         );
-        let pq = p.mul(&q, &mut exps, 0.0);
+        let pq = p.mul(&q, &mut exps, Prune::NONE);
         let dp = p.derivative(&exps);
         for t in [0.0, 0.3, 1.7, 4.0] {
             let want = p.eval(&exps, t) * q.eval(&exps, t);
@@ -379,7 +454,7 @@ mod tests {
                     e: 1,
                 },
             ],
-            1e-18,
+            Prune::new(1e-18, 1.0),
         );
         assert_eq!(q.len(), 1);
         assert_eq!(q.terms[0].e, 1);

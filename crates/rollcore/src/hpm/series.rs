@@ -272,6 +272,7 @@ impl HpmSeries {
             t0: 0.0,
             max_terms: options.max_terms,
             max_products: options.max_products,
+            horizon: options.stage,
         };
         let mut first = Stage::new(build_stage(&model, x0, v0, &spec, interrupted)?);
         let defect = first.start_defect([x0, v0]);
@@ -363,6 +364,7 @@ impl HpmSeries {
                 t0: self.stages.len() as f64 * h,
                 max_terms: self.options.max_terms,
                 max_products: self.options.max_products,
+                horizon: Some(h),
             };
             let mut stage = Stage::new(build_stage(&self.model, x, v, &spec, interrupted)?);
             let [e, w] = last.estimate.end_error;
