@@ -765,3 +765,16 @@ def test_excitation_keeps_its_positional_order():
     assert e.wave is wave and e.tail is None
     with pytest.raises(TypeError):
         W.Spectrum(grid, np.ones(10), "wave elevation", "m²·s/rad", {}, (1.0, 2.0))  # positional
+
+
+def test_repeat_correlation_of_an_exact_repeat_is_one_at_most():
+    """Equally spaced frequencies repeat exactly at τ = 2π/Δω, where Σa²·cos(ωτ)/Σa² summed in
+    floats came to 1.0000000000000002 (at 5 of 24 such sets); the docstring promises [0, 1].
+    """
+    from rollmotion.waves.realisation import repeat_peak
+
+    for n, dw in ((50, 0.01), (100, 0.01), (200, 0.02), (333, 0.02), (500, 0.02)):
+        w = 0.3 + dw * np.arange(1, n + 1)
+        a = np.random.default_rng(n).random(n)
+        rho, _ = repeat_peak(a, w, 2.5 * 2 * np.pi / dw)
+        assert 1.0 - 1e-12 < rho <= 1.0, (n, dw, rho)

@@ -99,8 +99,9 @@ class LinearResponse:
 
     @property
     def significant_amplitude(self) -> float:
-        """The significant roll amplitude 2·σx (rad): the mean of the highest third of the
-        amplitudes of a narrow-band Gaussian roll.
+        """The significant roll amplitude 2·σx (rad), the convention of the literature: the
+        mean of the highest third of the Rayleigh amplitudes of a narrow-band Gaussian roll is
+        2.0022·σx (3·∫ r·p(r) dr above the 2/3 quantile).
         """
         return 2.0 * self.roll_rms
 

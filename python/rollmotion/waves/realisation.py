@@ -516,7 +516,8 @@ def repeat_peak(
         rest = flat[max(0, 2 * first - base) :]
         if rest.size:
             best = max(best, float(rest.max()))
-    return best, duration if lags == every else (lags - 1) * dtau
+    # ρ(τ) of a record that repeats exactly sums to 1 + an ulp (1.0000000000000002)
+    return min(best, 1.0), duration if lags == every else (lags - 1) * dtau
 
 
 def realisation(

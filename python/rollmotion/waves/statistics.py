@@ -702,8 +702,9 @@ def significant_roll_amplitude(
     result : SweepResult
         A seaway sweep.
     method : {"rms", "peaks"}
-        "rms": 2·√(mean of roll_rms²) over the trajectories that ran to the end (exact for a
-        narrow-band Gaussian roll; the interval by the delta method on the mean square).
+        "rms": 2·√(mean of roll_rms²) over the trajectories that ran to the end (the
+        convention; the highest third of a narrow-band Gaussian roll's Rayleigh amplitudes
+        averages 2.0022·σx, 0.11 % more; the interval by the delta method on the mean square).
         "peaks": the mean of the highest third of the zero up-crossing amplitudes of each kept
         record (after ``warmup``), averaged over trajectories, with a Student-t interval.
     confidence : float
