@@ -1030,6 +1030,47 @@ _WAVES: dict[str, Case] = {
             repr(h),
         ),
     ),
+    "waves.LinearResponse.upcrossing_rate": Case(
+        LINEAR.upcrossing_rate,
+        {"angle": Arg(st.one_of(st.floats(-2.0, 2.0), sane_array(5, -2.0, 2.0)), hostile_array(5))},
+        lambda nu, kw: expect(
+            np.shape(nu) == np.shape(np.asarray(kw["angle"], dtype=float))
+            and np.all(
+                (np.asarray(nu) >= 0) & (np.asarray(nu) <= 1.0 / LINEAR.zero_crossing_period)
+            ),
+            repr(nu),
+        ),
+    ),
+    "waves.LinearResponse.exceedance_probability": Case(
+        LINEAR.exceedance_probability,
+        {
+            "angle": Arg(st.one_of(st.floats(0.0, 2.0), sane_array(5, 0.0, 2.0)), hostile_array(5)),
+            "duration": Arg(st.floats(1.0, 1e5), hostile_duration),
+        },
+        lambda p, kw: expect(
+            np.shape(p) == np.shape(np.asarray(kw["angle"], dtype=float))
+            and np.all((np.asarray(p) >= 0) & (np.asarray(p) <= 1)),
+            repr(p),
+        ),
+    ),
+    "waves.LinearResponse.expected_maximum": Case(
+        LINEAR.expected_maximum,
+        {"duration": Arg(st.floats(1.0, 1e6), hostile_duration)},
+        # E[max |x|] <= σx·(√(2·ln(2T/Tz)) + 8), the end of its quadrature, for any T
+        lambda m, kw: expect(
+            type(m) is float
+            and 0.0
+            <= m
+            <= LINEAR.roll_rms
+            * (
+                8.0
+                + math.sqrt(
+                    2.0 * max(0.0, math.log(2.0 * kw["duration"] / LINEAR.zero_crossing_period))
+                )
+            ),
+            repr(m),
+        ),
+    ),
     "waves.equivalent_linearisation": Case(
         W.equivalent_linearisation,
         {

@@ -23,6 +23,7 @@ iterated with σx, σv of the linear response until they no longer change.
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass
@@ -31,7 +32,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._validation import finite_float, flag, float_array, positive_int, shown
+from .._validation import (
+    finite_float,
+    first_bad,
+    flag,
+    float_array,
+    index_text,
+    positive_int,
+    shown,
+)
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from .excitation import Excitation, restoring_stiffness
 from .spectra import Spectrum
@@ -104,6 +113,134 @@ class LinearResponse:
         2.0022·σx (3·∫ r·p(r) dr above the 2/3 quantile).
         """
         return 2.0 * self.roll_rms
+
+    @property
+    def zero_crossing_period(self) -> float:
+        """Tz = 2π·σx/σv (s): the mean time between zero up-crossings of the roll (Rice); nan
+        without roll (σx = 0).
+        """
+        if self.velocity_rms == 0:
+            return math.nan
+        return 2.0 * math.pi * self.roll_rms / self.velocity_rms
+
+    @functools.cached_property
+    def bandwidth(self) -> float:
+        """Vanmarcke's q = √(1 − m1²/(m0·m2)) of the roll spectrum, m_n = ∫ ωⁿ·S_x dω: 0 for
+        a roll at one frequency, about √(4ζ/π) under white noise (ζ = 0.05: 0.240, the formula
+        0.252), less in a sea that peaks near the natural frequency; nan without roll. m1 is
+        taken by the quadrature of σx² and σv².
+        """
+        var_x, var_v = self.roll_rms**2, self.velocity_rms**2
+        if not (var_x > 0 and var_v > 0):
+            return math.nan
+        grid = _grid(self.excitation, self.damping, self.stiffness, _PER_WIDTH)
+        first = _first_moment(self.excitation, grid, self.damping, self.stiffness, _NODES)
+        return math.sqrt(max(0.0, 1.0 - first * first / (var_x * var_v)))
+
+    def upcrossing_rate(self, angle: Any) -> Any:
+        """ν(θ) = exp(−θ²/(2σx²))/Tz (1/s): the mean rate at which the roll up-crosses θ.
+
+        Rice's formula, exact for a stationary Gaussian roll; the rate of down-crossings of −θ
+        is the same, so |x| crosses θ outwards at 2·ν(θ).
+
+        Parameters
+        ----------
+        angle : float or array_like
+            θ (rad), finite.
+
+        Returns
+        -------
+        float or ndarray
+            ν (crossings per second), of the shape of ``angle``; 0 without roll.
+        """
+        theta = float_array("angle", angle, ndim=None)
+        if self.roll_rms == 0:
+            return _shaped(np.zeros(theta.shape))
+        with np.errstate(over="ignore"):  # r² of θ = 1e300: a rate of 0
+            r = theta / self.roll_rms
+            return _shaped(np.exp(-0.5 * r * r) / self.zero_crossing_period)
+
+    def exceedance_probability(self, angle: Any, duration: float) -> Any:
+        """P(max |x| > θ within T): Vanmarcke's first passage of a stationary Gaussian roll.
+
+        .. math::
+
+            P = 1 - \\left(1 - e^{-r^2/2}\\right)
+                \\exp\\left(-\\frac{2T}{T_z}\\, e^{-r^2/2}\\,
+                \\frac{1 - e^{-\\sqrt{\\pi/2}\\, q^{1.2}\\, r}}{1 - e^{-r^2/2}}\\right),
+            \\qquad r = \\theta/\\sigma_x
+
+        (Vanmarcke, J. Appl. Mech. 42, 1975: the double barrier ±θ, q the :attr:`bandwidth`
+        with his empirical exponent 1.2). A lightly damped roll crosses a high level in
+        clumps, several cycles of one wave group in a row, which the factor of q accounts for:
+        counting the 2·ν(θ) crossings per second as independent (a Poisson stream) makes P
+        twice too large. Against Monte-Carlo of a linear ship (ζ = 0.04 in a JONSWAP beam
+        sea, 330 records of 300 s) it is within 0.06 at θ = 2, 2.5, 3σx, where the Poisson
+        count is 0.2 to 0.3 too high. For a nonlinear ship use the equivalent linear response
+        (:func:`equivalent_linearisation`) as an estimate, and ``rm.sweep`` to know.
+
+        Parameters
+        ----------
+        angle : float or array_like
+            θ (rad), finite and >= 0.
+        duration : float
+            T (s), finite and > 0: the exposure, in the stationary sea.
+
+        Returns
+        -------
+        float or ndarray
+            P, of the shape of ``angle`` (1 at θ = 0; 0 without roll, for θ > 0).
+
+        Raises
+        ------
+        InvalidArgumentError
+            A negative or non-finite angle, or a duration that is not finite and > 0.
+        """
+        theta = _angles(angle)
+        exposure = finite_float("duration", duration)
+        if not exposure > 0:
+            raise InvalidArgumentError(f"duration = {exposure}: must be > 0 (s)")
+        if self.roll_rms == 0:
+            return _shaped((theta == 0).astype(np.float64))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # r² of θ = 1e300
+            r = theta / self.roll_rms
+            inside = -np.expm1(-0.5 * r * r)  # 1 − e^(−r²/2): the envelope starts below θ
+            clumps = -np.expm1(-math.sqrt(0.5 * math.pi) * self.bandwidth**1.2 * r)
+            rate = 2.0 / self.zero_crossing_period * np.exp(-0.5 * r * r) * clumps / inside
+            survive = np.where(inside > 0, inside * np.exp(-rate * exposure), 0.0)
+        return _shaped(1.0 - survive)
+
+    def expected_maximum(self, duration: float) -> float:
+        """E[max |x|] over T (rad): ∫ P(max |x| > θ) dθ of :meth:`exceedance_probability`.
+
+        Parameters
+        ----------
+        duration : float
+            T (s), finite and > 0.
+
+        Returns
+        -------
+        float
+            The expected largest |x| within T (rad); 0 without roll.
+
+        Raises
+        ------
+        InvalidArgumentError
+            A duration that is not finite and > 0.
+        """
+        exposure = finite_float("duration", duration)
+        if not exposure > 0:
+            raise InvalidArgumentError(f"duration = {exposure}: must be > 0 (s)")
+        if self.roll_rms == 0:
+            return 0.0
+        # P falls from 1 to e^(−r²/2)·(2T/Tz) within r of √(2·ln(2T/Tz)) + 8 (in logarithms:
+        # T of 1e308 s is a finite answer)
+        crossings = math.log(2.0) + math.log(exposure) - math.log(self.zero_crossing_period)
+        top = math.sqrt(2.0 * max(crossings, 0.0)) + 8.0
+        r, weights = np.polynomial.legendre.leggauss(200)
+        r = 0.5 * top * (r + 1.0)
+        p = self.exceedance_probability(r * self.roll_rms, exposure)
+        return float(0.5 * top * np.sum(weights * p) * self.roll_rms)
 
     def transfer(self, frequency: Any) -> NDArray[np.complex128]:
         """H(ω) = 1/(k − ω² + i·d·ω) at ``frequency`` (rad/s).
@@ -233,6 +370,35 @@ def _integrals(
             u = w[far]
             s_v[far] = s_f[far] / ((k / u - u) ** 2 + d * d)
     return float(np.sum(scale * s_x)), float(np.sum(scale * s_v))
+
+
+def _first_moment(
+    excitation: Excitation, grid: FloatArray, d: float, k: float, nodes: int
+) -> float:
+    """m1 = ∫ ω·S_x dω by the quadrature of :func:`_integrals`."""
+    x, weights = np.polynomial.legendre.leggauss(nodes)
+    mid, half = 0.5 * (grid[1:] + grid[:-1]), 0.5 * np.diff(grid)
+    w = (mid[:, None] + half[:, None] * x[None, :]).ravel()
+    scale = (half[:, None] * weights[None, :]).ravel()
+    s_f = np.interp(w, excitation.frequency, excitation.density)
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        s_w = w * s_f / _denominator(w, d, k)
+    return float(np.sum(scale * np.where(np.isfinite(s_w), s_w, 0.0)))
+
+
+def _angles(angle: Any) -> FloatArray:
+    """``angle`` as a float array of finite values >= 0 (rad), or an error naming the first."""
+    theta = float_array("angle", angle, ndim=None)
+    index = first_bad(theta < 0)
+    if index is not None:
+        at = index_text(index) if theta.ndim else ""
+        raise InvalidArgumentError(f"angle{at} = {shown(theta[index])}: must be >= 0 (rad)")
+    return theta
+
+
+def _shaped(values: FloatArray) -> Any:
+    """A float for a 0-d array, else the array."""
+    return float(values) if values.ndim == 0 else values
 
 
 def _denominator(w: FloatArray, d: float, k: float) -> FloatArray:
