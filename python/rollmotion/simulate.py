@@ -239,7 +239,8 @@ def simulate(
         Keep every n-th step; the start and the end are always kept.
     capsize_angle : float, optional
         Stop when |x| exceeds this angle (rad); the status then says CAPSIZED and ``t_status``
-        gives the crossing time (|x| interpolated linearly within the step). The angle is
+        gives the crossing time (x interpolated linearly within the step: |x| unless the step
+        swings from one side through 0 to past the angle on the other). The angle is
         tested at the step ends: a swing past it and back within one step is not seen. Such a
         swing passes it by at most dt²·max|x''|/8 (3e-4 rad for a 1 rad roll at 1 rad/s and
         dt = 0.05 s), the most a peak between two step ends can exceed them.

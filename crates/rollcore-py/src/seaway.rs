@@ -1,16 +1,17 @@
 //! `CoreSeaway`: a seaway's moment spectrum, seed and component law, and its realisations.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use numpy::{Ix1, Ix2, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rollcore::batch::seaway::{RmsOutputs, SeawayRun, check, sweep_into};
 use rollcore::batch::{
-    DEFAULT_CHUNK_SIZE, Isa, Param, SweepInputs, SweepOptions, SweepOutputs, kept_times, plan,
+    DEFAULT_CHUNK_SIZE, Isa, Param, SweepInputs, SweepOptions, SweepOutputs, plan,
 };
 use rollcore::rk4::DEFAULT_MAX_BYTES;
 use rollcore::seaway::interpolation::Plan;
 use rollcore::seaway::{Amplitudes, Seaway};
 
+use crate::arrays;
 use crate::errors::{interrupted, to_pyerr};
 use crate::model::CoreModel;
 
@@ -190,20 +191,29 @@ pub fn seaway_sweep_py<'py>(
     };
     check(&roll, &inputs, &options, &run).map_err(to_pyerr)?;
     let (n, m) = (checked.n, checked.kept_points);
-    // SAFETY (uninitialised arrays): the kernel writes every element of every output.
-    let summaries: [Bound<'py, PyArray1<f64>>; 6] =
-        std::array::from_fn(|_| unsafe { PyArray1::new(py, n, false) });
-    let status = unsafe { PyArray1::<u8>::new(py, n, false) };
-    let kept = (m > 0).then(|| unsafe {
-        (
-            PyArray2::<f64>::new(py, [n, m], false),
-            PyArray2::<f64>::new(py, [n, m], false),
-        )
-    });
+    // Uninitialised (numpy.empty): the kernel writes every element of every output.
+    let summaries: [Bound<'py, PyArray1<f64>>; 6] = [0; 6]
+        .map(|_| arrays::empty(py, &[n]))
+        .into_iter()
+        .collect::<PyResult<Vec<_>>>()?
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("6 arrays"));
+    let status = arrays::empty::<u8, Ix1>(py, &[n])?;
+    let kept = if m > 0 {
+        Some((
+            arrays::empty::<f64, Ix1>(py, &[m])?,
+            arrays::empty::<f64, Ix2>(py, &[n, m])?,
+            arrays::empty::<f64, Ix2>(py, &[n, m])?,
+        ))
+    } else {
+        None
+    };
     {
         let mut guards: Vec<_> = summaries.iter().map(PyArrayMethods::readwrite).collect();
         let mut status_guard = status.readwrite();
-        let mut kept_guards = kept.as_ref().map(|(x, v)| (x.readwrite(), v.readwrite()));
+        let mut kept_guards = kept
+            .as_ref()
+            .map(|(_, x, v)| (x.readwrite(), v.readwrite()));
         let [max_abs_x, t_capsize, x_end, v_end, roll_rms, velocity_rms] = &mut guards[..] else {
             unreachable!()
         };
@@ -240,9 +250,11 @@ pub fn seaway_sweep_py<'py>(
         out.set_item(name, array)?;
     }
     out.set_item("status", status)?;
-    if let Some((x, v)) = kept {
-        let times = kept_times(&checked.grid, keep_every.unwrap_or(1));
-        out.set_item("t", PyArray1::from_vec(py, times))?;
+    if let Some((t, x, v)) = kept {
+        checked
+            .grid
+            .write_kept_times(keep_every.unwrap_or(1), t.readwrite().as_slice_mut()?);
+        out.set_item("t", t)?;
         out.set_item("x", x)?;
         out.set_item("v", v)?;
     }

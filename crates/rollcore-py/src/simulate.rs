@@ -1,9 +1,10 @@
 //! `simulate`: one RK4 trajectory with full output, written straight into one numpy array.
 
-use numpy::{PyArray2, PyArrayMethods};
+use numpy::{Ix2, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use rollcore::rk4::{RunOptions, Status, TrajectoryRows, simulate_into};
 
+use crate::arrays;
 use crate::errors::{interrupted, to_pyerr};
 use crate::model::CoreModel;
 
@@ -55,7 +56,7 @@ pub fn simulate_py(
         .validate()
         .map_err(to_pyerr)?
         .kept_points(keep_every) as usize;
-    let buffer = PyArray2::<f64>::zeros(py, [6, capacity], false);
+    let buffer = arrays::zeros::<f64, Ix2>(py, &[6, capacity])?;
     let summary = {
         let mut guard = buffer.readwrite();
         let data = guard.as_slice_mut()?;

@@ -1,7 +1,7 @@
 //! `sweep`: batched RK4 over many initial states (and per-trajectory values), outputs written by
 //! the kernel straight into numpy arrays allocated here.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use numpy::{Ix1, Ix2, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use rollcore::batch::{
     DEFAULT_CHUNK_SIZE, Isa, Param, SweepInputs, SweepOptions, SweepOutputs, output_size, plan,
@@ -9,6 +9,7 @@ use rollcore::batch::{
 };
 use rollcore::rk4::DEFAULT_MAX_BYTES;
 
+use crate::arrays;
 use crate::errors::{interrupted, to_pyerr};
 use crate::model::CoreModel;
 
@@ -91,20 +92,29 @@ pub fn sweep_py<'py>(
     // every check, and the size refused, before anything is allocated
     let plan = plan(roll, &inputs, &options).map_err(to_pyerr)?;
     let (n, m) = (plan.n, plan.kept_points);
-    // SAFETY (uninitialised arrays): the kernel writes every element of every output.
-    let summaries: [Bound<'py, PyArray1<f64>>; 4] =
-        std::array::from_fn(|_| unsafe { PyArray1::new(py, n, false) });
-    let status = unsafe { PyArray1::<u8>::new(py, n, false) };
-    let kept = (m > 0).then(|| unsafe {
-        (
-            PyArray2::<f64>::new(py, [n, m], false),
-            PyArray2::<f64>::new(py, [n, m], false),
-        )
-    });
+    // Uninitialised (numpy.empty): the kernel writes every element of every output.
+    let summaries: [Bound<'py, PyArray1<f64>>; 4] = [0; 4]
+        .map(|_| arrays::empty(py, &[n]))
+        .into_iter()
+        .collect::<PyResult<Vec<_>>>()?
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("4 arrays"));
+    let status = arrays::empty::<u8, Ix1>(py, &[n])?;
+    let kept = if m > 0 {
+        Some((
+            arrays::empty::<f64, Ix1>(py, &[m])?,
+            arrays::empty::<f64, Ix2>(py, &[n, m])?,
+            arrays::empty::<f64, Ix2>(py, &[n, m])?,
+        ))
+    } else {
+        None
+    };
     {
         let mut guards: Vec<_> = summaries.iter().map(PyArrayMethods::readwrite).collect();
         let mut status_guard = status.readwrite();
-        let mut kept_guards = kept.as_ref().map(|(x, v)| (x.readwrite(), v.readwrite()));
+        let mut kept_guards = kept
+            .as_ref()
+            .map(|(_, x, v)| (x.readwrite(), v.readwrite()));
         let [max_abs_x, t_capsize, x_end, v_end] = &mut guards[..] else {
             unreachable!()
         };
@@ -126,10 +136,10 @@ pub fn sweep_py<'py>(
     }
     let [max_abs_x, t_capsize, x_end, v_end] = summaries.map(Bound::unbind);
     let (t, x, v) = match kept {
-        Some((x, v)) => {
-            let times = plan.grid.kept_times(keep_every.unwrap_or(1));
-            let t = PyArray1::from_vec(py, times).unbind();
-            (Some(t), Some(x.unbind()), Some(v.unbind()))
+        Some((t, x, v)) => {
+            plan.grid
+                .write_kept_times(keep_every.unwrap_or(1), t.readwrite().as_slice_mut()?);
+            (Some(t.unbind()), Some(x.unbind()), Some(v.unbind()))
         }
         None => (None, None, None),
     };

@@ -105,14 +105,24 @@ impl TimeGrid {
     /// The times of the kept points: 0, every keep_every-th step, and `t_end`.
     #[must_use]
     pub fn kept_times(&self, keep_every: u64) -> Vec<f64> {
-        let steps = self.steps;
-        let mut times: Vec<f64> = (0..=steps / keep_every)
-            .map(|j| self.time(j * keep_every))
-            .collect();
-        if !steps.is_multiple_of(keep_every) {
-            times.push(self.t_end);
-        }
+        let mut times = vec![0.0; self.kept_points(keep_every) as usize];
+        self.write_kept_times(keep_every, &mut times);
         times
+    }
+
+    /// [`Self::kept_times`] written into `out`, of [`Self::kept_points`] elements (an array the
+    /// caller allocated, where a failed allocation is an error rather than an abort).
+    pub fn write_kept_times(&self, keep_every: u64, out: &mut [f64]) {
+        let steps = self.steps;
+        let (last, every) = out.split_last_mut().expect("at least the start is kept");
+        for (j, slot) in (0..).zip(every.iter_mut()) {
+            *slot = self.time(j * keep_every);
+        }
+        *last = if steps.is_multiple_of(keep_every) {
+            self.time(steps)
+        } else {
+            self.t_end
+        };
     }
 }
 

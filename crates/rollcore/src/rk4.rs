@@ -106,11 +106,14 @@ pub enum Status {
 }
 
 /// The time at which |x| crosses `angle` in a step from (t0, x0) to (t1, x1), by linear
-/// interpolation of |x|; the sweep kernel uses the same rule.
+/// interpolation of x on the side where the step ends (s·x, s = ±1 the sign of x1: |x| when x
+/// keeps its sign, and a straight line through 0 when the step swings from one side to the
+/// other, where |x| is not one); the sweep kernel uses the same rule.
 #[inline]
 #[must_use]
 pub fn crossing_time(t0: f64, x0: f64, t1: f64, x1: f64, angle: f64) -> f64 {
-    let (a0, a1) = (x0.abs(), x1.abs());
+    let side = if x1 < 0.0 { -1.0 } else { 1.0 };
+    let (a0, a1) = (side * x0, side * x1);
     if a1 <= a0 {
         return t1;
     }
@@ -427,6 +430,30 @@ fn integrate(
 mod tests {
     use super::*;
     use crate::model::{Damping, PolynomialModel, Restoring};
+
+    #[test]
+    fn crossing_time_follows_x_through_zero_and_abs_x_elsewhere() {
+        // A swing from -0.1 to +2.92 rad in 1 s crosses +0.9 where x does, at 1.0/3.02 s;
+        // |x| interpolated linearly (through its kink at 0) said 0.284 s.
+        let t = crossing_time(0.0, -0.1, 1.0, 2.92, 0.9);
+        assert!((t - 1.0 / 3.02).abs() < 1e-15, "{t}");
+        assert!((crossing_time(0.0, 0.1, 1.0, -2.92, 0.9) - 1.0 / 3.02).abs() < 1e-15);
+        // On one side it is the interpolation of |x| itself, to the bit.
+        for (x0, x1) in [
+            (0.3, 1.2),
+            (-0.3, -1.2),
+            (0.0, 1.0),
+            (-0.0, -2.0),
+            (0.85, 0.95),
+        ] {
+            let (a0, a1) = (f64::abs(x0), f64::abs(x1));
+            let by_abs = ((0.9 - a0) / (a1 - a0)).clamp(0.0, 1.0).mul_add(0.05, 2.0);
+            assert_eq!(
+                crossing_time(2.0, x0, 2.05, x1, 0.9).to_bits(),
+                by_abs.to_bits()
+            );
+        }
+    }
 
     fn linear(d1: f64, c1: f64) -> RollModel {
         PolynomialModel {
