@@ -382,3 +382,56 @@ def test_a_wave_frequency_the_step_does_not_resolve_is_warned_of():
     assert len(told) == 1 and "does not resolve the frequency 6 rad/s" in told[0], told
     _, told = _told(lambda: rm.sweep(ship, np.zeros(2), 0.0, t_end=5.0, dt=0.4, params=params))
     assert told == []
+
+
+# -- review 24: models RollModel.replace cannot rebuild, and split sweeps ------------------------
+_ANGLE = np.linspace(0.0, 1.0, 8)
+_GZ = rm.Restoring.from_gz(_ANGLE, np.sin(_ANGLE) * (1 - _ANGLE), natural_frequency=0.7)
+
+
+@pytest.mark.parametrize(
+    ("model", "params", "said"),
+    [
+        # a GZ table: W·h = 40·0.1 = 4 > 2.83
+        (rm.RollModel(rm.Damping(linear=0.05), _GZ, rm.Harmonic(0.01, 0.5)),
+         {"frequency": np.array([0.5, 40.0])}, "does not resolve the frequency 40 rad/s"),
+        (rm.RollModel(rm.Damping(linear=0.05), _GZ, parametric=rm.Parametric(0.1, 0.5)),
+         {"parametric_frequency": np.array([0.5, 40.0])}, "does not resolve the frequency 40"),
+        # a separate R1, several wave components: √900·0.1 = 3 > 2.83
+        (rm.RollModel(rm.Damping(linear=0.05), rm.Restoring(c1=0.5),
+                      parametric=rm.Parametric(0.1, 0.5, 0.0, rm.Restoring(c1=0.2))),
+         {"c1": np.array([0.5, 900.0])}, "beyond RK4's stability"),
+        (rm.RollModel(rm.Damping(linear=0.05), rm.Restoring(c1=0.5),
+                      rm.Harmonics((0.01, 0.01), (0.5, 0.7))),
+         {"c1": np.array([0.5, 900.0])}, "beyond RK4's stability"),
+    ],
+)  # fmt: skip
+def test_the_step_warning_covers_models_replace_cannot_rebuild(model, params, said):
+    """Before review 24 the sweep built its stiffest trajectory with RollModel.replace, which
+    refuses a GZ table, a separate R1 and several wave components, and so said nothing where
+    simulate of that trajectory warns."""
+    _, told = _told(lambda: rm.sweep(model, [0.01, 0.01], 0.0, t_end=1.0, dt=0.1, params=params))
+    assert len(told) == 1 and said in told[0], told
+    # the same dt for the softer trajectory alone: no warning
+    first = {name: values[:1] for name, values in params.items()}
+    _, told = _told(lambda: rm.sweep(model, [0.01], 0.0, t_end=1.0, dt=0.1, params=first))
+    assert told == []
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        ({"x0": np.r_[np.zeros(13), np.nan, np.zeros(6)]}, "x0[13] = nan: must be finite"),
+        ({"params": {"frequency": np.r_[np.ones(17), -2.0, np.ones(2)]}},
+         "params['frequency'][17] = -2.0: a frequency must be >= 0"),
+    ],
+)  # fmt: skip
+def test_a_split_sweep_names_the_callers_index(arguments, message):
+    """A sweep split into blocks (a progress bar, a dask client) without a store let each block
+    check its own slice, so trajectory 13 in blocks of 4 was named x0[1] (review 24)."""
+    import re
+
+    pytest.importorskip("tqdm")
+    kwargs = {"x0": np.zeros(20), "v0": np.zeros(20), **arguments}
+    with pytest.raises(rm.InvalidArgumentError, match="^" + re.escape(message)):
+        rm.sweep(WAVE, t_end=1.0, dt=0.1, block_size=4, progress=True, **kwargs)

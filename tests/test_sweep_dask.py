@@ -160,3 +160,17 @@ def test_a_worker_with_another_build_of_the_core_is_told(
     assert len(told) == 1 and "another build" in str(told[0].message), told
     assert told[0].filename == __file__
     assert identical(r, local)
+
+
+def test_a_bad_value_on_dask_is_refused_before_any_block_with_the_callers_index() -> None:
+    """Each block used to check its own slice on a worker: x0[13] in blocks of 4 came back as
+    x0[1], after the other blocks had been sent (review 24)."""
+    distributed = pytest.importorskip("dask.distributed")
+    x0 = np.zeros(20)
+    x0[13] = np.nan
+    with distributed.LocalCluster(processes=False, n_workers=1, dashboard_address=None,
+                                  silence_logs=40) as cluster, \
+            distributed.Client(cluster) as client:  # fmt: skip
+        with pytest.raises(rm.InvalidArgumentError, match=r"^x0\[13\] = nan: must be finite"):
+            rm.sweep(WAVE, x0, 0.0, t_end=1.0, dt=0.1, client=client, block_size=4)
+        assert not client.has_what() or all(not keys for keys in client.has_what().values())

@@ -290,9 +290,10 @@ def sweep(
     if client is None and store is None and not show:
         out = _kernel(model, sea, 0, x0_arr, v0_arr, param_arrays, kwargs)
         return _result(out, model, run)
-    if store is not None:
-        # every value the core checks, checked before the store claims the folder
-        _check_values(model, x0_arr, v0_arr, param_arrays, kwargs, sea)
+    # every value the core checks, checked before the store claims the folder and before any
+    # block runs: a block's own check would name the index within the block (x0[1] for x0[13])
+    # and, on dask, fail only after the other blocks were sent
+    _check_values(model, x0_arr, v0_arr, param_arrays, kwargs, sea)
     block = _block_size(block_size, store, client, n, steps)
     blocks = [(s, min(s + block, n)) for s in range(0, n, block)]
     chunks = _Blocks(model, x0_arr, v0_arr, param_arrays, kwargs, blocks, store, sea)
@@ -347,11 +348,36 @@ def _check_step(
     for end in ends:
         values = {**worst, **end}
         try:
-            stiffest = model.replace(**values) if values else model
+            stiffest = _with_values(model, values)
         except InvalidArgumentError:
             return  # values the model does not take: the core refuses them, by name
         if check(stiffest, dt, t_end, stacklevel=4):
             return
+
+
+def _with_values(model: RollModel, values: Mapping[str, float]) -> RollModel:
+    """``model`` with d1, c1, the single wave frequency and the parametric amplitude and
+    frequency of ``values``, as the core sets them per trajectory: c1 of R0 (and so of R1 = R0
+    in the Mathieu form; a separate R1 keeps its own). Built field by field, not by
+    :meth:`RollModel.replace`, which refuses a GZ table, a separate R1 or several wave
+    components, models whose trajectories the warning must cover too.
+    """
+    from dataclasses import replace
+
+    from .models import Harmonic, Restoring
+
+    if "d1" in values:
+        model = replace(model, damping=replace(model.damping, linear=values["d1"]))
+    if "c1" in values and isinstance(model.restoring, Restoring):  # a table: the core refuses
+        model = replace(model, restoring=replace(model.restoring, c1=values["c1"]))
+    if "frequency" in values and isinstance(model.forcing, Harmonic):
+        model = replace(model, forcing=replace(model.forcing, frequency=values["frequency"]))
+    p = model.parametric
+    if p is not None:
+        a = values.get("parametric_amplitude", p.amplitude)
+        we = values.get("parametric_frequency", p.frequency)
+        model = replace(model, parametric=replace(p, amplitude=a, frequency=we))
+    return model
 
 
 def _check_values(
