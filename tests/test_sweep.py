@@ -435,3 +435,27 @@ def test_a_split_sweep_names_the_callers_index(arguments, message):
     kwargs = {"x0": np.zeros(20), "v0": np.zeros(20), **arguments}
     with pytest.raises(rm.InvalidArgumentError, match="^" + re.escape(message)):
         rm.sweep(WAVE, t_end=1.0, dt=0.1, block_size=4, progress=True, **kwargs)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="RLIMIT_AS caps memory on Linux")
+@pytest.mark.parametrize("call", ["simulate", "sweep"])
+def test_an_output_max_bytes_allows_but_memory_does_not_is_a_memory_error(call):
+    """With max_bytes raised to 2**62, an output of 48 GB (simulate) or 16 GB (sweep's kept
+    points) in a process capped at 3 GiB was a pyo3 PanicException, a BaseException that
+    ``except Exception`` misses (rust-numpy panics on numpy's NULL; review 24)."""
+    script = (
+        "import resource, rollmotion as rm, numpy as np\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (3 * 2**30, 3 * 2**30))\n"
+        "ship = rm.RollModel(rm.Damping(linear=0.05), rm.Restoring(c1=0.5))\n"
+        "try:\n"
+        + ("    rm.simulate(ship, 0.1, 0.0, t_end=1e6, dt=1e-3, max_bytes=2**62)\n"
+           if call == "simulate" else
+           "    rm.sweep(ship, np.zeros(1000), 0.0, t_end=1e3, dt=1e-3, keep_every=1,"
+           " max_bytes=2**62)\n")
+        + "except Exception as error:\n"
+        "    print(type(error).__name__, str(error))\n"
+    )  # fmt: skip
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120, env={**os.environ, "RAYON_NUM_THREADS": "1"})  # fmt: skip
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.startswith("MemoryError max_bytes = 4611686018427387904: the output is")

@@ -24,7 +24,7 @@ from . import _rollcore
 from ._validation import dask_client, float_array, path_like, positive_int, real_number, shown
 from .errors import InvalidArgumentError, OutputTooLargeError, RollMotionWarning
 from .models import RollModel
-from .simulate import DEFAULT_MAX_BYTES
+from .simulate import DEFAULT_MAX_BYTES, core_output
 
 if TYPE_CHECKING:
     from .waves import Seaway
@@ -516,10 +516,10 @@ def _kernel(
 ) -> dict[str, Any]:
     """The core's sweep of these (checked) inputs, in a seaway or not."""
     if sea is None:
-        return _arrays(_rollcore.sweep(model._core, x0, v0, params=params, **kwargs))
-    out = _rollcore.seaway_sweep(model._core, sea.core, x0, v0, params=params,
-                                 first_index=first_index, warmup=sea.warmup,
-                                 direct=sea.evaluation == "direct", **kwargs)  # fmt: skip
+        return _arrays(core_output(_rollcore.sweep, model._core, x0, v0, params=params, **kwargs))
+    out = core_output(_rollcore.seaway_sweep, model._core, sea.core, x0, v0, params=params,
+                      first_index=first_index, warmup=sea.warmup,
+                      direct=sea.evaluation == "direct", **kwargs)  # fmt: skip
     return dict(out)
 
 

@@ -7,10 +7,10 @@ import enum
 import math
 import os
 import warnings
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,6 +34,7 @@ UNITS: Mapping[str, str] = MappingProxyType({"t": "s", "x": "rad", "v": "rad/s",
                                              "t_status": "s"})  # fmt: skip
 
 FloatArray = NDArray[np.float64]
+_T = TypeVar("_T")
 
 
 class Status(str, enum.Enum):
@@ -285,7 +286,7 @@ def simulate(
         ),
         "max_bytes": positive_int("max_bytes", max_bytes),
     }
-    out = _rollcore.simulate(model._core, x0, v0, **kwargs)
+    out = core_output(_rollcore.simulate, model._core, x0, v0, **kwargs)
     _check_step(model, kwargs["dt"], kwargs["t_end"])
     if out.status == Status.OUT_OF_RANGE.value and abs(x0) > model.max_angle:
         _warn_outside_the_table(x0, model.max_angle)
@@ -301,6 +302,28 @@ def simulate(
         t_status=out.t_status,
         model=model,
     )
+
+
+def core_output(call: Callable[..., _T], /, *args: Any, **kwargs: Any) -> _T:
+    """``call(*args, **kwargs)``, a core function that allocates its outputs, with an output
+    that ``max_bytes`` allows but the process cannot hold refused as a MemoryError.
+
+    The bindings allocate through rust-numpy, which panics when numpy returns NULL for an
+    array it could not allocate ("PyObject pointer is null"): a pyo3 PanicException, a
+    BaseException that ``except Exception`` does not catch, with numpy's MemoryError printed
+    to stderr and lost (``max_bytes=2**62`` and a 48 GB output).
+    """
+    try:
+        return call(*args, **kwargs)
+    except BaseException as error:
+        lost = "pointer is null" in str(error) or isinstance(error.__context__, MemoryError)
+        if type(error).__name__ != "PanicException" or not lost:
+            raise
+        raise MemoryError(
+            f"max_bytes = {kwargs.get('max_bytes')}: the output is within max_bytes but numpy "
+            "could not allocate it (more than the memory this process can take): lower "
+            "max_bytes, keep fewer points with a larger keep_every, or shorten t_end"
+        ) from None
 
 
 #: RK4 is stable on the imaginary axis for |λ·h| <= 2√2: |R(iy)|² = 1 - y⁶/72 + y⁸/576.
