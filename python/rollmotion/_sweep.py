@@ -246,6 +246,8 @@ def sweep(
         inputs, before any of them is converted or broadcast. With ``sea`` the realisations
         of the tiles run at once count too (:attr:`rollmotion.waves.Seaway.tile_bytes` per
         thread).
+    MemoryError
+        Outputs within a raised ``max_bytes`` that the process cannot allocate.
 
     Warns
     -----

@@ -257,6 +257,8 @@ def simulate(
         A bad argument, named with its value.
     OutputTooLargeError
         The output would exceed ``max_bytes``; the message gives the size asked.
+    MemoryError
+        An output within a raised ``max_bytes`` that the process cannot allocate.
 
     Warns
     -----
