@@ -442,7 +442,8 @@ def test_a_split_sweep_names_the_callers_index(arguments, message):
 def test_an_output_max_bytes_allows_but_memory_does_not_is_a_memory_error(call):
     """With max_bytes raised to 2**62, an output of 48 GB (simulate) or 16 GB (sweep's kept
     points) in a process capped at 3 GiB was a pyo3 PanicException, a BaseException that
-    ``except Exception`` misses (rust-numpy panics on numpy's NULL; review 24)."""
+    ``except Exception`` misses (rust-numpy panicked on numpy's NULL; review 24); the core now
+    allocates through numpy, whose MemoryError is reworded with max_bytes."""
     script = (
         "import resource, rollmotion as rm, numpy as np\n"
         "resource.setrlimit(resource.RLIMIT_AS, (3 * 2**30, 3 * 2**30))\n"

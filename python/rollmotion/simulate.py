@@ -309,24 +309,22 @@ def simulate(
 
 def core_output(call: Callable[..., _T], /, *args: Any, **kwargs: Any) -> _T:
     """``call(*args, **kwargs)``, a core function that allocates its outputs, with an output
-    that ``max_bytes`` allows but the process cannot hold refused as a MemoryError.
+    that ``max_bytes`` allows but the process cannot hold refused as a MemoryError that says
+    what to change.
 
-    The bindings allocate through rust-numpy, which panics when numpy returns NULL for an
-    array it could not allocate ("PyObject pointer is null"): a pyo3 PanicException, a
-    BaseException that ``except Exception`` does not catch, with numpy's MemoryError printed
-    to stderr and lost (``max_bytes=2**62`` and a 48 GB output).
+    The bindings allocate through ``numpy.empty`` (``rollcore-py/src/arrays.rs``), so numpy's
+    own MemoryError arrives here (rust-numpy's constructors panicked instead: a pyo3
+    PanicException, which ``except Exception`` does not catch; review 24).
     """
     try:
         return call(*args, **kwargs)
-    except BaseException as error:
-        lost = "pointer is null" in str(error) or isinstance(error.__context__, MemoryError)
-        if type(error).__name__ != "PanicException" or not lost:
-            raise
+    except MemoryError as error:
         raise MemoryError(
             f"max_bytes = {kwargs.get('max_bytes')}: the output is within max_bytes but numpy "
             "could not allocate it (more than the memory this process can take): lower "
-            "max_bytes, keep fewer points with a larger keep_every, or shorten t_end"
-        ) from None
+            "max_bytes, keep fewer points with a larger keep_every, or shorten t_end "
+            f"({error})"
+        ) from error
 
 
 #: RK4 is stable on the imaginary axis for |λ·h| <= 2√2: |R(iy)|² = 1 - y⁶/72 + y⁸/576.
