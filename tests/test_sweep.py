@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -460,3 +461,24 @@ def test_an_output_max_bytes_allows_but_memory_does_not_is_a_memory_error(call):
                           timeout=120, env={**os.environ, "RAYON_NUM_THREADS": "1"})  # fmt: skip
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.startswith("MemoryError max_bytes = 4611686018427387904: the output is")
+
+
+def test_a_capsize_angle_beyond_the_gz_table_is_warned_of():
+    """The table ends at 60°: with capsize_angle 70° every ship that went over ended
+    out_of_range and capsize_fraction said 0 without a word (review 24)."""
+    angle = np.radians(np.arange(0.0, 61.0, 5.0))
+    gz = 0.8 * np.sin(angle) * (1 - (angle / np.radians(50.0)) ** 2)
+    ship = rm.RollModel(
+        rm.Damping(linear=0.05), rm.Restoring.from_gz(angle, gz, natural_period=10.0)
+    )
+    x0 = np.radians([10.0, 55.0])
+    with pytest.warns(
+        rm.RangeWarning,
+        match=r"capsize_angle = 1.22173 rad is at or beyond the GZ table's last angle 1.0472 rad",
+    ):
+        r = rm.sweep(ship, x0, 0.0, t_end=60.0, dt=0.05, capsize_angle=np.radians(70.0))
+    assert r.capsize_fraction == 0.0 and r.status.tolist().count(3) == 1  # the warned case
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rm.RangeWarning)
+        r = rm.sweep(ship, x0, 0.0, t_end=60.0, dt=0.05, capsize_angle=np.radians(50.0))
+    assert r.capsize_fraction == 0.5

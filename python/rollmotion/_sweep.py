@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _rollcore
 from ._validation import dask_client, float_array, path_like, positive_int, real_number, shown
-from .errors import InvalidArgumentError, OutputTooLargeError, RollMotionWarning
+from .errors import InvalidArgumentError, OutputTooLargeError, RangeWarning, RollMotionWarning
 from .models import RollModel
 from .simulate import DEFAULT_MAX_BYTES, core_output
 
@@ -254,7 +254,8 @@ def sweep(
     RangeWarning
         With ``sea``: realisation 0 comes back above 0.5 of itself (its largest
         autocorrelation after it first decorrelates) within the seaway's duration, the sign
-        of too few components.
+        of too few components. A ``capsize_angle`` at or beyond a GZ table's last angle (the
+        trajectories leave the table, status out_of_range, before they can capsize).
     """
     if not isinstance(model, RollModel):
         raise InvalidArgumentError(f"model = {model!r}: must be a rollmotion.RollModel")
@@ -275,6 +276,7 @@ def sweep(
         "chunk_size": positive_int("chunk_size", chunk_size),
         "threads": None if threads is None else positive_int("threads", threads),
     }
+    _check_capsize_angle(model, kwargs["capsize_angle"])
     n = _count(x0, v0, params)
     # the size is refused here, from the shapes, before any input is copied or a block runs
     size = {k: kwargs[k] for k in ("t_end", "dt", "keep_every", "max_bytes")}
@@ -323,6 +325,27 @@ def _block_size(
         workers = max(1, len(client.scheduler_info().get("workers", {})))
         block = min(block, max(64, -(-n // (4 * workers))))
     return block
+
+
+def _check_capsize_angle(model: RollModel, angle: float | None) -> None:
+    """A RangeWarning for a capsize angle at or beyond a GZ table's last angle: a trajectory
+    leaves the table in a stage (out_of_range) before a step can end past the angle, so
+    ``capsized`` and ``capsize_fraction`` would count none however many ships went over.
+    """
+    if angle is None or not math.isfinite(angle) or angle < model.max_angle:
+        return
+    vanishing = model.angle_of_vanishing_stability
+    within = (
+        "" if vanishing is None else f" (its angle of vanishing stability is {vanishing:.6g} rad)"
+    )
+    warnings.warn(
+        f"capsize_angle = {angle:.6g} rad is at or beyond the GZ table's last angle "
+        f"{model.max_angle:.6g} rad: a trajectory leaves the table (status out_of_range) before "
+        f"it can capsize, so capsized and capsize_fraction count none; give an angle within the "
+        f"table{within}, or count out_of_range too (rm.waves.capsize_probability does)",
+        RangeWarning,
+        stacklevel=3,
+    )
 
 
 def _check_step(
@@ -491,7 +514,6 @@ def _check_sea_record(sea: Seaway, t_end: float) -> None:
     The correlation is computed once per seaway and duration (``first_repeat_peak``); the
     warning is given by every sweep.
     """
-    from .errors import RangeWarning
     from .waves.realisation import REPEAT_LIMIT, first_repeat_peak
 
     duration = t_end if sea.duration is None else sea.duration
