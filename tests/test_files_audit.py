@@ -111,3 +111,51 @@ def test_the_folder_is_synced_after_the_rename(tmp_path: Path, monkeypatch: pyte
     monkeypatch.setattr(files.os, "fsync", record)
     atomic_write_bytes(tmp_path / "a.bin", b"x")
     assert synced == ["file", "folder"]
+
+
+def test_a_symbolic_link_keeps_pointing_at_its_file_which_is_replaced(tmp_path: Path):
+    """The temporary file was renamed over the link: the link became a regular file and the
+    file it pointed to kept its old content (review 24)."""
+    real = tmp_path / "store" / "latest.csv"
+    real.parent.mkdir()
+    real.write_text("old\n")
+    real.chmod(0o640)
+    link = tmp_path / "latest.csv"
+    link.symlink_to(real)
+    atomic_write_text(link, "new\n")
+    assert link.is_symlink() and os.readlink(link) == os.fspath(real)
+    assert real.read_text() == "new\n" and mode(real) == 0o640
+    assert sorted(p.name for p in real.parent.iterdir()) == ["latest.csv"]
+
+
+def test_a_pipe_is_written_through_and_stays_a_pipe(tmp_path: Path):
+    """A pipe (as /dev/stdout is) was replaced by a regular file (review 24)."""
+    import threading
+
+    fifo = tmp_path / "out.fifo"
+    os.mkfifo(fifo)
+    received: list[bytes] = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_bytes()), daemon=True)
+    reader.start()
+    try:
+        atomic_write_text(fifo, "t,x\n0,1\n")
+    finally:
+        reader.join(timeout=10)
+        if reader.is_alive():  # nothing came through the pipe: release the reader
+            os.close(os.open(fifo, os.O_WRONLY | os.O_NONBLOCK))
+            reader.join(timeout=10)
+    assert fifo.is_fifo() and received == [b"t,x\n0,1\n"]
+    assert [p.name for p in tmp_path.iterdir()] == ["out.fifo"]
+
+
+@pytest.mark.parametrize("name", ["basin.jpg", "basin.eps", "basin.txt"])
+def test_a_figure_with_a_suffix_that_is_no_format_is_refused(tmp_path: Path, name: str):
+    """PNG data were written under any other suffix (review 24)."""
+    basin = rm.safe_basin(SHIP, (-1.2, 1.2), (-1.0, 1.0), n=(3, 3), t_end=1.0, dt=0.1)
+    with pytest.raises(rm.InvalidArgumentError, match=rf"\.{name[-3:]} is not a figure format"):
+        basin.plot(tmp_path / name)
+    assert not (tmp_path / name).exists()
+    basin.plot(tmp_path / "basin.PDF")
+    basin.plot(tmp_path / "basin")
+    assert (tmp_path / "basin.PDF").read_bytes().startswith(b"%PDF")
+    assert (tmp_path / "basin").read_bytes().startswith(b"\x89PNG")

@@ -1,5 +1,6 @@
 """Atomic file output: write to a temporary file beside the target, then rename over it, so
-that an interrupted run never leaves a half-written result.
+that an interrupted run never leaves a half-written result. A symbolic link's file is the one
+replaced (the link stays); a device, a pipe or a socket (``/dev/stdout``) is written through.
 
 The file gets the mode an ordinary ``open(path, "w")`` would give it: an existing file keeps its
 own, a new one gets ``0o666 & ~umask`` (``tempfile.mkstemp`` alone would leave every result
@@ -59,6 +60,9 @@ def _checked_target(path: str | os.PathLike[str]) -> Path:
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Writes ``data`` to ``path`` atomically (a temporary file in its folder, renamed over it).
 
+    Where ``path`` is a symbolic link, the file it points to is replaced and the link kept;
+    where it is a device, a pipe or a socket (``/dev/stdout``), the data are written through.
+
     Parameters
     ----------
     path : path-like
@@ -79,9 +83,20 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
         The file cannot be written (the message names ``path``).
     """
     target = _checked_target(path)
-    mode = _mode_for(target)
+    if is_stream(target):
+        # /dev/stdout, a named pipe, a device: written through; a file renamed over it would
+        # replace it (as root, `--out /dev/full` left a regular file in /dev)
+        try:
+            with open(target, "wb") as handle:
+                handle.write(data)
+        except OSError as err:
+            raise type(err)(err.errno, err.strerror, os.fspath(target)) from None
+        return target
+    # a symbolic link's file is replaced, not the link (which would become a copy beside it)
+    real = Path(os.path.realpath(target))
+    mode = _mode_for(real)
     try:
-        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+        fd, tmp = tempfile.mkstemp(dir=real.parent, prefix=f".{real.name}.", suffix=".tmp")
     except OSError as err:
         raise type(err)(err.errno, err.strerror, os.fspath(target)) from None
     try:
@@ -90,12 +105,23 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
             handle.flush()
             os.fsync(handle.fileno())
         os.chmod(tmp, mode)
-        os.replace(tmp, target)
+        os.replace(tmp, real)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-    _sync_folder(target.parent)
+    _sync_folder(real.parent)
     return target
+
+
+def is_stream(path: Path) -> bool:
+    """Whether ``path`` exists and is not a regular file or a folder: a device, a pipe or a
+    socket (``/dev/stdout``), which is written through rather than replaced.
+    """
+    try:
+        mode = path.stat().st_mode
+    except OSError:
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
 
 
 def _sync_folder(folder: Path) -> None:

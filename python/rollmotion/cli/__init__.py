@@ -79,8 +79,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         _check_files(args)
         status: int = args.run(args)
-    except (RollMotionError, ValueError, OSError) as err:
+    except (RollMotionError, ValueError) as err:
         _say(f"rollmotion: error: {err}")
+        return 1
+    except OSError as err:
+        _say(f"rollmotion: error: {_os_error(args, err)}")
         return 1
     except MemoryError as err:  # a last resort: sizes are checked before allocating
         _say(f"rollmotion: error: out of memory ({err or 'allocation failed'})")
@@ -106,7 +109,9 @@ def _check_files(args: argparse.Namespace) -> None:
     is one of the command's inputs or another of its outputs: the run's results, or the input,
     would be lost (they were, after the whole run: ``sweep --out /typo/x.csv`` computed
     everything, then failed; ``sweep --initial s.csv --out s.csv`` replaced the states and
-    their coefficients with the summaries).
+    their coefficients with the summaries). The inputs include the files the ``--config``
+    TOML names (``--out tables/gz.csv`` replaced the ship's GZ table); a ``--plot`` whose
+    suffix is no figure format is refused too (``basin.jpg`` got PNG data after the run).
 
     Raises
     ------
@@ -119,6 +124,7 @@ def _check_files(args: argparse.Namespace) -> None:
                and isinstance(p := getattr(args, d, None), Path)]  # fmt: skip
     inputs = [(_flag(command, d), p) for d in _INPUT_FILES if d in skip or d not in _OUTPUT_FILES
               if isinstance(p := getattr(args, d, None), Path)]  # fmt: skip
+    inputs += _named_by_config(args)
     for k, (flag, path) in enumerate(outputs):
         for other, given in (*inputs, *outputs[:k]):
             if os.path.realpath(path) == os.path.realpath(given):
@@ -127,7 +133,59 @@ def _check_files(args: argparse.Namespace) -> None:
                     f"{flag} {path}: is also {other} ({role}): writing it would replace that file; "
                     "give another file"
                 )
+        if flag == "--plot":  # a suffix that is no figure format, refused before the run
+            _check_figure(path)
         _check_writable(flag, path)
+
+
+def _named_by_config(args: argparse.Namespace) -> list[tuple[str, Path]]:
+    """The files the ``--config`` TOML names (``[restoring] gz_table``, ``[model_test] decay``),
+    relative to it, as the commands read them; none when the file cannot be read (the command
+    itself then says why).
+    """
+    import tomllib
+
+    config = getattr(args, "config", None)
+    if not isinstance(config, Path):
+        return []
+    try:
+        with config.open("rb") as handle:
+            data = tomllib.load(handle)
+    except (OSError, ValueError):  # TOMLDecodeError and UnicodeDecodeError are ValueErrors
+        return []
+    named = []
+    for table, key in (("restoring", "gz_table"), ("model_test", "decay")):
+        section = data.get(table)
+        value = section.get(key) if isinstance(section, dict) else None
+        if isinstance(value, str) and value.strip():
+            named.append((f"[{table}] {key} of --config", config.parent / value))
+    return named
+
+
+def _check_figure(path: Path) -> None:
+    from ..errors import InvalidArgumentError
+    from ..plotting._base import figure_format
+
+    try:
+        figure_format(path)
+    except InvalidArgumentError:
+        raise CommandError(f"--plot {path}: {path.suffix} is not a figure format rollmotion "
+                           "writes; name the file .png, .pdf or .svg") from None  # fmt: skip
+
+
+def _os_error(args: argparse.Namespace, err: OSError) -> str:
+    """An OSError as 'OPTION FILE: reason', naming the option that gave the file where one
+    did ('CSV decay.csv: No such file or directory', not '[Errno 2] ...').
+    """
+    if err.filename is None:
+        return str(err)
+    name = os.fspath(err.filename)
+    reason = err.strerror or str(err)
+    command = getattr(args, "command", None)
+    for dest, value in vars(args).items():
+        if isinstance(value, Path) and os.fspath(value) == name:
+            return f"{_flag(command, dest)} {name}: {reason}"
+    return f"{name}: {reason}"
 
 
 def _flag(command: Any, dest: str) -> str:
@@ -135,9 +193,16 @@ def _flag(command: Any, dest: str) -> str:
 
 
 def _check_writable(flag: str, path: Path) -> None:
+    from .._files import is_stream
+
     if path.is_dir():
         raise CommandError(f"{flag} {path}: is a folder; give a file's name in it")
-    folder = path.parent
+    if is_stream(path):  # /dev/stdout, a pipe: written through, not replaced
+        if not os.access(path, os.W_OK):
+            raise CommandError(f"{flag} {path}: cannot be written (permission denied)")
+        return
+    # a link's file is the one replaced, in its own folder
+    folder = Path(os.path.realpath(path)).parent if path.is_symlink() else path.parent
     if not folder.is_dir():
         what = "is not a folder" if folder.exists() else "does not exist"
         raise CommandError(f"{flag} {path}: its folder {folder} {what} (create it first)")

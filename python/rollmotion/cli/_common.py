@@ -298,8 +298,26 @@ def add_grid_options(p: Any, default_n: int) -> None:
 
 
 def grid_ranges(args: argparse.Namespace, model: Any) -> tuple[Any, Any]:
+    """The ``--x-range`` and ``--v-range`` of the grid (rad, rad/s), each given one checked or
+    the default around the safe well.
+
+    Raises
+    ------
+    CommandError
+        A range given with a bound that is not finite or not LOW < HIGH (``sweep`` ran such a
+        grid: NaN states refused as ``x0[0] = nan``, a reversed range backwards, ``0 0`` as
+        NV copies of each state); both ranges missing for a model without a safe well.
+    """
     from ..basin import safe_well_extent
 
+    for option, given, unit in (("--x-range", args.x_range, "rad"),
+                                ("--v-range", args.v_range, "rad/s")):  # fmt: skip
+        if given is not None and not (math.isfinite(given[0]) and math.isfinite(given[1])
+                                      and given[0] < given[1]):  # fmt: skip
+            raise CommandError(
+                f"{option} {given[0]:g} {given[1]:g}: must be finite with "
+                f"LOW < HIGH ({unit}; for states of one value, use --initial)"
+            )
     if args.x_range is not None and args.v_range is not None:
         return tuple(args.x_range), tuple(args.v_range)
     try:

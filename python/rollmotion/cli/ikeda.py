@@ -60,8 +60,8 @@ def add(sub: Any) -> None:
         "--decay, sets it beside a measured free decay (a model test at --scale, particulars "
         "at full scale): damping ratio against amplitude and the decay simulated with the "
         "Ikeda damping. Particulars come from options and/or --config (TOML tables [ship], "
-        "[roll], [water], [model_test] with the option names, underscores for dashes); "
-        "options win.",
+        "[roll], [water], [model_test] with the option names, underscores for dashes; "
+        "[model_test] decay relative to the TOML file); options win.",
     )
     p.add_argument("--config", type=Path, help="TOML file with the particulars")
     for name, text in {**_SHIP, **_ROLL, **_WATER}.items():
@@ -232,8 +232,11 @@ def _compare(args: argparse.Namespace, values: dict[str, Any]) -> int:
     ship = _particulars(values, with_roll=False)
     if ship.get("gm") is None:
         raise CommandError("--gm is required with --decay (or [ship] gm)")
+    decay = Path(values["decay"])
+    if args.decay is None and args.config is not None:  # as gz_table: relative to the TOML file
+        decay = args.config.parent / decay
     t, x = read_decay(
-        Path(values["decay"]),
+        decay,
         time=values["time"] or "time",
         angle=values["angle"] or "phi",
         units=values["decay_units"] or "rad",

@@ -4,17 +4,19 @@ from __future__ import annotations
 
 import io
 import os
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from .._files import atomic_write_bytes
 from .._optional import require
 from .._validation import path_like
+from ..errors import InvalidArgumentError
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["figure_and_axes", "pyplot", "save_figure"]
+__all__ = ["FIGURE_FORMATS", "figure_and_axes", "figure_format", "pyplot", "save_figure"]
 
 
 def pyplot() -> Any:
@@ -43,7 +45,8 @@ def save_figure(figure: Figure, path: str | os.PathLike[str], dpi: int = 120) ->
     figure : matplotlib.figure.Figure
         The figure.
     path : path-like
-        The file; its suffix chooses PNG, PDF or SVG (anything else: PNG).
+        The file; its suffix chooses PNG, PDF or SVG (no suffix: PNG; see
+        :func:`figure_format`).
     dpi : int
         Resolution of a PNG (dots per inch).
 
@@ -52,17 +55,40 @@ def save_figure(figure: Figure, path: str | os.PathLike[str], dpi: int = 120) ->
     MissingDependencyError
         matplotlib is not installed (the extra ``[plot]``).
     InvalidArgumentError
-        ``path`` is not a path, is a folder, or its folder does not exist.
+        ``path`` is not a path, has a suffix other than .png, .pdf or .svg, is a folder, or
+        its folder does not exist.
     OSError
         ``path`` cannot be written.
     """
     path = path_like("path", path)
+    kind = figure_format(path)
     buffer = io.BytesIO()
-    suffix = os.fspath(path).rsplit(".", 1)[-1].lower()
-    figure.savefig(buffer, dpi=dpi, format=suffix if suffix in {"png", "pdf", "svg"} else "png",
-                   bbox_inches="tight")  # fmt: skip
+    figure.savefig(buffer, dpi=dpi, format=kind, bbox_inches="tight")
     atomic_write_bytes(path, buffer.getvalue())
     pyplot().close(figure)
+
+
+#: The figure formats by suffix; a file without a suffix is PNG.
+FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def figure_format(path: str | os.PathLike[str]) -> str:
+    """The format of a figure written to ``path``: its suffix, png, pdf or svg (any case), or png
+    without one.
+
+    Raises
+    ------
+    InvalidArgumentError
+        Another suffix (``fig.jpg`` or ``fig.eps`` held PNG data: a viewer or LaTeX that trusts
+        the suffix cannot read it).
+    """
+    suffix = Path(os.fspath(path)).suffix.lower().lstrip(".")
+    if suffix and suffix not in FIGURE_FORMATS:
+        raise InvalidArgumentError(
+            f"path = {os.fspath(path)!r}: .{suffix} is not a figure format rollmotion writes; "
+            "name the file .png, .pdf or .svg"
+        )
+    return suffix or "png"
 
 
 def figure_and_axes(ax: Axes | None) -> tuple[Figure, Axes]:
