@@ -55,7 +55,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the command line; returns the exit status (0 on success, 1 on a bad value or a
-    failed run, 2 on a usage error, 130 on Ctrl-C).
+    failed run, 2 on a usage error, 130 on Ctrl-C, 141 when the reader of its output went away:
+    ``| head``).
 
     Parameters
     ----------
@@ -82,6 +83,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (RollMotionError, ValueError) as err:
         _say(f"rollmotion: error: {err}")
         return 1
+    except BrokenPipeError:  # `rollmotion simulate ... | head`: the reader has all it wants
+        _quiet_stdout()
+        return 141  # 128 + SIGPIPE, as a shell reports a command the pipe ended
     except OSError as err:
         _say(f"rollmotion: error: {_os_error(args, err)}")
         return 1
@@ -212,6 +216,17 @@ def _check_writable(flag: str, path: Path) -> None:
         raise CommandError(f"{flag} {path}: cannot be written ({err.strerror or err})") from None
     os.close(fd)
     os.unlink(tmp)
+
+
+def _quiet_stdout() -> None:
+    """Points stdout at the null device, so that flushing it at exit raises no second
+    BrokenPipeError (Python's documented handling of SIGPIPE).
+    """
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # stdout without a file descriptor (captured in tests)
+        pass
 
 
 def _say(text: str) -> None:

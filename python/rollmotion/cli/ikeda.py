@@ -199,6 +199,9 @@ def _amplitudes(values: dict[str, Any]) -> np.ndarray[Any, np.dtype[np.float64]]
     units = values["units"] or "deg"
     if units not in ("deg", "rad"):
         raise CommandError(f"units = {units!r}: must be 'deg' or 'rad'")
+    bad = [a for a in array.tolist() if not (math.isfinite(a) and a > 0)]
+    if bad:  # said in the unit given (it was said in rad of an amplitude given in deg)
+        raise CommandError(f"--amplitude {bad[0]:g}: must be finite and > 0 ({units})")
     return np.asarray(np.radians(array), dtype=np.float64) if units == "deg" else array
 
 

@@ -8,19 +8,30 @@ from pathlib import Path
 from typing import Any
 
 from . import _common
-from ._common import add_grid_options, add_model_options, grid_states, model_from, read_initial
+from ._common import (
+    CommandError,
+    add_grid_options,
+    add_model_options,
+    grid_states,
+    model_from,
+    read_initial,
+)
 
 
 def add(sub: Any) -> None:
     """The ``sweep`` command, added to the subparsers ``sub``."""
+    from .._sweep import SWEEP_PARAMS
+
     p = sub.add_parser(
         "sweep",
         help="integrate many initial states at once and write per-trajectory summaries",
         description="RK4 from every initial state of a grid (--x-range, --v-range, --n) or of a "
-        "CSV file (--initial, columns x0, v0 and optionally coefficients d1, d2, d3, s2, c1, c3, "
-        "c5, amplitude varying per trajectory); writes max |x|, status, capsize time and final "
-        "state per trajectory as CSV. --config gives the model and [run] t_end, dt, "
-        "capsize_angle (options winning).",
+        "CSV file (--initial, columns x0, v0 and optionally coefficients varying per trajectory: "
+        f"{', '.join(SWEEP_PARAMS)}); writes per trajectory x0, v0, status (0 completed, 1 "
+        "capsized, 2 non-finite, 3 out of the GZ table), max_abs_x (rad), t_capsize (s, nan "
+        "where it stayed up), x_end (rad) and v_end (rad/s) as CSV. --config gives the model "
+        "and [run] t_end, dt, capsize_angle (options winning); rows with their own c1, c3 or "
+        "c5 need --capsize-angle unless their angles of vanishing stability agree.",
     )
     add_model_options(p)
     p.add_argument("--initial", type=Path, help="CSV file of initial states (and coefficients)")
@@ -48,7 +59,7 @@ def _sweep(args: argparse.Namespace) -> int:
         params = None
     angle = args.capsize_angle
     if angle is None:
-        angle = model.angle_of_vanishing_stability or None
+        angle = _vanishing_angle(model, params)
     start = time.perf_counter()
     r = sweep(model, x0, v0, t_end=args.t_end, dt=args.dt, capsize_angle=angle, params=params,
               store=args.store)  # fmt: skip
@@ -67,3 +78,45 @@ def _sweep(args: argparse.Namespace) -> int:
         atomic_write_text(args.out, "\n".join(",".join(map(str, row)) for row in rows) + "\n")
         print(f"wrote {args.out}", file=sys.stderr)
     return 0
+
+
+#: Rows of --initial whose own angle of vanishing stability is computed, at most.
+_MAX_RESTORING_ROWS = 100_000
+
+
+def _vanishing_angle(model: Any, params: dict[str, Any] | None) -> float | None:
+    """The default capsize angle: the model's angle of vanishing stability, or, where the
+    ``--initial`` rows give their own c1, c3 or c5, the one angle they all share.
+
+    Raises
+    ------
+    CommandError
+        The rows' angles differ (or are too many to compute): one angle for all would count a
+        ship inside its own range of stability as capsized (c3 = -0.25 of c1 = 1 vanishes at
+        2 rad, not at the 1 rad of the options' c3 = -1), or miss one beyond it.
+    """
+    import numpy as np
+
+    from ..models import Restoring
+
+    varied = [name for name in ("c1", "c3", "c5") if params and name in params]
+    if not varied or not isinstance(model.restoring, Restoring):  # a table: the sweep refuses
+        return model.angle_of_vanishing_stability or None
+    assert params is not None
+    base = model.restoring
+    columns = [np.broadcast_to(params.get(k, getattr(base, k)), params[varied[0]].shape)
+               for k in ("c1", "c3", "c5")]  # fmt: skip
+    triples = np.unique(np.stack(columns, axis=1), axis=0)
+    if len(triples) > _MAX_RESTORING_ROWS:
+        raise CommandError(f"--initial gives {len(triples)} different restoring curves "
+                           f"({', '.join(varied)}): give --capsize-angle (rad), the angle "
+                           "beyond which a trajectory counts as capsized")  # fmt: skip
+    angles = {Restoring(*map(float, t)).angle_of_vanishing_stability or None for t in triples}
+    if len(angles) == 1:
+        return angles.pop()
+    finite = sorted(a for a in angles if a is not None)
+    span = f"{finite[0]:.4g} to {finite[-1]:.4g} rad" if finite else "none"
+    none = ", some rows none" if None in angles else ""
+    raise CommandError(f"--initial varies {', '.join(varied)}: the rows' angles of vanishing "
+                       f"stability differ ({span}{none}); give --capsize-angle (rad), the "
+                       "angle beyond which a trajectory counts as capsized")  # fmt: skip
