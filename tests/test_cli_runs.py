@@ -103,3 +103,45 @@ def test_a_closed_pipe_ends_the_command_quietly(monkeypatch, capsys):
 def test_grid_commands_still_run_on_a_model_with_a_safe_well(command):
     result = run(*command, *SHIP[:6], "--t-end", "2", "--dt", "0.1")
     assert result.returncode == 0, result.stderr
+
+
+def decay_files(tmp_path):
+    model = rm.RollModel(rm.Damping(linear=0.02, quadratic=0.1), rm.Restoring(c1=1.5, c3=-0.5))
+    traj = rm.simulate(model, 0.3, 0.0, t_end=40.0, dt=0.05)
+    noise = np.random.default_rng(2).normal(0.0, 1e-4, len(traj))
+    rows = list(zip(traj.t.tolist(), (traj.x + noise).tolist()))
+    files = {}
+    for name, sep in (("comma.csv", ","), ("semicolon.csv", ";"), ("tab.csv", "\t")):
+        files[sep] = tmp_path / name
+        files[sep].write_text(f"time{sep}phi\n" + "".join(f"{t!r}{sep}{x!r}\n" for t, x in rows))
+    return files
+
+
+def test_fit_reads_a_record_separated_by_semicolons_or_tabs(tmp_path):
+    """fit had no --delimiter (read_decay has one): a spreadsheet's ';' export could not be
+    read, and the error did not say why ('no such column ... (columns: time;phi)')."""
+    files = decay_files(tmp_path)
+    comma = run("fit", str(files[","]))
+    assert comma.returncode == 0, comma.stderr
+    for sep, option in ((";", ";"), ("\t", "\\t")):
+        result = run("fit", str(files[sep]))
+        assert result.returncode == 1
+        shown = "a tab" if sep == "\t" else "';'"
+        hint = (f"the header is one column that {shown} splits: pass delimiter={sep!r} "
+                f"(rollmotion fit --delimiter {sep!r})")  # fmt: skip
+        assert hint in result.stderr, result.stderr
+        result = run("fit", str(files[sep]), "--delimiter", option)
+        assert result.returncode == 0, result.stderr
+        # the same record, the same report, but for the file's name
+        assert result.stdout.split("\n", 1)[1] == comma.stdout.split("\n", 1)[1]
+
+
+def test_read_decay_says_which_separator_splits_a_one_column_header(tmp_path):
+    files = decay_files(tmp_path)
+    with pytest.raises(rm.InvalidArgumentError, match=r"one column that ';' splits: pass "
+                       r"delimiter=';'"):  # fmt: skip
+        rm.io.read_decay(files[";"])
+    t, x = rm.io.read_decay(files[";"], delimiter=";")
+    t2, x2 = rm.io.read_decay(files[","])
+    np.testing.assert_array_equal(t, t2)
+    np.testing.assert_array_equal(x, x2)

@@ -133,7 +133,7 @@ def _read_columns(
             if name not in header:
                 raise InvalidArgumentError(
                     f"{option} = {name!r}: no such column in {os.fspath(path)} "
-                    f"(columns: {', '.join(header) or 'none'})"
+                    f"(columns: {', '.join(header) or 'none'}){_separator_hint(header, delimiter)}"
                 )
             if header.count(name) > 1:
                 raise InvalidArgumentError(
@@ -163,3 +163,19 @@ def _pair(row: list[str], columns: list[int]) -> tuple[float, float] | None:
     except (IndexError, ValueError):
         return None
     return pair if math.isfinite(pair[0]) and math.isfinite(pair[1]) else None
+
+
+def _separator_hint(header: list[str], delimiter: str) -> str:
+    """'; the header is split by ';', not ','...' when the header is one cell that another
+    common separator splits (a spreadsheet's export with ';' or tabs).
+    """
+    if len(header) != 1:
+        return ""
+    found = [c for c in (";", "\t", "|", ",") if c != delimiter and c in header[0]]
+    if not found:
+        return ""
+    shown_as = {"\t": "a tab"}.get(found[0], repr(found[0]))
+    return (
+        f"; the header is one column that {shown_as} splits: pass delimiter={found[0]!r} "
+        f"(rollmotion fit --delimiter {found[0]!r})"
+    )

@@ -25,6 +25,9 @@ def add(sub: Any) -> None:
     p.add_argument("csv", type=Path, help="the decay record (CSV with a header row)")
     p.add_argument("--time", default="time", help="time column, in s (default: time)")
     p.add_argument("--angle", default="phi", help="roll angle column (default: phi)")
+    p.add_argument("--delimiter", default=",",
+                   help="the column separator (default: ','; ';', or '\\t' for a tab, as some "
+                   "spreadsheets export)")  # fmt: skip
     p.add_argument("--units", choices=("rad", "deg"), default="rad",
                    help="unit of the angle column (default: rad)")  # fmt: skip
     p.add_argument("--damping", default="linear,quadratic",
@@ -63,7 +66,8 @@ def _identify(args: argparse.Namespace) -> tuple[DecayFit, NDArray[np.float64]]:
     from .._identify import identify
     from ..io import read_decay
 
-    t, x = read_decay(args.csv, time=args.time, angle=args.angle, units=args.units)
+    t, x = read_decay(args.csv, time=args.time, angle=args.angle, units=args.units,
+                      delimiter="\t" if args.delimiter == "\\t" else args.delimiter)  # fmt: skip
     fit = identify(
         t, x,
         damping=[term.strip() for term in args.damping.split(",") if term.strip()],
