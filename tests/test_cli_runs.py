@@ -145,3 +145,23 @@ def test_read_decay_says_which_separator_splits_a_one_column_header(tmp_path):
     t2, x2 = rm.io.read_decay(files[","])
     np.testing.assert_array_equal(t, t2)
     np.testing.assert_array_equal(x, x2)
+
+
+def test_simulate_says_a_ship_past_its_vanishing_angle_capsized():
+    """A ship rolled past its angle of vanishing stability (1 rad) was reported as 'the state
+    overflowed; check --dt and the model', as if the step were at fault."""
+    model = rm.RollModel(rm.Damping(), rm.Restoring(1.0, -1.0))
+    traj = rm.simulate(model, 0.5, 2.0, t_end=100.0, dt=0.01)
+    assert traj.status.value == "non_finite" and np.nanmax(np.abs(traj.x)) > 1.0
+    result = run("simulate", "--c1", "1", "--c3", "-1", "--x0", "0.5", "--v0", "2", "--t-end",
+                 "100", "--dt", "0.01")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == (
+        f"rollmotion simulate: {len(traj)} points, status non_finite at t = {traj.t_status:g} s "
+        "(the state overflowed after |x| passed the angle of vanishing stability, 1 rad: the "
+        "ship capsized; --capsize-angle stops the run there)\n"
+    )
+    # with the angle given, the run stops there, capsized
+    result = run("simulate", "--c1", "1", "--c3", "-1", "--x0", "0.5", "--v0", "2", "--t-end",
+                 "100", "--dt", "0.01", "--capsize-angle", "1")  # fmt: skip
+    assert "status capsized at t = " in result.stderr

@@ -44,6 +44,13 @@ def _simulate(args: argparse.Namespace) -> int:
     traj = simulate(model, x0, v0, **run)
     # the reasons of Trajectory's status line, with the options a command line sets
     why = {**_STOPPED_WHY, "non_finite": " (the state overflowed; check --dt and the model)"}
+    vanishing = model.angle_of_vanishing_stability
+    if traj.status is Status.NON_FINITE and vanishing and _largest(traj.x) > vanishing:
+        # a ship that heeled past its angle of vanishing stability capsized: the step is not
+        # to blame, and sweep and basin would have said "capsized" at that angle
+        why["non_finite"] = (f" (the state overflowed after |x| passed the angle of vanishing "
+                             f"stability, {vanishing:.4g} rad: the ship capsized; "
+                             "--capsize-angle stops the run there)")  # fmt: skip
     status = (f"{len(traj)} points, status {traj.status.value} at t = {traj.t_status:g} s"
               f"{why.get(traj.status.value, '')}")  # fmt: skip
     if args.out is None:
@@ -54,3 +61,11 @@ def _simulate(args: argparse.Namespace) -> int:
         traj.to_csv(args.out, status=args.status)
         print(f"wrote {args.out}: {status}", file=sys.stderr)
     return 0
+
+
+def _largest(x: Any) -> float:
+    """The largest finite |x| of a trajectory (0 when none is finite)."""
+    import numpy as np
+
+    finite = np.abs(x[np.isfinite(x)])
+    return float(finite.max()) if finite.size else 0.0
