@@ -165,3 +165,29 @@ def test_simulate_says_a_ship_past_its_vanishing_angle_capsized():
     result = run("simulate", "--c1", "1", "--c3", "-1", "--x0", "0.5", "--v0", "2", "--t-end",
                  "100", "--dt", "0.01", "--capsize-angle", "1")  # fmt: skip
     assert "status capsized at t = " in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "said"),
+    [
+        (["sweep", "--n", "3", "3", "--capsize-angle", "40"], "--capsize-angle 40"),
+        (["basin", "--n", "3", "3", "--x-range", "-80", "80", "--v-range", "-1", "1"],
+         "--x-range -80"),
+        (["sweep", "--n", "3", "3", "--config", "{d}/deg.toml"], "[run] capsize_angle = 40"),
+    ],
+)  # fmt: skip
+def test_an_angle_beyond_pi_is_said_to_look_like_degrees(tmp_path, args, said):
+    """`--capsize-angle 40` (meant as degrees) counted no capsize below 40 rad, without a word."""
+    (tmp_path / "deg.toml").write_text("[run]\ncapsize_angle = 40.0\n")
+    given = [a.format(d=tmp_path) for a in args]
+    result = run(*given, *SHIP[:6], "--t-end", "2", "--dt", "0.1")
+    assert result.returncode == 0, result.stderr
+    value = float(said.split()[-1])
+    warning = (f"rollmotion: warning: {said}: beyond π rad (180 deg), where a ship is upside "
+               f"down: is it in degrees? Angles are in radians ({value:g} deg = "
+               f"{np.radians(value):.4g} rad)\n")  # fmt: skip
+    assert result.stderr.startswith(warning), result.stderr
+    # an angle in radians is not warned of
+    quiet = run("sweep", "--n", "3", "3", "--capsize-angle", "1.4", *SHIP[:6], "--t-end", "2",
+                "--dt", "0.1")  # fmt: skip
+    assert "warning" not in quiet.stderr

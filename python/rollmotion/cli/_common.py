@@ -123,6 +123,7 @@ def read_config(
         a required value is in neither the options nor the file.
     """
     config = read_toml(args.config) if args.config else {}
+    from_file: set[str] = set()
     for name, (table, key, _, _) in RUN_OPTIONS.items():
         section = config.get(table, {})
         if key not in section:
@@ -134,12 +135,32 @@ def read_config(
         if getattr(args, reads[name]) is None:
             value = section[key]
             setattr(args, reads[name], float(value) if TOML_SCHEMA[table][key] is float else value)
+            from_file.add(name)
     for name in required:
         if getattr(args, reads[name]) is None:
             table, key, _, _ = RUN_OPTIONS[name]
             option = f"--{reads[name].replace('_', '-')}"
             raise CommandError(f"{option} is required (or [{table}] {key} in --config)")
+    if "capsize_angle" in reads:
+        where = "[run] capsize_angle =" if "capsize_angle" in from_file else "--capsize-angle"
+        warn_if_degrees(where, getattr(args, reads["capsize_angle"]))
     return config
+
+
+def warn_if_degrees(option: str, *angles: float | None) -> None:
+    """A RangeWarning when an angle given in radians is beyond π (180 deg, a ship upside down):
+    most likely degrees (``--capsize-angle 40`` counted no capsize below 40 rad).
+    """
+    import warnings
+
+    from ..errors import RangeWarning
+
+    beyond = [a for a in angles if a is not None and math.isfinite(a) and abs(a) > math.pi]
+    if beyond:
+        a = beyond[0]
+        warnings.warn(f"{option} {a:g}: beyond π rad (180 deg), where a ship is upside down: is "
+                      f"it in degrees? Angles are in radians ({a:g} deg = "
+                      f"{math.radians(a):.4g} rad)", RangeWarning, stacklevel=2)  # fmt: skip
 
 
 def _uses(reads: Mapping[str, str]) -> str:
@@ -318,6 +339,8 @@ def grid_ranges(args: argparse.Namespace, model: Any) -> tuple[Any, Any]:
                 f"{option} {given[0]:g} {given[1]:g}: must be finite with "
                 f"LOW < HIGH ({unit}; for states of one value, use --initial)"
             )
+    if args.x_range is not None:
+        warn_if_degrees("--x-range", *args.x_range)
     if args.x_range is not None and args.v_range is not None:
         return tuple(args.x_range), tuple(args.v_range)
     try:
