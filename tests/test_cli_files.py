@@ -187,3 +187,16 @@ def test_ikeda_reads_the_decay_of_the_config_relative_to_the_toml_file(tmp_path)
     result = run("ikeda", "--config", str(config), cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert "zeta_ikeda / zeta_measured: mean 2.07" in result.stdout
+
+
+@pytest.mark.parametrize(
+    ("store", "out", "said"), [("s.csv", "s.csv", "is also"), ("runs/store", "runs", "would hold")]
+)
+def test_an_output_on_the_store_folder_is_refused_before_the_run(tmp_path, store, out, said):
+    """`sweep --store s.csv --out s.csv` computed every trajectory into the store folder, then
+    failed as "path = 's.csv': is a folder"."""
+    result = run("sweep", "--c1", "1", "--c3", "-1", "--t-end", "5", "--dt", "0.05", "--n", "3",
+                 "3", "--store", str(tmp_path / store), "--out", str(tmp_path / out))  # fmt: skip
+    one_error_line(result, f"--out {tmp_path / out}: {said} --store {tmp_path / store} (the "
+                           "folder of finished blocks, which the run makes)")  # fmt: skip
+    assert list(tmp_path.iterdir()) == []  # nothing computed, nothing made

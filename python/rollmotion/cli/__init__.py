@@ -137,6 +137,14 @@ def _check_files(args: argparse.Namespace) -> None:
                     f"{flag} {path}: is also {other} ({role}): writing it would replace that file; "
                     "give another file"
                 )
+        store = getattr(args, "store", None)
+        if isinstance(store, Path):  # the folder of finished blocks, made by the run
+            real, folder = os.path.realpath(path), os.path.realpath(store)
+            if real == folder or folder.startswith(real.rstrip(os.sep) + os.sep):
+                where = "is also" if real == folder else "would hold"
+                raise CommandError(f"{flag} {path}: {where} --store {store} (the folder "
+                                   "of finished blocks, which the run makes); give another "
+                                   "file")  # fmt: skip
         if flag == "--plot":  # a suffix that is no figure format, refused before the run
             _check_figure(path)
         _check_writable(flag, path)
