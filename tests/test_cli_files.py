@@ -200,3 +200,15 @@ def test_an_output_on_the_store_folder_is_refused_before_the_run(tmp_path, store
     one_error_line(result, f"--out {tmp_path / out}: {said} --store {tmp_path / store} (the "
                            "folder of finished blocks, which the run makes)")  # fmt: skip
     assert list(tmp_path.iterdir()) == []  # nothing computed, nothing made
+
+
+@pytest.mark.parametrize(("cells", "said"), [("0.2,nan", "line 3: v0 = 'nan'"),
+                                             ("1e400,0", "line 3: x0 = '1e400'")])  # fmt: skip
+def test_a_cell_of_initial_that_is_not_finite_is_named_by_its_line(tmp_path, cells, said):
+    """It was refused as 'v0[1] = nan: must be finite', an index counted from 0 of the
+    states, not a line of the file."""
+    states = tmp_path / "states.csv"
+    states.write_text(f"x0,v0\n0.1,0\n{cells}\n")
+    result = run("sweep", "--c1", "1", "--c3", "-1", "--t-end", "1", "--dt", "0.1",
+                 "--initial", str(states))  # fmt: skip
+    one_error_line(result, f"--initial {states}, {said}: must be finite")

@@ -392,10 +392,16 @@ def read_initial(path: Path, coefficients: tuple[str, ...]) -> dict[str, Any]:
 
 def _numbers(row: list[str], header: list[str], where: str) -> list[float]:
     try:
-        return [float(cell) for cell in row]
+        values = [float(cell) for cell in row]
     except ValueError:
         bad = next(j for j, cell in enumerate(row) if not _is_number(cell))
         raise CommandError(f"{where}: {header[bad]} = {row[bad].strip()!r}: not a number") from None
+    # said by its line and column here: the sweep would name x0[41], counted from 0
+    infinite = next((j for j, value in enumerate(values) if not math.isfinite(value)), None)
+    if infinite is not None:
+        raise CommandError(f"{where}: {header[infinite]} = {row[infinite].strip()!r}: must be "
+                           "finite")  # fmt: skip
+    return values
 
 
 def _is_number(text: str) -> bool:
