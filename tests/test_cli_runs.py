@@ -191,3 +191,19 @@ def test_an_angle_beyond_pi_is_said_to_look_like_degrees(tmp_path, args, said):
     quiet = run("sweep", "--n", "3", "3", "--capsize-angle", "1.4", *SHIP[:6], "--t-end", "2",
                 "--dt", "0.1")  # fmt: skip
     assert "warning" not in quiet.stderr
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--sweep", "5"], "--sweep needs --t-end and --dt (or [run] t_end, dt in --config)"),
+    (["--sweep", "1", "--t-end", "10", "--dt", "0.1"], "--sweep 1: needs at least 2 frequencies"),
+])  # fmt: skip
+def test_response_refuses_a_bad_sweep_before_computing_the_curve(monkeypatch, capsys, extra,
+                                                                 message):  # fmt: skip
+    """The curve was computed (seconds to minutes with many harmonics), then --sweep refused."""
+    from rollmotion import cli, response
+
+    monkeypatch.setattr(response, "frequency_response", lambda *a, **k: pytest.fail("computed"))
+    args = ["response", "--c1", "1", "--d1", "0.05", "--amplitude", "0.02", "--range", "0.5",
+            "1.5", *extra]  # fmt: skip
+    assert cli.main(args) == 1
+    assert capsys.readouterr().err == f"rollmotion: error: {message}\n"

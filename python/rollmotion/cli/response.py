@@ -53,6 +53,11 @@ def _response(args: argparse.Namespace) -> int:
         # the wave frequency is what the curve sweeps: a model needs one, any will do
         args.frequency = lo
     model = model_from(args, config)
+    if args.sweep is not None:  # said before the curve is computed, not after
+        if args.t_end is None or args.dt is None:
+            raise CommandError("--sweep needs --t-end and --dt (or [run] t_end, dt in --config)")
+        if args.sweep < 2:
+            raise CommandError(f"--sweep {args.sweep}: needs at least 2 frequencies")
     start = tuple(args.start) if args.start is not None else None
     curve = frequency_response(model, (lo, hi), harmonics=args.harmonics, start=start)
     print(repr(curve))
@@ -61,10 +66,6 @@ def _response(args: argparse.Namespace) -> int:
               f"{fold.kind} (reached sweeping {fold.sweep})")  # fmt: skip
     sweep = None
     if args.sweep is not None:
-        if args.t_end is None or args.dt is None:
-            raise CommandError("--sweep needs --t-end and --dt (or [run] t_end, dt in --config)")
-        if args.sweep < 2:
-            raise CommandError(f"--sweep {args.sweep}: needs at least 2 frequencies")
         sweep = response_sweep(model, np.linspace(lo, hi, args.sweep), t_end=args.t_end,
                                dt=args.dt)  # fmt: skip
         print(repr(sweep))
