@@ -212,3 +212,16 @@ def test_a_cell_of_initial_that_is_not_finite_is_named_by_its_line(tmp_path, cel
     result = run("sweep", "--c1", "1", "--c3", "-1", "--t-end", "1", "--dt", "0.1",
                  "--initial", str(states))  # fmt: skip
     one_error_line(result, f"--initial {states}, {said}: must be finite")
+
+
+def test_an_output_over_a_read_only_file_is_refused_before_the_run(tmp_path):
+    """A read-only result (how a user keeps one) was replaced by `--out` without a word."""
+    kept = tmp_path / "kept.csv"
+    kept.write_text("kept\n")
+    kept.chmod(0o444)
+    result = run("sweep", "--c1", "1", "--c3", "-1", "--t-end", "1", "--dt", "0.1", "--n", "3",
+                 "3", "--out", str(kept))  # fmt: skip
+    one_error_line(result, f"--out {kept}: read-only (mode 0o444); make it writable to replace "
+                           "it, or write another file")  # fmt: skip
+    assert "trajectories" not in result.stderr  # refused before the run
+    assert kept.read_text() == "kept\n"

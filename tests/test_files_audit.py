@@ -159,3 +159,15 @@ def test_a_figure_with_a_suffix_that_is_no_format_is_refused(tmp_path: Path, nam
     basin.plot(tmp_path / "basin")
     assert (tmp_path / "basin.PDF").read_bytes().startswith(b"%PDF")
     assert (tmp_path / "basin").read_bytes().startswith(b"\x89PNG")
+
+
+@pytest.mark.parametrize("old", [0o444, 0o400])
+def test_a_read_only_file_is_not_replaced(tmp_path: Path, old: int):
+    """The rename replaced a read-only file, where open(path, "w") refuses it (review 24)."""
+    path = tmp_path / "kept.csv"
+    path.write_text("kept\n")
+    path.chmod(old)
+    with pytest.raises(PermissionError, match=rf"read-only \(mode {old:#o}\).*kept\.csv"):
+        atomic_write_text(path, "new\n")
+    assert path.read_text() == "kept\n" and mode(path) == old
+    assert [p.name for p in tmp_path.iterdir()] == ["kept.csv"]

@@ -10,6 +10,7 @@ own, a new one gets ``0o666 & ~umask`` (``tempfile.mkstemp`` alone would leave e
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import tempfile
@@ -61,7 +62,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Writes ``data`` to ``path`` atomically (a temporary file in its folder, renamed over it).
 
     Where ``path`` is a symbolic link, the file it points to is replaced and the link kept;
-    where it is a device, a pipe or a socket (``/dev/stdout``), the data are written through.
+    where it is a device, a pipe or a socket (``/dev/stdout``), the data are written through; a
+    read-only file is not replaced (see :func:`check_replaceable`).
 
     Parameters
     ----------
@@ -80,7 +82,7 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     InvalidArgumentError
         ``path`` is not a path, is a folder, or its folder does not exist (it is not created).
     OSError
-        The file cannot be written (the message names ``path``).
+        The file cannot be written, or is read-only (the message names ``path``).
     """
     target = _checked_target(path)
     if is_stream(target):
@@ -95,6 +97,7 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     # a symbolic link's file is replaced, not the link (which would become a copy beside it)
     real = Path(os.path.realpath(target))
     mode = _mode_for(real)
+    check_replaceable(real, os.fspath(target))
     try:
         fd, tmp = tempfile.mkstemp(dir=real.parent, prefix=f".{real.name}.", suffix=".tmp")
     except OSError as err:
@@ -111,6 +114,25 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
         raise
     _sync_folder(real.parent)
     return target
+
+
+def check_replaceable(path: Path, shown: str) -> None:
+    """Refuses to replace an existing file that is read-only (no write bit, or not writable by
+    this user): renaming over it would succeed where ``open(path, "w")`` fails, and a read-only
+    file is how a result is kept.
+
+    Raises
+    ------
+    PermissionError
+        Naming ``shown`` and the file's mode.
+    """
+    try:
+        mode = stat.S_IMODE(path.stat().st_mode)
+    except OSError:
+        return  # a new file
+    if not mode & 0o222 or not os.access(path, os.W_OK):
+        raise PermissionError(errno.EACCES, f"read-only (mode {mode:#o}); make it writable to "
+                              "replace it, or write another file", shown)  # fmt: skip
 
 
 def is_stream(path: Path) -> bool:

@@ -205,7 +205,7 @@ def _flag(command: Any, dest: str) -> str:
 
 
 def _check_writable(flag: str, path: Path) -> None:
-    from .._files import is_stream
+    from .._files import check_replaceable, is_stream
 
     if path.is_dir():
         raise CommandError(f"{flag} {path}: is a folder; give a file's name in it")
@@ -215,6 +215,10 @@ def _check_writable(flag: str, path: Path) -> None:
         return
     # a link's file is the one replaced, in its own folder
     folder = Path(os.path.realpath(path)).parent if path.is_symlink() else path.parent
+    try:
+        check_replaceable(Path(os.path.realpath(path)), str(path))
+    except PermissionError as err:
+        raise CommandError(f"{flag} {path}: {err.strerror}") from None
     if not folder.is_dir():
         what = "is not a folder" if folder.exists() else "does not exist"
         raise CommandError(f"{flag} {path}: its folder {folder} {what} (create it first)")
