@@ -55,7 +55,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the command line; returns the exit status (0 on success, 1 on a bad value or a
-    failed run, 2 on a usage error, 130 on Ctrl-C).
+    failed run, 2 on a usage error, 130 on Ctrl-C, 141 when the reader of its output went away:
+    ``| head``).
 
     Parameters
     ----------
@@ -79,8 +80,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         _check_files(args)
         status: int = args.run(args)
-    except (RollMotionError, ValueError, OSError) as err:
+    except (RollMotionError, ValueError) as err:
         _say(f"rollmotion: error: {err}")
+        return 1
+    except BrokenPipeError:  # `rollmotion simulate ... | head`: the reader has all it wants
+        _quiet_stdout()
+        return 141  # 128 + SIGPIPE, as a shell reports a command the pipe ended
+    except OSError as err:
+        _say(f"rollmotion: error: {_os_error(args, err)}")
         return 1
     except MemoryError as err:  # a last resort: sizes are checked before allocating
         _say(f"rollmotion: error: out of memory ({err or 'allocation failed'})")
@@ -106,7 +113,9 @@ def _check_files(args: argparse.Namespace) -> None:
     is one of the command's inputs or another of its outputs: the run's results, or the input,
     would be lost (they were, after the whole run: ``sweep --out /typo/x.csv`` computed
     everything, then failed; ``sweep --initial s.csv --out s.csv`` replaced the states and
-    their coefficients with the summaries).
+    their coefficients with the summaries). The inputs include the files the ``--config``
+    TOML names (``--out tables/gz.csv`` replaced the ship's GZ table); a ``--plot`` whose
+    suffix is no figure format is refused too (``basin.jpg`` got PNG data after the run).
 
     Raises
     ------
@@ -119,6 +128,7 @@ def _check_files(args: argparse.Namespace) -> None:
                and isinstance(p := getattr(args, d, None), Path)]  # fmt: skip
     inputs = [(_flag(command, d), p) for d in _INPUT_FILES if d in skip or d not in _OUTPUT_FILES
               if isinstance(p := getattr(args, d, None), Path)]  # fmt: skip
+    inputs += _named_by_config(args)
     for k, (flag, path) in enumerate(outputs):
         for other, given in (*inputs, *outputs[:k]):
             if os.path.realpath(path) == os.path.realpath(given):
@@ -127,7 +137,67 @@ def _check_files(args: argparse.Namespace) -> None:
                     f"{flag} {path}: is also {other} ({role}): writing it would replace that file; "
                     "give another file"
                 )
+        store = getattr(args, "store", None)
+        if isinstance(store, Path):  # the folder of finished blocks, made by the run
+            real, folder = os.path.realpath(path), os.path.realpath(store)
+            if real == folder or folder.startswith(real.rstrip(os.sep) + os.sep):
+                where = "is also" if real == folder else "would hold"
+                raise CommandError(f"{flag} {path}: {where} --store {store} (the folder "
+                                   "of finished blocks, which the run makes); give another "
+                                   "file")  # fmt: skip
+        if flag == "--plot":  # a suffix that is no figure format, refused before the run
+            _check_figure(path)
         _check_writable(flag, path)
+
+
+def _named_by_config(args: argparse.Namespace) -> list[tuple[str, Path]]:
+    """The files the ``--config`` TOML names (``[restoring] gz_table``, ``[model_test] decay``),
+    relative to it, as the commands read them; none when the file cannot be read (the command
+    itself then says why).
+    """
+    import tomllib
+
+    config = getattr(args, "config", None)
+    if not isinstance(config, Path):
+        return []
+    try:
+        with config.open("rb") as handle:
+            data = tomllib.load(handle)
+    except (OSError, ValueError):  # TOMLDecodeError and UnicodeDecodeError are ValueErrors
+        return []
+    named = []
+    for table, key in (("restoring", "gz_table"), ("model_test", "decay")):
+        section = data.get(table)
+        value = section.get(key) if isinstance(section, dict) else None
+        if isinstance(value, str) and value.strip():
+            named.append((f"[{table}] {key} of --config", config.parent / value))
+    return named
+
+
+def _check_figure(path: Path) -> None:
+    from ..errors import InvalidArgumentError
+    from ..plotting._base import figure_format
+
+    try:
+        figure_format(path)
+    except InvalidArgumentError:
+        raise CommandError(f"--plot {path}: {path.suffix} is not a figure format rollmotion "
+                           "writes; name the file .png, .pdf or .svg") from None  # fmt: skip
+
+
+def _os_error(args: argparse.Namespace, err: OSError) -> str:
+    """An OSError as 'OPTION FILE: reason', naming the option that gave the file where one
+    did ('CSV decay.csv: No such file or directory', not '[Errno 2] ...').
+    """
+    if err.filename is None:
+        return str(err)
+    name = os.fspath(err.filename)
+    reason = err.strerror or str(err)
+    command = getattr(args, "command", None)
+    for dest, value in vars(args).items():
+        if isinstance(value, Path) and os.fspath(value) == name:
+            return f"{_flag(command, dest)} {name}: {reason}"
+    return f"{name}: {reason}"
 
 
 def _flag(command: Any, dest: str) -> str:
@@ -135,9 +205,20 @@ def _flag(command: Any, dest: str) -> str:
 
 
 def _check_writable(flag: str, path: Path) -> None:
+    from .._files import check_replaceable, is_stream
+
     if path.is_dir():
         raise CommandError(f"{flag} {path}: is a folder; give a file's name in it")
-    folder = path.parent
+    if is_stream(path):  # /dev/stdout, a pipe: written through, not replaced
+        if not os.access(path, os.W_OK):
+            raise CommandError(f"{flag} {path}: cannot be written (permission denied)")
+        return
+    # a link's file is the one replaced, in its own folder
+    folder = Path(os.path.realpath(path)).parent if path.is_symlink() else path.parent
+    try:
+        check_replaceable(Path(os.path.realpath(path)), str(path))
+    except PermissionError as err:
+        raise CommandError(f"{flag} {path}: {err.strerror}") from None
     if not folder.is_dir():
         what = "is not a folder" if folder.exists() else "does not exist"
         raise CommandError(f"{flag} {path}: its folder {folder} {what} (create it first)")
@@ -147,6 +228,17 @@ def _check_writable(flag: str, path: Path) -> None:
         raise CommandError(f"{flag} {path}: cannot be written ({err.strerror or err})") from None
     os.close(fd)
     os.unlink(tmp)
+
+
+def _quiet_stdout() -> None:
+    """Points stdout at the null device, so that flushing it at exit raises no second
+    BrokenPipeError (Python's documented handling of SIGPIPE).
+    """
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # stdout without a file descriptor (captured in tests)
+        pass
 
 
 def _say(text: str) -> None:

@@ -123,6 +123,7 @@ def read_config(
         a required value is in neither the options nor the file.
     """
     config = read_toml(args.config) if args.config else {}
+    from_file: set[str] = set()
     for name, (table, key, _, _) in RUN_OPTIONS.items():
         section = config.get(table, {})
         if key not in section:
@@ -134,12 +135,32 @@ def read_config(
         if getattr(args, reads[name]) is None:
             value = section[key]
             setattr(args, reads[name], float(value) if TOML_SCHEMA[table][key] is float else value)
+            from_file.add(name)
     for name in required:
         if getattr(args, reads[name]) is None:
             table, key, _, _ = RUN_OPTIONS[name]
             option = f"--{reads[name].replace('_', '-')}"
             raise CommandError(f"{option} is required (or [{table}] {key} in --config)")
+    if "capsize_angle" in reads:
+        where = "[run] capsize_angle =" if "capsize_angle" in from_file else "--capsize-angle"
+        warn_if_degrees(where, getattr(args, reads["capsize_angle"]))
     return config
+
+
+def warn_if_degrees(option: str, *angles: float | None) -> None:
+    """A RangeWarning when an angle given in radians is beyond π (180 deg, a ship upside down):
+    most likely degrees (``--capsize-angle 40`` counted no capsize below 40 rad).
+    """
+    import warnings
+
+    from ..errors import RangeWarning
+
+    beyond = [a for a in angles if a is not None and math.isfinite(a) and abs(a) > math.pi]
+    if beyond:
+        a = beyond[0]
+        warnings.warn(f"{option} {a:g}: beyond π rad (180 deg), where a ship is upside down: is "
+                      f"it in degrees? Angles are in radians ({a:g} deg = "
+                      f"{math.radians(a):.4g} rad)", RangeWarning, stacklevel=2)  # fmt: skip
 
 
 def _uses(reads: Mapping[str, str]) -> str:
@@ -298,8 +319,28 @@ def add_grid_options(p: Any, default_n: int) -> None:
 
 
 def grid_ranges(args: argparse.Namespace, model: Any) -> tuple[Any, Any]:
+    """The ``--x-range`` and ``--v-range`` of the grid (rad, rad/s), each given one checked or
+    the default around the safe well.
+
+    Raises
+    ------
+    CommandError
+        A range given with a bound that is not finite or not LOW < HIGH (``sweep`` ran such a
+        grid: NaN states refused as ``x0[0] = nan``, a reversed range backwards, ``0 0`` as
+        NV copies of each state); both ranges missing for a model without a safe well.
+    """
     from ..basin import safe_well_extent
 
+    for option, given, unit in (("--x-range", args.x_range, "rad"),
+                                ("--v-range", args.v_range, "rad/s")):  # fmt: skip
+        if given is not None and not (math.isfinite(given[0]) and math.isfinite(given[1])
+                                      and given[0] < given[1]):  # fmt: skip
+            raise CommandError(
+                f"{option} {given[0]:g} {given[1]:g}: must be finite with "
+                f"LOW < HIGH ({unit}; for states of one value, use --initial)"
+            )
+    if args.x_range is not None:
+        warn_if_degrees("--x-range", *args.x_range)
     if args.x_range is not None and args.v_range is not None:
         return tuple(args.x_range), tuple(args.v_range)
     try:
@@ -351,10 +392,16 @@ def read_initial(path: Path, coefficients: tuple[str, ...]) -> dict[str, Any]:
 
 def _numbers(row: list[str], header: list[str], where: str) -> list[float]:
     try:
-        return [float(cell) for cell in row]
+        values = [float(cell) for cell in row]
     except ValueError:
         bad = next(j for j, cell in enumerate(row) if not _is_number(cell))
         raise CommandError(f"{where}: {header[bad]} = {row[bad].strip()!r}: not a number") from None
+    # said by its line and column here: the sweep would name x0[41], counted from 0
+    infinite = next((j for j, value in enumerate(values) if not math.isfinite(value)), None)
+    if infinite is not None:
+        raise CommandError(f"{where}: {header[infinite]} = {row[infinite].strip()!r}: must be "
+                           "finite")  # fmt: skip
+    return values
 
 
 def _is_number(text: str) -> bool:
