@@ -149,3 +149,21 @@ def test_beyond_what_can_be_resolved_is_a_clear_error():
     with pytest.raises(rm.InvalidArgumentError, match=r"too noisy .* The noise \(standard "
                        r"deviation 0\.\d+, \d+(\.\d+)? % of the release amplitude"):  # fmt: skip
         rm.decay.analyze(t, x)
+
+
+def test_the_period_error_of_too_few_peaks_is_unknown_not_zero():
+    """Four peaks (two cycles): the peaks' times get errors from their scatter, which needs
+    six; the period's error was 0.0 ("T_d = 4.97282 +- 0 s" in the CLI, review 24), a claim
+    of an exact period from a noisy record. It is NaN now, printed n/a; twenty peaks keep one.
+    """
+    rng = np.random.default_rng(3)
+    t = np.arange(0.0, 60.0, 0.02)
+    wd = 2 * np.pi / 5.0
+    clean = 0.2 * np.exp(-0.05 * wd * t) * np.cos(wd * t)
+    x = clean + 1e-3 * rng.standard_normal(t.size)
+    short = rm.decay.analyze(t[t < 11.0], x[t < 11.0])
+    assert len(short.peak_times) < 6 and math.isnan(short.damped_period_error)
+    assert "+- n/a s" in short.summary()
+    assert abs(short.damped_period - 5.0) < 0.05  # the period itself is still measured
+    long = rm.decay.analyze(t, x)
+    assert len(long.peak_times) >= 6 and 0.0 < long.damped_period_error < 0.05

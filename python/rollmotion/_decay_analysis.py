@@ -69,7 +69,9 @@ class DecayAnalysis:
         peaks, taken as independent: what noise and such slow wander leave in the means, not
         the spread of ζ with amplitude. With white noise the errors of ζ over these have an
         rms of 1.1 to 1.2 (tests/test_decay_noise.py); noise correlated near the roll
-        frequency adds a bias they do not hold (ζ low by 2 % at 5 % of such noise).
+        frequency adds a bias they do not hold (ζ low by 2 % at 5 % of such noise). The
+        period's error is NaN with fewer than six peaks: the peaks' times are given errors by
+        their own scatter, which needs six.
     """
 
     t_start: float
@@ -216,7 +218,8 @@ class DecayAnalysis:
             f"release amplitude, correlation time {self.noise_correlation_time:.2g} s), "
             f"error of a peak = {self.peak_error:.2g}",
             f"{len(self.peak_times)} peaks, {self.n_cycles} cycles",
-            f"damped period T_d = {self.damped_period:.5f} +- {self.damped_period_error:.1g} s, "
+            f"damped period T_d = {self.damped_period:.5f} "
+            f"+- {_error(self.damped_period_error)} s, "
             f"natural period T_n = {self.natural_period:.5f} s",
             f"log decrement = {self.log_decrement:.5f}, damping ratio zeta = "
             f"{self.damping_ratio:.5f} +- {self.damping_ratio_error:.1g}  (zeta(A) ~ "
@@ -230,3 +233,8 @@ class DecayAnalysis:
             f"T_n={self.natural_period:.6g} s, zeta={self.damping_ratio:.6g}, "
             f"offset={self.offset:.3g})"
         )
+
+
+def _error(value: float) -> str:
+    """A standard error to one significant digit, or "n/a" when it is unknown (NaN)."""
+    return "n/a" if math.isnan(value) else f"{value:.1g}"

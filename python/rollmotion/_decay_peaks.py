@@ -137,9 +137,12 @@ def peaks_after(
     # the peaks share over several cycles): more than the noise, less than a model's misfit.
     slow_value, slow_time = _slow_scatter(fractional[:n_kept], amplitude[:n_kept])
     a = np.abs(amplitude[:n_kept])
+    # the times' errors come from their scatter alone, which needs six peaks: fewer, unknown
+    # (NaN, not the 0 that would claim an exact period)
+    time_scale = max(time_scale, slow_time) if n_kept >= MIN_SCATTER_PEAKS else math.nan
     return Peaks(fractional[:n_kept], values[:n_kept], level,
                  np.full(n_kept, max(value_scale, slow_value)),
-                 max(time_scale, slow_time) * a[0] / a)  # fmt: skip
+                 time_scale * a[0] / a)  # fmt: skip
 
 
 def _check_length(t: FloatArray, signal: Signal, start: int, *, auto: bool) -> None:
@@ -205,13 +208,17 @@ def _n_above(index: FloatArray, amplitude: FloatArray, floor: float) -> int:
     return int(below[0]) if below.size else amplitude.size
 
 
+#: The fewest peaks whose scatter (third differences) gives their errors.
+MIN_SCATTER_PEAKS = 6
+
+
 def _scatter(index: FloatArray, amplitude: FloatArray) -> tuple[float, float]:
     """The standard deviation of a peak's value, and that of its time (in samples) scaled to
     the first peak's amplitude, from the peaks' own scatter: third differences of the
     log-amplitudes and of the times, which a smooth decay makes nearly zero and independent
     errors of each peak make 20 times their variance (medians: robust to the odd outlier).
     """
-    if index.size < 6:
+    if index.size < MIN_SCATTER_PEAKS:
         return 0.0, 0.0
     a = np.abs(amplitude)
     middle = np.minimum(a[1:-2], a[2:-1])
