@@ -93,8 +93,8 @@ def _report(args: argparse.Namespace, fit: DecayFit, samples: int) -> None:
     print(f"  (standard errors: HAC, residuals correlated over "
           f"{fit.residual_correlation_time:.2g} s)")  # fmt: skip
     print("\nperiods (from the peaks):")
-    error = "n/a" if math.isnan(a.damped_period_error) else f"{a.damped_period_error:.1g}"
-    print(f"  damped period  T_d = {a.damped_period:.5f} +- {error} s")
+    period_error = "n/a" if math.isnan(a.damped_period_error) else f"{a.damped_period_error:.1g}"
+    print(f"  damped period  T_d = {a.damped_period:.5f} +- {period_error} s")
     print(f"  natural period T_n = {a.natural_period:.5f} s")
     print(f"  damping ratio  zeta = {a.damping_ratio:.5f} +- {a.damping_ratio_error:.1g} "
           f"(log decrement {a.log_decrement:.5f})")  # fmt: skip
