@@ -34,9 +34,11 @@ print(f"unstable cells: {undamped.unstable.mean():.1%} undamped, {damped.unstabl
 # The threshold against Mathieu's characteristic values
 # -----------------------------------------------------
 # With s = ωe·t/2 the undamped equation is Mathieu's ``y'' + (α - 2q·cos 2s)·y = 0`` with
-# ``α = 4/r²`` and ``q = 2h/r²`` (r = ωe/ω0); tongue n lies between the characteristic values
-# ``b_n(q)`` and ``a_n(q)``. So a point (r, h) lies on an edge where ``4/r² = a_n(2h/r²)`` or
-# ``b_n(2h/r²)``: solved for h by Brent's method, this is the threshold the chart must give.
+# ``α = 4/r²`` and ``q = -2h/r²`` (r = ωe/ω0); tongue n lies between the characteristic values
+# ``b_n(q)`` and ``a_n(q)``. The sign of q only swaps ``a_n`` and ``b_n`` of the odd tongues
+# (and leaves the even ones), so the edges are those at ``q = 2h/r²``: a point (r, h) lies on
+# one where ``4/r² = a_n(2h/r²)`` or ``b_n(2h/r²)``. Solved for h by Brent's method, this is the
+# threshold the chart must give.
 
 
 def mathieu_threshold(r: float) -> float:

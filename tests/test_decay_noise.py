@@ -21,8 +21,9 @@ SEEDS = range(10)
 
 #: rms over the seeds of the relative errors of ζ and T_d (T_n has T_d's), and of the offset
 #: (rad). Measured over 30 seeds: white noise ζ 0.6, 1.4, 2.8 %, T_d 3e-4, 8e-4, 1.7e-3, offset
-#: 1.3e-4, 3.3e-4, 6e-4 rad; low-pass noise ζ 2.4, 6.1, 14 % (ζ then runs low by 0.4, 2 and
-#: 8 %: the noise near the roll frequency lifts the small peaks), T_d 1.7e-3, 3.8e-3, 7.6e-3.
+#: 1.3e-4, 3.4e-4, 6.1e-4 rad; low-pass noise ζ 2.4, 6.6, 16 % (ζ then runs low by 0.4, 2.3 and
+#: 9 %: the noise near the roll frequency lifts the small peaks), T_d 1.7e-3, 3.7e-3, 9.5e-3,
+#: offset 5.7e-4, 1.3e-3, 2.2e-3 rad (remeasured in review 24, seeds 0-29).
 ACCURACY = {  # (noise, level): (ζ, T_d, offset)
     ("white", 0.02): (0.012, 6e-4, 3e-4),
     ("white", 0.05): (0.03, 1.6e-3, 7e-4),
