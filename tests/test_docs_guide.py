@@ -9,6 +9,7 @@ import itertools
 import math
 import re
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -125,3 +126,65 @@ def test_the_waves_page_linear_response_on_the_default_grid(k0: float, d1: float
     pieces = (quad(s_x, a, b, limit=2000, epsrel=1e-12)[0] for a, b in itertools.pairwise(cuts))
     variance = math.fsum(pieces)
     assert abs(rms / math.sqrt(variance) - 1) < bound
+
+
+def test_the_paper_examples_evidence_in_their_docstrings() -> None:
+    # paper.example1/example2 docstrings: the printed forms against the published tables, by
+    # DOP853 of the equations written out (review 24: example2 said 2.7e-2 for |x'|·x', which
+    # is its error at t = 0.7; the largest, at t = 0.6, is 3.0e-2).
+    from pandas import read_csv
+
+    def decay(accel: Callable[[float, float], float], x0: float, t: np.ndarray) -> np.ndarray:
+        sol = solve_ivp(lambda _, y: [y[1], accel(y[0], y[1])], (0.0, float(t[-1])), [x0, 0.0],
+                        method="DOP853", rtol=1e-13, atol=1e-15, t_eval=t)  # fmt: skip
+        return np.asarray(sol.y[0])
+
+    table1 = read_csv(shared_path("paper", "table1_published.csv"))
+    t, published = table1["t"].to_numpy(), table1["numerical"].to_numpy()
+
+    def example1(beta3: float, damping: str) -> float:
+        def accel(x: float, v: float) -> float:
+            d = {"square": 0.04 * v + 0.004 * v * v, "printed": (0.04 + 0.002 * abs(v)) * abs(v)}
+            return -d[damping] - 0.3948 * x - beta3 * x**3 - 0.3948e-4 * x**5
+
+        return float(np.max(np.abs(decay(accel, 1.0, t) - published)))
+
+    assert example1(0.3948e-2, "square") < 3e-8
+    assert 5.0e-3 < example1(0.3948e-2, "printed") < 5.2e-3
+    assert example1(0.3948e-4, "square") > 1.6e-3 and example1(0.3948e-4, "printed") > 1.6e-3
+    table2 = read_csv(shared_path("paper", "table2_published.csv"))
+    t, published = table2["t"].to_numpy(), table2["numerical"].to_numpy().copy()
+    published[np.isclose(t, 0.6)] = -0.249683043  # the misprint
+
+    def example2(law: str) -> np.ndarray:
+        def accel(x: float, v: float) -> float:
+            quadratic = v * v if law == "square" else abs(v) * v
+            return -0.2 * (v + quadratic) - 25.0 * (x + 0.5 * x**3)
+
+        return np.abs(decay(accel, 0.25, t) - published)
+
+    assert np.max(example2("square")) < 1.5e-7
+    physical = example2("physical")
+    assert float(np.max(physical)) == pytest.approx(3.02e-2, abs=5e-4)
+    assert t[np.argmax(physical)] == pytest.approx(0.6)
+
+
+def test_no_docstring_shows_doubled_braces() -> None:
+    # review 24: paper.example1/2 documented `damping : {{"paper", "physical"}}` (braces doubled
+    # as in an f-string, in a plain docstring), which the API reference printed as such.
+    import importlib
+    import inspect
+
+    modules = [rm] + [importlib.import_module(f"rollmotion.{name}") for name in (
+        "basin", "decay", "ikeda", "io", "models", "paper", "parametric", "response", "tables",
+        "waves")]  # fmt: skip
+    doubled = []
+    for module in modules:
+        for name in getattr(module, "__all__", ()):
+            obj = getattr(module, name)
+            members = [obj, *(m for _, m in inspect.getmembers(obj) if callable(m))]
+            for member in members if inspect.isclass(obj) else [obj]:
+                doc = inspect.getdoc(member) or ""
+                if re.search(r"\{\{[\"']", doc):  # LaTeX has }} of its own; a set of names not
+                    doubled.append(f"{module.__name__}.{name}")
+    assert not doubled

@@ -115,7 +115,7 @@ def example1(damping: DampingKind = "paper") -> Example:
 
     Parameters
     ----------
-    damping : {{"paper", "physical"}}
+    damping : {"paper", "physical"}
         The damping law: the paper's square term s2·x'² (what its tables used), or Bass and
         Haddara's d2·|x'|·x' with the same coefficient.
 
@@ -144,15 +144,15 @@ def example2(damping: DampingKind = "paper") -> Example:
     x(0) = 1 is not what the table used).
 
     Corrections (ERRATA): Eq. (15) prints Bass and Haddara's ε·|x'|·x', but Table 2's numerical
-    column is reproduced only with ε·x'² (1e-7 against 2.7e-2), and Eq. (19) prints 2ωεζ·x0'
-    where its HPM column needs 2ωεζ·x0'²; Table 2's printed -0.279683043 at t = 0.6 is
-    -0.249683043 (the printed error agrees with that).
+    column is reproduced only with ε·x'² (1e-7 against 3.0e-2 at t = 0.6), and Eq. (19)
+    prints 2ωεζ·x0' where its HPM column needs 2ωεζ·x0'²; Table 2's printed -0.279683043 at
+    t = 0.6 is -0.249683043 (the printed error agrees with that).
 
     ``damping="paper"`` uses the square term s2 = 2ωζε; ``damping="physical"`` uses |x'|·x'.
 
     Parameters
     ----------
-    damping : {{"paper", "physical"}}
+    damping : {"paper", "physical"}
         The damping law: the paper's square term s2·x'² (what its tables used), or Bass and
         Haddara's d2·|x'|·x' with the same coefficient.
 
