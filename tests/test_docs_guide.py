@@ -188,3 +188,23 @@ def test_no_docstring_shows_doubled_braces() -> None:
                 if re.search(r"\{\{[\"']", doc):  # LaTeX has }} of its own; a set of names not
                     doubled.append(f"{module.__name__}.{name}")
     assert not doubled
+
+
+def test_gz_in_waves_on_the_crest_between_the_angles() -> None:
+    # parametric.rst and gz_in_waves: R0 ± R1 are the crest and trough tables at their angles,
+    # and between them differ from the PCHIP of the crest table by up to 2.2 % of its peak.
+    angle = np.arange(0, 71, 10.0)
+    crest = np.array([0, 0.05, 0.12, 0.18, 0.20, 0.15, 0.05, -0.08])
+    trough = np.array([0, 0.20, 0.42, 0.62, 0.72, 0.70, 0.58, 0.38])
+    waves = rm.Restoring.gz_in_waves(angle, crest, trough, natural_period=20.0, gm=0.75,
+                                     units="deg")  # fmt: skip
+    r1 = waves.parametric(frequency=0.6).restoring
+    scale = (2 * np.pi / 20.0) ** 2 / 0.75  # ωn²/GM (1/(s²·m))
+    knots = np.radians(angle)
+    on_crest = waves.restoring.moment(knots) + r1.moment(knots)
+    np.testing.assert_allclose(on_crest, scale * crest, rtol=0, atol=1e-16)
+    x = np.linspace(0.0, knots[-1], 7001)
+    crest_table = PchipInterpolator(np.r_[-knots[:0:-1], knots], np.r_[-crest[:0:-1], crest])
+    gap = np.abs(waves.restoring.moment(x) + r1.moment(x) - scale * crest_table(x))
+    assert float(np.max(gap)) / (scale * crest.max()) == pytest.approx(0.0224, abs=5e-4)
+    assert math.degrees(x[np.argmax(gap)]) == pytest.approx(44.4, abs=0.5)

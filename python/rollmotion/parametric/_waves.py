@@ -76,12 +76,17 @@ def gz_in_waves(
     """The restoring of a ship in longitudinal waves from its GZ curves on crest and trough.
 
     R0 = ωn²·(GZ_c + GZ_t)/(2·GM) and R1 = ωn²·(GZ_c - GZ_t)/(2·GM), two PCHIP tables (as
-    :meth:`rollmotion.Restoring.from_gz`) scaled by the same factor ωn²/GM = Δ·g/(I + A)·(1/g),
+    :meth:`rollmotion.Restoring.from_gz`) scaled by the same factor ωn²/GM = ρ·g·∇/(I + A),
     which belongs to the ship (its displacement and roll inertia), not to the wave: ``gm`` and
     ``natural_frequency`` are one consistent pair. The usual pair (Bulian 2005; IMO MSC.1/Circ.
     1627, the second-generation criteria) is the calm-water one: give the calm-water GM and the
     calm-water natural frequency. By default ``gm`` is the slope at 0 of the mean curve, and
     ``natural_frequency`` is then read as the natural frequency of the mean curve.
+
+    At the table's angles R0 ± R1 are the crest and trough curves exactly; between them the sum
+    of the two interpolants is not the interpolant of the crest table (PCHIP is not linear in
+    its data), by up to 2.2 % of the crest's largest moment in the guide's example
+    (parametric.rst): give the angles densely where the curves bend.
 
     Parameters
     ----------
