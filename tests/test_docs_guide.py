@@ -208,3 +208,32 @@ def test_gz_in_waves_on_the_crest_between_the_angles() -> None:
     gap = np.abs(waves.restoring.moment(x) + r1.moment(x) - scale * crest_table(x))
     assert float(np.max(gap)) / (scale * crest.max()) == pytest.approx(0.0224, abs=5e-4)
     assert math.degrees(x[np.argmax(gap)]) == pytest.approx(44.4, abs=0.5)
+
+
+def test_the_parametric_page_fold_past_which_a_roll_lingers() -> None:
+    # parametric.rst: the |v|v-damped hardening branch (a = 0.15, d1 = 0.02, d2 = 0.05,
+    # c1 = 0.25, c3 = +0.1) folds at r = 2.20515, max|x| = 0.8407 rad (review 24: it said 2.20513).
+    # The reference: a roll of two encounter periods with det(M - I) = 0, by DOP853 shooting.
+    from scipy.optimize import fsolve
+
+    def flow(t: float, y: np.ndarray, we: float) -> np.ndarray:
+        x, v = y[0], y[1]
+        k = 1 + 0.15 * math.cos(we * t)
+        jac = np.array([[0.0, 1.0], [-k * (0.25 + 0.3 * x * x), -0.02 - 0.1 * abs(v)]])
+        accel = -0.02 * v - 0.05 * abs(v) * v - k * (0.25 * x + 0.1 * x**3)
+        return np.r_[v, accel, (jac @ y[2:].reshape(2, 2)).ravel()]
+
+    def residual(z: np.ndarray) -> list[float]:
+        we = 0.5 * z[2]
+        y = solve_ivp(flow, (0.0, 4 * math.pi / we), np.r_[z[:2], 1.0, 0.0, 0.0, 1.0], args=(we,),
+                      method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]  # fmt: skip
+        return [y[0] - z[0], y[1] - z[1], float(np.linalg.det(y[2:].reshape(2, 2) - np.eye(2)))]
+
+    fold = fsolve(residual, [0.596, -0.346, 2.2051], xtol=1e-13)
+    assert fold[2] == pytest.approx(2.20515, abs=5e-6)
+    ship = rm.RollModel(rm.Damping(linear=0.02, quadratic=0.05), rm.Restoring(c1=0.25, c3=0.1),
+                        parametric=rm.Parametric(0.15, 1.1))  # fmt: skip
+    folds = rm.frequency_response(ship, (0.9, 1.2), harmonics=15).folds
+    upper = max(folds, key=lambda f: f.amplitude)
+    assert upper.frequency / 0.5 == pytest.approx(fold[2], abs=1e-7)
+    assert upper.amplitude == pytest.approx(0.8407, abs=1e-4)

@@ -578,7 +578,7 @@ def test_a_quadratically_damped_decay_is_judged_by_its_own_rate_not_by_lambda() 
 
 
 def test_a_roll_lingering_by_the_ghost_of_a_fold_is_not_steady() -> None:
-    # review 21 F1: the hardening |v|v branch folds at r = 2.20513 (a = 0.15; DOP853 shooting).
+    # review 21 F1: the hardening |v|v branch folds at r = 2.20515 (a = 0.15; DOP853 shooting).
     # Just past it, at r = 2.2052, a run from the last periodic roll (r = 2.205) lingers at
     # 0.8436 rad for thousands of seconds and then falls to upright, yet over 100..300 s its
     # halves and σ/μ = 0.007 passed: "steady" at 0.8436 rad. Newton's steps of shooting from
