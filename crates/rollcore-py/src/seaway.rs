@@ -192,12 +192,15 @@ pub fn seaway_sweep_py<'py>(
     check(&roll, &inputs, &options, &run).map_err(to_pyerr)?;
     let (n, m) = (checked.n, checked.kept_points);
     // Uninitialised (numpy.empty): the kernel writes every element of every output.
-    let summaries: [Bound<'py, PyArray1<f64>>; 6] = [0; 6]
-        .map(|_| arrays::empty(py, &[n]))
-        .into_iter()
-        .collect::<PyResult<Vec<_>>>()?
-        .try_into()
-        .unwrap_or_else(|_| unreachable!("6 arrays"));
+    let summary = || arrays::empty::<f64, Ix1>(py, &[n]);
+    let summaries: [Bound<'py, PyArray1<f64>>; 6] = [
+        summary()?,
+        summary()?,
+        summary()?,
+        summary()?,
+        summary()?,
+        summary()?,
+    ];
     let status = arrays::empty::<u8, Ix1>(py, &[n])?;
     let kept = if m > 0 {
         Some((

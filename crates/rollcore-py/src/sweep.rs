@@ -93,12 +93,9 @@ pub fn sweep_py<'py>(
     let plan = plan(roll, &inputs, &options).map_err(to_pyerr)?;
     let (n, m) = (plan.n, plan.kept_points);
     // Uninitialised (numpy.empty): the kernel writes every element of every output.
-    let summaries: [Bound<'py, PyArray1<f64>>; 4] = [0; 4]
-        .map(|_| arrays::empty(py, &[n]))
-        .into_iter()
-        .collect::<PyResult<Vec<_>>>()?
-        .try_into()
-        .unwrap_or_else(|_| unreachable!("4 arrays"));
+    let summary = || arrays::empty::<f64, Ix1>(py, &[n]);
+    let summaries: [Bound<'py, PyArray1<f64>>; 4] =
+        [summary()?, summary()?, summary()?, summary()?];
     let status = arrays::empty::<u8, Ix1>(py, &[n])?;
     let kept = if m > 0 {
         Some((
