@@ -88,6 +88,11 @@ def test_truncation_estimate_warns_when_too_few_harmonics():
         ({"amplitudes": [0.1, np.nan]}, r"amplitudes\[1\] = nan"),
         ({"amplitudes": [0.1], "harmonics": 0}, "harmonics = 0"),
         ({"amplitudes": [0.1], "harmonics": 2.5}, "harmonics = 2.5"),
+        # refused at once: 5000 harmonics ran for minutes, 10⁶ amplitudes for a quarter hour
+        ({"amplitudes": [0.1], "harmonics": 5001}, "harmonics = 5001: must be <= 200"),
+        ({"amplitudes": np.full(100_001, 0.1)}, "amplitudes: 100001 values"),
+        # x³ overflows: said as such (it leaked numpy's RuntimeWarnings and blamed the spacing)
+        ({"amplitudes": [0.1, 1e300]}, "amplitudes = 1e[+]300: the restoring moment"),
     ],
 )
 def test_bad_arguments_are_named(kwargs, match):

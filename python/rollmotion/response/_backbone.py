@@ -13,8 +13,8 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import finite_array, flag, path_like, positive_int
 from ..errors import ConvergenceError, ConvergenceWarning, InvalidArgumentError, RangeWarning
 from ..models import RollModel
-from ._balance import Balance, model_terms
-from ._curve import positive_tolerance
+from ._balance import Balance, ModelTerms, model_terms
+from ._curve import MAX_HARMONICS, positive_tolerance
 
 if TYPE_CHECKING:
     import pandas
@@ -22,6 +22,9 @@ if TYPE_CHECKING:
 __all__ = ["Backbone", "backbone"]
 
 FloatArray = NDArray[np.float64]
+
+#: The most amplitudes a backbone takes (a curve needs a few hundred; each is a Newton solve).
+MAX_AMPLITUDES = 100_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -115,9 +118,9 @@ def backbone(
         The restoring law is used; damping, forcing (of any kind) and a parametric term are
         ignored.
     amplitudes : array_like (n,)
-        Turning angles A > 0 (rad).
+        Turning angles A > 0 (rad), at most 100 000.
     harmonics : int
-        H, the highest harmonic (odd ones only for an odd restoring law).
+        H, the highest harmonic, 1 to 200 (odd ones only for an odd restoring law).
     tol : float
         Largest accepted truncation estimate before a ``ConvergenceWarning``, > 0.
     strict : bool
@@ -130,8 +133,9 @@ def backbone(
     Raises
     ------
     InvalidArgumentError
-        An amplitude that is not finite and > 0, a bad ``harmonics``, ``tol`` <= 0, a
-        ``strict`` that is not a bool, a model with R'(0) <= 0.
+        An amplitude that is not finite and > 0, more than 100 000 of them, a bad
+        ``harmonics`` (not 1 to 200), ``tol`` <= 0, a ``strict`` that is not a bool, a model
+        with R'(0) <= 0, an amplitude so large that the restoring moment overflows.
     ConvergenceError
         With ``strict``: an amplitude without a solution or a truncation estimate above ``tol``.
 
@@ -149,11 +153,7 @@ def backbone(
     For the Duffing oscillator x'' + x + ε·x³ = 0 the exact period is 4K(m)/√(1 + ε·A²),
     m = ε·A²/(2(1 + ε·A²)); the balance converges to it geometrically in H (see the tests).
     """
-    values = finite_array("amplitudes", amplitudes)
-    if np.any(values <= 0):
-        bad = float(values[np.argmax(values <= 0)])
-        raise InvalidArgumentError(f"amplitudes = {bad}: must be > 0 (rad)")
-    harmonics = positive_int("harmonics", harmonics)
+    values, harmonics = _amplitudes_and_harmonics(amplitudes, harmonics)
     tol = positive_tolerance("tol", tol)
     strict = flag("strict", strict)
     terms = model_terms(model, None, unforced=True)
@@ -163,6 +163,7 @@ def backbone(
             f"model.restoring = {model.restoring!r}: R'(0) = {stiffness} must be > 0 for free "
             "oscillations about upright"
         )
+    _check_moment(terms, values, float(model.max_angle))
     balance = Balance(terms, harmonics, cosine_only=True)
     order = np.argsort(values)
     size = balance.size
@@ -186,7 +187,9 @@ def backbone(
             start[:size] = previous * scale
         else:
             start[list(balance.orders).index(1)] = a
-        z, ok = _solve(balance, a, start)
+        # a Newton step that runs away is reported below as no oscillation, not by numpy
+        with np.errstate(over="ignore", invalid="ignore"):
+            z, ok = _solve(balance, a, start)
         if not ok:
             issues.append((ConvergenceWarning, _no_oscillation(a, vanishing)))
             continue
@@ -209,6 +212,48 @@ def backbone(
         warnings.warn(message, category, stacklevel=2)
     return Backbone(amplitude=values, frequency=w, period=2 * np.pi / w, coefficients=full,
                     truncation=truncation, harmonics=harmonics, model=model)  # fmt: skip
+
+
+def _amplitudes_and_harmonics(amplitudes: ArrayLike, harmonics: object) -> tuple[FloatArray, int]:
+    """The amplitudes (finite, > 0, at most MAX_AMPLITUDES) and H (1 to MAX_HARMONICS)."""
+    values = finite_array("amplitudes", amplitudes)
+    if np.any(values <= 0):
+        bad = float(values[np.argmax(values <= 0)])
+        raise InvalidArgumentError(f"amplitudes = {bad}: must be > 0 (rad)")
+    if len(values) > MAX_AMPLITUDES:
+        # refused before the solves, which would run for a quarter of an hour or more
+        raise InvalidArgumentError(
+            f"amplitudes: {len(values)} values, more than {MAX_AMPLITUDES} (a backbone needs a "
+            "few hundred)"
+        )
+    count = positive_int("harmonics", harmonics)
+    if count > MAX_HARMONICS:
+        # the Newton matrix is (H + 1)², solved at every step: 5000 harmonics ran for minutes
+        raise InvalidArgumentError(f"harmonics = {count}: must be <= {MAX_HARMONICS}")
+    return values, count
+
+
+#: The largest restoring moment (1/s², at the largest amplitude) a balance is solved with: its
+#: products in the Newton matrix stay far from overflow.
+_LARGEST_MOMENT = 1e100
+
+
+def _check_moment(terms: ModelTerms, values: FloatArray, table: float) -> None:
+    """Refuses amplitudes where the restoring moment overflows (far beyond any roll)."""
+    within = values[values <= table]
+    if not len(within):
+        return
+    top = float(np.max(within))
+    with np.errstate(over="ignore", invalid="ignore"):
+        moment = np.abs(terms.restoring(np.array([top, -top])))
+        slope = np.abs(terms.restoring_slope(np.array([top, -top]))) * top
+    largest = np.concatenate([moment, slope])
+    if not np.all(largest <= _LARGEST_MOMENT):
+        size = f"{float(np.max(largest)):.3g}" if np.all(np.isfinite(largest)) else "overflowed"
+        raise InvalidArgumentError(
+            f"amplitudes = {top:g}: the restoring moment there is {size} 1/s² (beyond "
+            f"{_LARGEST_MOMENT:g}): an amplitude far beyond any roll (rad)"
+        )
 
 
 def _no_oscillation(amplitude: float, vanishing: float | None) -> str:

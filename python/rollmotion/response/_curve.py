@@ -28,6 +28,8 @@ MAX_HARMONICS = 200
 MAX_AMPLITUDE = 10.0
 #: The widest range of wave frequencies accepted (rad/s): roll lives between 0.05 and 5.
 FREQUENCY_LIMITS = (1e-8, 1e8)
+#: The most frequencies solved one after the other without continuation (each a Newton solve).
+MAX_FREQUENCIES = 100_000
 #: The largest linear response (rad) to the wave moment at the start of the range accepted.
 LARGEST_LINEAR_RESPONSE = 1e3
 #: The most RK4 steps per period of the Floquet multipliers.
@@ -97,7 +99,9 @@ def frequency_response(
     frequency : (float, float) or array_like
         With ``continuation``: the range (low, high) of W in rad/s (the smallest and largest
         value of an array). Without: the frequencies, solved one after the other, each from the
-        previous solution (natural continuation: it follows one branch and cannot pass a fold).
+        previous solution (natural continuation: it follows one branch and cannot pass a fold),
+        at most 100 000 of them; a response past the angle of vanishing stability or a GZ
+        table's last angle ends it there, as it ends the continuation.
     amplitude : float, optional
         M (rad/s²) instead of the model's forcing amplitude; required when it has none.
     harmonics : int
@@ -257,7 +261,7 @@ def _trace(
                 "continuation = False: a parametric response without a wave moment starts from "
                 "the upright state's branch point; use continuation=True"
             )
-        branches = [natural(balance, requested / sweep, issues)]
+        branches = [natural(balance, requested / sweep, issues, limits)]
         folds_z: list[list[tuple[int, FloatArray]]] = [[]]
     elif parametric_only and start is None:
         found = follow_parametric(model, balance, limits, max_points, issues)
@@ -307,6 +311,12 @@ def _frequencies(frequency: ArrayLike, continuation: bool) -> tuple[float, float
         bad = float(values[np.argmax(outside)])
         raise InvalidArgumentError(
             f"frequency = {bad}: must be > 0 and within {low:g}..{high:g} rad/s"
+        )
+    if not continuation and len(values) > MAX_FREQUENCIES:
+        # refused before the solves: 10⁶ frequencies ran for many minutes
+        raise InvalidArgumentError(
+            f"frequency: {len(values)} values, more than {MAX_FREQUENCIES} (a curve needs a few "
+            "hundred)"
         )
     lo, hi = float(values.min()), float(values.max())
     if continuation and not lo < hi:

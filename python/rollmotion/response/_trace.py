@@ -107,11 +107,16 @@ def _guess_from_state(balance: Balance, w: float, x0: float, v0: float) -> Float
 
 
 def natural(
-    balance: Balance, frequencies: FloatArray, issues: list[tuple[type[Warning], str]]
+    balance: Balance,
+    frequencies: FloatArray,
+    issues: list[tuple[type[Warning], str]],
+    limits: Limits | None = None,
 ) -> list[FloatArray]:
     """Each frequency from the previous solution, by way of sub-steps short enough that max |x|
     changes by less than 5 % in each; where it still jumps at a step of 1e-7 of the frequency
-    (Newton landed on another branch past a fold) or Newton fails, it is reported.
+    (Newton landed on another branch past a fold) or Newton fails, it is reported. A response
+    past ``limits``' amplitude (the angle of vanishing stability) or a GZ table's last angle
+    ends the curve there, with the continuation's RangeWarning.
     """
     points: list[FloatArray] = []
     c: FloatArray | None = None
@@ -125,6 +130,11 @@ def natural(
                 if c is None:
                     break
         points.append(np.append(c, w))
+        # a response past capsize is no ship's: kept as the last point, as the arc keeps it
+        reason = limit_reason(balance, c, limits) if limits is not None else ""
+        if limits is not None and reason:
+            report_end(balance, Arc(z=[points[-1]], end=reason), limits, issues)
+            break
     return points
 
 
