@@ -65,3 +65,16 @@ def test_natural_continuation_stops_past_the_angle_of_vanishing_stability():
 def test_too_many_frequencies_are_refused_before_they_run():
     with pytest.raises(rm.InvalidArgumentError, match="frequency: 100001 values, more than"):
         rm.frequency_response(SHIP, np.linspace(0.5, 0.7, 100_001), continuation=False)
+
+
+def test_a_wave_moment_beyond_the_largest_restoring_moment_is_named():
+    """M = 0.4 rad/s² against max R = (2/3)·c1·sqrt(c1/(-3·c3)) = 0.2135 rad/s² at 0.811 rad
+    (closed form): no bounded roll below resonance; it advised a start further from resonance."""
+    c1, c3 = 0.3948, -0.2
+    largest = 2.0 / 3.0 * c1 * np.sqrt(c1 / (-3.0 * c3))
+    ship = rm.RollModel(rm.Damping(linear=0.04, quadratic=0.004), rm.Restoring(c1=c1, c3=c3),
+                        rm.Harmonic(0.4, 0.6))  # fmt: skip
+    with pytest.raises(rm.ConvergenceError, match="exceeds the largest restoring moment") as err:
+        rm.frequency_response(ship, (0.2, 1.2))
+    shown = float(str(err.value).split("largest restoring moment ")[1].split(" ")[0])
+    assert abs(shown - largest) < 1e-4 * largest

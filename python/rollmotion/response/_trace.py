@@ -92,8 +92,26 @@ def _first_solution(balance: Balance, limits: Limits) -> FloatArray:
     raise ConvergenceError(
         f"no periodic response found at W = {_swept(balance, w):.6g} rad/s from the linear "
         "response or the first-harmonic balance's: start the range further from resonance, "
-        "or give start=(W, x0, v0) near a steady state"
+        f"or give start=(W, x0, v0) near a steady state{_overturned(balance, w, limits)}"
     )
+
+
+def _overturned(balance: Balance, w: float, limits: Limits) -> str:
+    """Why, below resonance, there may be no response at all: a wave moment M larger than the
+    largest restoring moment max R(x) up to the amplitude limit heels her past it quasi-statically.
+    """
+    terms = balance.terms
+    top = min(limits.capsize, limits.table)
+    x = np.linspace(0.0, top, 4097)
+    moment = np.abs(terms.restoring(x))
+    m = abs(terms.forcing_amplitude)
+    stiffness = float(terms.restoring_slope(np.zeros(1))[0])
+    if not (stiffness > 0 and w * w < stiffness and m > float(np.max(moment))):
+        return ""
+    at = float(x[int(np.argmax(moment))])
+    return (f" (the wave moment M = {m:g} rad/s² exceeds the largest restoring moment "
+            f"{float(np.max(moment)):.4g} rad/s², at {at:.4g} rad: below resonance she heels "
+            "past it, and no periodic roll exists there)")  # fmt: skip
 
 
 def _guess_from_state(balance: Balance, w: float, x0: float, v0: float) -> FloatArray:
