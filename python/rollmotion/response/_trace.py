@@ -92,8 +92,26 @@ def _first_solution(balance: Balance, limits: Limits) -> FloatArray:
     raise ConvergenceError(
         f"no periodic response found at W = {_swept(balance, w):.6g} rad/s from the linear "
         "response or the first-harmonic balance's: start the range further from resonance, "
-        "or give start=(W, x0, v0) near a steady state"
+        f"or give start=(W, x0, v0) near a steady state{_overturned(balance, w, limits)}"
     )
+
+
+def _overturned(balance: Balance, w: float, limits: Limits) -> str:
+    """Why, below resonance, there may be no response at all: a wave moment M larger than the
+    largest restoring moment max R(x) up to the amplitude limit heels her past it quasi-statically.
+    """
+    terms = balance.terms
+    top = min(limits.capsize, limits.table)
+    x = np.linspace(0.0, top, 4097)
+    moment = np.abs(terms.restoring(x))
+    m = abs(terms.forcing_amplitude)
+    stiffness = float(terms.restoring_slope(np.zeros(1))[0])
+    if not (stiffness > 0 and w * w < stiffness and m > float(np.max(moment))):
+        return ""
+    at = float(x[int(np.argmax(moment))])
+    return (f" (the wave moment M = {m:g} rad/s² exceeds the largest restoring moment "
+            f"{float(np.max(moment)):.4g} rad/s², at {at:.4g} rad: below resonance she heels "
+            "past it, and no periodic roll exists there)")  # fmt: skip
 
 
 def _guess_from_state(balance: Balance, w: float, x0: float, v0: float) -> FloatArray:
@@ -107,11 +125,16 @@ def _guess_from_state(balance: Balance, w: float, x0: float, v0: float) -> Float
 
 
 def natural(
-    balance: Balance, frequencies: FloatArray, issues: list[tuple[type[Warning], str]]
+    balance: Balance,
+    frequencies: FloatArray,
+    issues: list[tuple[type[Warning], str]],
+    limits: Limits | None = None,
 ) -> list[FloatArray]:
     """Each frequency from the previous solution, by way of sub-steps short enough that max |x|
     changes by less than 5 % in each; where it still jumps at a step of 1e-7 of the frequency
-    (Newton landed on another branch past a fold) or Newton fails, it is reported.
+    (Newton landed on another branch past a fold) or Newton fails, it is reported. A response
+    past ``limits``' amplitude (the angle of vanishing stability) or a GZ table's last angle
+    ends the curve there, with the continuation's RangeWarning.
     """
     points: list[FloatArray] = []
     c: FloatArray | None = None
@@ -125,6 +148,11 @@ def natural(
                 if c is None:
                     break
         points.append(np.append(c, w))
+        # a response past capsize is no ship's: kept as the last point, as the arc keeps it
+        reason = limit_reason(balance, c, limits) if limits is not None else ""
+        if limits is not None and reason:
+            report_end(balance, Arc(z=[points[-1]], end=reason), limits, issues)
+            break
     return points
 
 
