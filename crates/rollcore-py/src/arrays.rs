@@ -4,7 +4,7 @@
 //! `PanicException`, which `except Exception` does not catch.
 
 use numpy::ndarray::Dimension;
-use numpy::{Element, PyArray};
+use numpy::{Element, Ix1, Ix2, PyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -22,6 +22,26 @@ pub fn zeros<'py, T: Element, D: Dimension>(
     shape: &[usize],
 ) -> PyResult<Bound<'py, PyArray<T, D>>> {
     allocate(py, "zeros", shape)
+}
+
+/// The kept times t (m) and states x, v (n × m) of a sweep, uninitialised; None when no point
+/// is kept (m = 0).
+pub type Kept<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+);
+
+/// [`Kept`] arrays for n trajectories and m kept points.
+pub fn kept(py: Python<'_>, n: usize, m: usize) -> PyResult<Option<Kept<'_>>> {
+    if m == 0 {
+        return Ok(None);
+    }
+    Ok(Some((
+        empty::<f64, Ix1>(py, &[m])?,
+        empty::<f64, Ix2>(py, &[n, m])?,
+        empty::<f64, Ix2>(py, &[n, m])?,
+    )))
 }
 
 fn allocate<'py, T: Element, D: Dimension>(

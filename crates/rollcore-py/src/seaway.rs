@@ -1,6 +1,6 @@
 //! `CoreSeaway`: a seaway's moment spectrum, seed and component law, and its realisations.
 
-use numpy::{Ix1, Ix2, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use numpy::{Ix1, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rollcore::batch::seaway::{RmsOutputs, SeawayRun, check, sweep_into};
@@ -202,15 +202,7 @@ pub fn seaway_sweep_py<'py>(
         summary()?,
     ];
     let status = arrays::empty::<u8, Ix1>(py, &[n])?;
-    let kept = if m > 0 {
-        Some((
-            arrays::empty::<f64, Ix1>(py, &[m])?,
-            arrays::empty::<f64, Ix2>(py, &[n, m])?,
-            arrays::empty::<f64, Ix2>(py, &[n, m])?,
-        ))
-    } else {
-        None
-    };
+    let kept = arrays::kept(py, n, m)?;
     {
         let mut guards: Vec<_> = summaries.iter().map(PyArrayMethods::readwrite).collect();
         let mut status_guard = status.readwrite();

@@ -1,7 +1,7 @@
 //! `sweep`: batched RK4 over many initial states (and per-trajectory values), outputs written by
 //! the kernel straight into numpy arrays allocated here.
 
-use numpy::{Ix1, Ix2, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use numpy::{Ix1, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use rollcore::batch::{
     DEFAULT_CHUNK_SIZE, Isa, Param, SweepInputs, SweepOptions, SweepOutputs, output_size, plan,
@@ -97,15 +97,7 @@ pub fn sweep_py<'py>(
     let summaries: [Bound<'py, PyArray1<f64>>; 4] =
         [summary()?, summary()?, summary()?, summary()?];
     let status = arrays::empty::<u8, Ix1>(py, &[n])?;
-    let kept = if m > 0 {
-        Some((
-            arrays::empty::<f64, Ix1>(py, &[m])?,
-            arrays::empty::<f64, Ix2>(py, &[n, m])?,
-            arrays::empty::<f64, Ix2>(py, &[n, m])?,
-        ))
-    } else {
-        None
-    };
+    let kept = arrays::kept(py, n, m)?;
     {
         let mut guards: Vec<_> = summaries.iter().map(PyArrayMethods::readwrite).collect();
         let mut status_guard = status.readwrite();
