@@ -136,3 +136,13 @@ def test_exceedance_falls_with_the_angle_and_grows_with_the_exposure(
     p = LINEAR.exceedance_probability
     assert 0.0 <= p(rb * SIGMA, ta) <= p(ra * SIGMA, ta) <= 1.0
     assert p(ra * SIGMA, ta) <= p(ra * SIGMA, tb)
+
+
+def test_expected_maximum_is_the_integral_of_the_exceedance() -> None:
+    """E[max |x|] = ∫ P(max |x| > θ) dθ: against scipy quad (1e-11) from 5 min to 1e308 s,
+    where P falls from 1 to 0 within an ever narrower band of θ."""
+    for duration in (300.0, 1800.0, 1e7, 1e100, 1e308):
+        crest = SIGMA * math.sqrt(2 * math.log(2 * duration / LINEAR.zero_crossing_period))
+        quad = integrate.quad(LINEAR.exceedance_probability, 0.0, 60.0 * SIGMA, args=(duration,),
+                              points=[crest], limit=500)[0]  # fmt: skip
+        assert LINEAR.expected_maximum(duration) == pytest.approx(quad, rel=1e-11), duration

@@ -237,10 +237,14 @@ class LinearResponse:
         # T of 1e308 s is a finite answer)
         crossings = math.log(2.0) + math.log(exposure) - math.log(self.zero_crossing_period)
         top = math.sqrt(2.0 * max(crossings, 0.0)) + 8.0
-        r, weights = np.polynomial.legendre.leggauss(200)
-        r = 0.5 * top * (r + 1.0)
+        # P falls from 1 to 0 over about 1/√(2·ln(2T/Tz)) in r: panels of 0.05 at most
+        panels = max(64, math.ceil(top / 0.05))
+        x, w = np.polynomial.legendre.leggauss(8)
+        edges = np.linspace(0.0, top, panels + 1)
+        half = 0.5 * np.diff(edges)
+        r = ((edges[:-1] + half)[:, None] + half[:, None] * x[None, :]).ravel()
         p = self.exceedance_probability(r * self.roll_rms, exposure)
-        return float(0.5 * top * np.sum(weights * p) * self.roll_rms)
+        return float(np.sum((half[:, None] * w[None, :]).ravel() * p) * self.roll_rms)
 
     def transfer(self, frequency: Any) -> NDArray[np.complex128]:
         """H(ω) = 1/(k − ω² + i·d·ω) at ``frequency`` (rad/s).
