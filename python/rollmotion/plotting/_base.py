@@ -46,7 +46,7 @@ def save_figure(figure: Figure, path: str | os.PathLike[str], dpi: int = 120) ->
         The figure.
     path : path-like
         The file; its suffix chooses PNG, PDF or SVG (no suffix: PNG; see
-        :func:`figure_format`).
+        ``figure_format``).
     dpi : int
         Resolution of a PNG (dots per inch).
 
