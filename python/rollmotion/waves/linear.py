@@ -174,10 +174,11 @@ class LinearResponse:
         with his empirical exponent 1.2). A lightly damped roll crosses a high level in
         clumps, several cycles of one wave group in a row, which the factor of q accounts for:
         counting the 2·ν(θ) crossings per second as independent (a Poisson stream) makes P
-        twice too large. Against Monte-Carlo of a linear ship (ζ = 0.04 in a JONSWAP beam
-        sea, 330 records of 300 s) it is within 0.06 at θ = 2, 2.5, 3σx, where the Poisson
-        count is 0.2 to 0.3 too high. For a nonlinear ship use the equivalent linear response
-        (:func:`equivalent_linearisation`) as an estimate, and ``rm.sweep`` to know.
+        two to three times too large at high levels. Against Monte-Carlo of a linear ship
+        (ζ = 0.04 in a JONSWAP beam sea, 330 records of 300 s) it is 0.01 to 0.06 low at
+        θ = 2, 2.5, 3σx, where the Poisson count is 0.18 to 0.45 too high. For a nonlinear
+        ship use the equivalent linear response (:func:`equivalent_linearisation`) as an
+        estimate, and ``rm.sweep`` to know.
 
         Parameters
         ----------
