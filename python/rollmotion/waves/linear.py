@@ -240,12 +240,9 @@ class LinearResponse:
         top = math.sqrt(2.0 * max(crossings, 0.0)) + 8.0
         # P falls from 1 to 0 over about 1/√(2·ln(2T/Tz)) in r: panels of 0.05 at most
         panels = max(64, math.ceil(top / 0.05))
-        x, w = np.polynomial.legendre.leggauss(8)
-        edges = np.linspace(0.0, top, panels + 1)
-        half = 0.5 * np.diff(edges)
-        r = ((edges[:-1] + half)[:, None] + half[:, None] * x[None, :]).ravel()
+        r, weights = _gauss_legendre(np.linspace(0.0, top, panels + 1), 8)
         p = self.exceedance_probability(r * self.roll_rms, exposure)
-        return float(np.sum((half[:, None] * w[None, :]).ravel() * p) * self.roll_rms)
+        return float(np.sum(weights * p) * self.roll_rms)
 
     def transfer(self, frequency: Any) -> NDArray[np.complex128]:
         """H(ω) = 1/(k − ω² + i·d·ω) at ``frequency`` (rad/s).
@@ -356,16 +353,21 @@ def _grid(excitation: Excitation, d: float, k: float, per_width: int) -> FloatAr
     return np.union1d(w, points)
 
 
+def _gauss_legendre(edges: FloatArray, nodes: int) -> tuple[FloatArray, FloatArray]:
+    """The points and weights of ``nodes``-point Gauss–Legendre on every interval of ``edges``."""
+    x, weights = np.polynomial.legendre.leggauss(nodes)
+    mid, half = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
+    points = (mid[:, None] + half[:, None] * x[None, :]).ravel()
+    return points, (half[:, None] * weights[None, :]).ravel()
+
+
 def _integrals(
     excitation: Excitation, grid: FloatArray, d: float, k: float, nodes: int
 ) -> tuple[float, float]:
     """σx² and σv²: Gauss–Legendre on every interval of ``grid`` (which holds the excitation's
     points, so that S_F is linear on each interval and |H|² smooth).
     """
-    x, weights = np.polynomial.legendre.leggauss(nodes)
-    mid, half = 0.5 * (grid[1:] + grid[:-1]), 0.5 * np.diff(grid)
-    w = (mid[:, None] + half[:, None] * x[None, :]).ravel()
-    scale = (half[:, None] * weights[None, :]).ravel()
+    w, scale = _gauss_legendre(grid, nodes)
     s_f = np.interp(w, excitation.frequency, excitation.density)
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):  # |H|² = 1/inf far out
         s_x = s_f / _denominator(w, d, k)
@@ -381,10 +383,7 @@ def _first_moment(
     excitation: Excitation, grid: FloatArray, d: float, k: float, nodes: int
 ) -> float:
     """m1 = ∫ ω·S_x dω by the quadrature of :func:`_integrals`."""
-    x, weights = np.polynomial.legendre.leggauss(nodes)
-    mid, half = 0.5 * (grid[1:] + grid[:-1]), 0.5 * np.diff(grid)
-    w = (mid[:, None] + half[:, None] * x[None, :]).ravel()
-    scale = (half[:, None] * weights[None, :]).ravel()
+    w, scale = _gauss_legendre(grid, nodes)
     s_f = np.interp(w, excitation.frequency, excitation.density)
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
         s_w = w * s_f / _denominator(w, d, k)
