@@ -440,6 +440,24 @@ def check_encounter(we: Any, kw: dict[str, Any]) -> None:
     expect(np.all(we[u == 0] == w[u == 0]), "at zero speed ωe = ω")  # no speed, no Doppler
 
 
+def check_encountered(met: Any, kw: dict[str, Any]) -> None:
+    check_spectrum(met)
+    source = kw["spectrum"]
+    expect(type(met) is type(source), f"{type(met)} from {type(source)}")
+    expect(met.parameters["speed"] == float(kw["speed"]), repr(met.parameters))
+    if kw["frequency"] is None:  # the default grid holds all the energy met
+        variance = float(np.trapezoid(source.density, source.frequency))
+        np.testing.assert_allclose(met.m0, variance, rtol=1e-9)
+
+
+def check_oblique_sea(met: Any, kw: dict[str, Any]) -> None:
+    check_excitation(met, kw)
+    sin2 = math.sin(math.radians(kw["heading"])) ** 2
+    beam = W.beam_sea(kw["spectrum"], kw["model"], effective_slope=kw["effective_slope"],
+                      gravity=kw["gravity"])  # fmt: skip
+    np.testing.assert_allclose(met.m0, beam.m0 * sin2, rtol=1e-9)  # S_e dωe = S dω
+
+
 def check_seaway(sea: Any, kw: dict[str, Any]) -> None:
     n = sea.n_components
     expect(type(n) is int and 1 <= n <= 10**6 and type(sea.seed) is int, (n, sea.seed))
@@ -865,6 +883,35 @@ _WAVES: dict[str, Case] = {
             "signed": Arg(st.booleans(), hostile_flag),
         },
         check_encounter,
+    ),
+    "waves.encountered": Case(
+        lambda **kw: _touched(W.encountered(**kw)),
+        {
+            "spectrum": Arg(
+                st.sampled_from([*SPECTRA, *EXCITATIONS]),
+                st.one_of(hostile_model, st.sampled_from([LINEAR, GRID, REALISATION])),
+            ),
+            "speed": Arg(st.floats(-10, 15), hostile_real),
+            "heading": Arg(st.floats(-360, 360), hostile_real),
+            "frequency": Arg(st.none(), hostile_array(40)),
+            "points": Arg(st.one_of(st.none(), st.integers(2, 3000)), hostile_count),
+            "gravity": Arg(st.floats(9.0, 10.0), hostile_real),
+        },
+        check_encountered,
+    ),
+    "waves.oblique_sea": Case(
+        lambda **kw: _touched(W.oblique_sea(**kw)),
+        {
+            "spectrum": _spectrum,
+            "model": _wave_model,
+            "heading": Arg(st.floats(5, 175), hostile_real),
+            "speed": Arg(st.floats(-10, 15), hostile_real),
+            "effective_slope": Arg(st.floats(0.1, 1.5), hostile_real),
+            "points": Arg(st.one_of(st.none(), st.integers(2, 3000)), hostile_count),
+            "gravity": Arg(st.floats(9.0, 10.0), hostile_real),
+        },
+        check_oblique_sea,
+        MODEL_NAMES,
     ),
     "waves.restoring_stiffness": Case(
         W.restoring_stiffness,

@@ -48,10 +48,27 @@ def test_a_small_run_writes_its_summary_csv_and_plot(tmp_path):
     assert f"{int(res.capsized.sum())} capsized" in r.stdout
 
 
+def test_a_heading_and_a_speed_meet_the_sea_under_way(tmp_path):
+    r = run(*SHIP, "--hs", "6", "--tp", "10", "--heading", "150", "--speed", "5", "--exposure",
+            "300", "--dt", "0.1", "--realisations", "20", "--capsize-angle", "0.9", "--out",
+            str(tmp_path / "r.csv"), "--no-progress")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "heading 150 deg, speed 5 m/s: the roll moment is met at the frequency" in r.stdout
+    data = np.genfromtxt(tmp_path / "r.csv", delimiter=",", names=True)
+    import rollmotion as rm
+
+    ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.1), rm.Restoring(c1=0.4, c3=-0.3))
+    exc = rm.waves.oblique_sea(rm.waves.jonswap(6.0, 10.0), ship, heading=150.0, speed=5.0)
+    res = rm.sweep(ship, np.zeros(20), 0.0, t_end=300.0, dt=0.1, capsize_angle=0.9,
+                   sea=rm.waves.Seaway(exc, seed=1))  # fmt: skip
+    assert np.array_equal(res.max_abs_x, data["max_abs_x"])
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
         ((*SHIP, "--tp", "10"), "--hs and --tp are required"),
+        ((*SHIP, "--hs", "4", "--tp", "10", "--heading", "180", "--speed", "5"), "heading = 180"),
         ((*SHIP, "--hs", "-1", "--tp", "10"), "hs = -1.0: must be > 0"),
         (
             (*SHIP, "--hs", "4", "--tp", "10", "--amplitude", "0.1", "--frequency", "0.6"),

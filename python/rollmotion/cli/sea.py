@@ -1,4 +1,6 @@
-"""``rollmotion sea``: a ship in irregular beam seas, by Monte-Carlo over realisations."""
+"""``rollmotion sea``: a ship in irregular seas (beam seas, or a heading and a speed), by
+Monte-Carlo over realisations.
+"""
 
 from __future__ import annotations
 
@@ -17,11 +19,12 @@ def add(sub: Any) -> None:
     """The ``sea`` command, added to the subparsers ``sub``."""
     p = sub.add_parser(
         "sea",
-        help="roll in irregular beam seas: capsize probability, exceedance, roll statistics",
+        help="roll in irregular seas: capsize probability, exceedance, roll statistics",
         description="Integrates the ship (--config TOML with [damping], [restoring], and/or "
         "coefficient options) in a JONSWAP or Pierson-Moskowitz sea (DNV-RP-C205) or a "
         "spectrum from a CSV file, one realisation per trajectory (rm.sweep with "
-        "sea=rm.waves.Seaway), and prints the capsize probability and rate with their 95 % "
+        "sea=rm.waves.Seaway) in beam seas or, with --heading and --speed, in the sea met under "
+        "way (rm.waves.oblique_sea), and prints the capsize probability and rate with their 95 % "
         "intervals, the significant roll amplitude and the spectral (linear and equivalent "
         "linear) estimates. Angles in rad, times in s. The file's [initial] x0, v0 and [run] "
         "t_end (the exposure), dt, capsize_angle are used too, options winning.",
@@ -43,6 +46,13 @@ def add(sub: Any) -> None:
                      "m^2/Hz")  # fmt: skip
     sea.add_argument("--effective-slope", type=float, default=1.0,
                      help="effective wave-slope coefficient r (default 1)")  # fmt: skip
+    sea.add_argument("--heading", type=float, default=90.0,
+                     help="heading of the waves relative to the ship (deg): 180 head, 90 beam "
+                     "(default), 0 following seas; the slope across the ship is "
+                     "k·ζ·|sin β|")  # fmt: skip
+    sea.add_argument("--speed", type=float, default=0.0,
+                     help="forward speed (m/s; default 0): the sea is met at the frequency of "
+                     "encounter")  # fmt: skip
     run = p.add_argument_group("the run")
     run.add_argument("--exposure", type=float,
                      help="exposure per realisation (s); required here or as [run] t_end in "
@@ -186,7 +196,11 @@ def _sea(args: argparse.Namespace) -> int:
     if args.realisations < 1:
         raise CommandError(f"--realisations {args.realisations}: must be >= 1")
     spectrum = _spectrum(args)
-    excitation = waves.beam_sea(spectrum, model, effective_slope=args.effective_slope)
+    if args.heading == 90.0 and args.speed == 0.0:
+        excitation = waves.beam_sea(spectrum, model, effective_slope=args.effective_slope)
+    else:
+        excitation = waves.oblique_sea(spectrum, model, heading=args.heading, speed=args.speed,
+                                       effective_slope=args.effective_slope)  # fmt: skip
     seaway = waves.Seaway(excitation, seed=args.seed, components=args.components,
                           amplitudes="rayleigh" if args.rayleigh else "equal",
                           warmup=args.warmup)  # fmt: skip
@@ -221,6 +235,7 @@ def _report(args: argparse.Namespace, spectrum: Any, excitation: Any, model: Any
     lines = [
         f"sea: Hs {spectrum.hs:.4g} m, Tp {spectrum.tp:.4g} s, Tz {spectrum.tz:.4g} s{gamma}; "
         f"roll moment std {math.sqrt(excitation.variance):.4g} rad/s^2",
+        *_encounter(args, excitation),
         *_spectral_estimates(model, excitation),
         f"{len(r)} realisations of {args.exposure:g} s ({hours:.3g} h), "
         f"{int(r.capsized.sum())} capsized",
@@ -231,6 +246,15 @@ def _report(args: argparse.Namespace, spectrum: Any, excitation: Any, model: Any
     if int((r.status == 0).sum()) >= 2:
         lines.append(f"significant roll amplitude: {waves.significant_roll_amplitude(r)} rad")
     print("\n".join(lines))
+
+
+def _encounter(args: argparse.Namespace, excitation: Any) -> list[str]:
+    if args.heading == 90.0 and args.speed == 0.0:
+        return []
+    return [
+        f"heading {args.heading:g} deg, speed {args.speed:g} m/s: the roll moment is met at the "
+        f"frequency of encounter (its peak at {excitation.peak_frequency:.4g} rad/s)"
+    ]
 
 
 def _write_csv(path: Path, r: Any) -> None:

@@ -20,7 +20,7 @@ is numpy and scipy; the sweep itself runs in the Rust core.
 
 from __future__ import annotations
 
-from .encounter import encounter_frequency
+from .encounter import ENCOUNTER_POINTS, encounter_frequency, encountered, oblique_sea
 from .excitation import GRAVITY, Excitation, beam_sea, excitation, restoring_stiffness
 from .linear import EquivalentLinear, LinearResponse, equivalent_linearisation, linear_response
 from .realisation import (
@@ -46,6 +46,7 @@ from .statistics import (
 
 __all__ = [
     "DEFAULT_COMPONENTS",
+    "ENCOUNTER_POINTS",
     "GRAVITY",
     "EquivalentLinear",
     "Estimate",
@@ -63,12 +64,14 @@ __all__ = [
     "dnv_gamma",
     "draw_components",
     "encounter_frequency",
+    "encountered",
     "equivalent_linearisation",
     "exceedance",
     "excitation",
     "garwood",
     "jonswap",
     "linear_response",
+    "oblique_sea",
     "pierson_moskowitz",
     "realisation",
     "realisations",

@@ -1,0 +1,211 @@
+"""Spectra met by a ship under way (rm.waves.encountered, rm.waves.oblique_sea).
+
+The references are written here from the definitions: the roots of a·ω² − ω ± ωe = 0 by
+numpy's polynomial solver for the Jacobian sum, and the linear ship's mean-square roll as an
+integral over the absolute wave frequency, ∫|H(|ωe(ω)|)|²·S_F(ω) dω, by Gauss–Legendre on a
+refined wave grid: no change of variable, no fold, nothing of the package's transformation.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import rollmotion as rm
+from rollmotion.errors import InvalidArgumentError, RangeWarning
+
+G = 9.80665
+K0, D1 = 0.4, 0.05  # 1/s², 1/s: ωn = 0.632 rad/s, ζ = 0.04
+SHIP = rm.RollModel(rm.Damping(linear=D1), rm.Restoring(c1=K0))
+
+
+def doppler(speed: float, heading: float) -> float:
+    """a = U·cos β/g (s), ωe = ω − a·ω²."""
+    return speed * math.cos(math.radians(heading)) / G
+
+
+def wave_frequency_roll_variance(sea: rm.waves.Spectrum, speed: float, heading: float) -> float:
+    """σx² = ∫ |H(|ωe(ω)|)|²·S_F(ω) dω over the wave frequency, S_F linear on the wave grid
+    (what an Excitation on that grid means), 5-point Gauss–Legendre on every wave interval
+    split in 40."""
+    w = sea.frequency
+    s_f = rm.waves.beam_sea(sea, SHIP).density * math.sin(math.radians(heading)) ** 2
+    a = doppler(speed, heading)
+    split = 40
+    fine = np.interp(np.arange((len(w) - 1) * split + 1) / split, np.arange(len(w)), w)
+    x, weights = np.polynomial.legendre.leggauss(5)
+    mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
+    omega = (mid[:, None] + half[:, None] * x).ravel()
+    we = np.abs(omega - a * omega**2)
+    h2 = 1.0 / ((K0 - we**2) ** 2 + (D1 * we) ** 2)
+    return float(np.sum((half[:, None] * weights).ravel() * np.interp(omega, w, s_f) * h2))
+
+
+CASES = [
+    # (Tp s, U m/s, β deg): bow, beam, quartering (fold e* = 0.566 rad/s near ωn), following
+    (6.0, 5.0, 30.0),
+    (6.0, 10.0, 60.0),
+    (10.0, 5.0, 30.0),
+    (10.0, 10.0, 120.0),
+    (10.0, 15.0, 150.0),
+    (10.0, 15.0, 170.0),
+    (16.0, 10.0, 10.0),
+    (16.0, 5.0, 135.0),
+]
+
+
+@pytest.mark.parametrize(("tp", "speed", "heading"), CASES)
+def test_a_linear_ships_roll_is_the_wave_frequency_integral(
+    tp: float, speed: float, heading: float
+) -> None:
+    """Within 5e-5 of σx (the largest of 84 cases over Tp 6-16 s, U 0-15 m/s, β 10-170° was
+    3.2e-5, head seas at 15 m/s, where the resonance lies in the steep low-frequency tail)."""
+    sea = rm.waves.jonswap(hs=4.0, tp=tp)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RangeWarning)
+        met = rm.waves.oblique_sea(sea, SHIP, heading=heading, speed=speed)
+    rms = rm.waves.linear_response(SHIP, met).roll_rms
+    reference = math.sqrt(wave_frequency_roll_variance(sea, speed, heading))
+    assert rms == pytest.approx(reference, rel=5e-5)
+
+
+def test_the_old_uniform_grid_would_have_missed_by_a_thousandth() -> None:
+    """The case that chose the grid: 4000 equally spaced ωe put σx 7.6e-4 off, with the fold
+    at e* = 0.566 rad/s beside ωn; the images of the wave grid, 1e-6."""
+    sea = rm.waves.jonswap(hs=4.0, tp=6.0)
+    reference = math.sqrt(wave_frequency_roll_variance(sea, 5.0, 30.0))
+    across = rm.waves.oblique_sea(sea, SHIP, heading=30.0)  # at rest: the wave grid
+    a = doppler(5.0, 30.0)
+    grid = np.linspace(0.0, float(np.max(np.abs(sea.frequency - a * sea.frequency**2))), 4000)
+    uniform = rm.waves.encountered(across, 5.0, 30.0, frequency=grid)
+    assert abs(rm.waves.linear_response(SHIP, uniform).roll_rms / reference - 1) > 5e-4
+    met = rm.waves.oblique_sea(sea, SHIP, heading=30.0, speed=5.0)
+    assert rm.waves.linear_response(SHIP, met).roll_rms == pytest.approx(reference, rel=1e-5)
+
+
+@pytest.mark.parametrize(("speed", "heading"), [(8.0, 150.0), (8.0, 45.0), (3.0, 10.0)])
+def test_the_density_is_the_sum_over_the_frequencies_met(speed: float, heading: float) -> None:
+    """S_e(ωe) = Σ S(ω)/|1 − 2aω| over the roots ω of a·ω² − ω ± ωe = 0 in the wave grid: to
+    2e-3 in bow seas, and to 2e-2 from abaft the beam, at nodes further than 0.01 rad/s from
+    the fold e* (where S_e is infinite) and above 1e-3 of the peak of S. A node holds the
+    energy of the two cells beside it: in bow seas that shows S_e's curvature (1.4e-3 in the
+    steep low-frequency tail), and where the images of three wave frequencies interleave the
+    cells are unequal (1.6e-2 at 0.35 rad/s, 10°). The integrals over the grid are within
+    5e-5 (the tests above)."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    met = rm.waves.encountered(sea, speed, heading)
+    a = doppler(speed, heading)
+    w, s = sea.frequency, sea.density
+    e = met.frequency
+    expect = np.zeros_like(e)
+    for j, ej in enumerate(e):
+        # ω − a·ω² = +ωe (met ahead) and = −ωe (overtaken, a > 0 only: no positive root else)
+        for sign in (1.0, -1.0):
+            for root in np.roots([a, -1.0, sign * ej]):
+                if abs(root.imag) < 1e-12 and w[0] <= root.real <= w[-1]:
+                    expect[j] += np.interp(root.real, w, s) / abs(1.0 - 2.0 * a * root.real)
+    fold = 0.25 / a if a > 0 else -1.0
+    inside = (np.abs(e - fold) > 0.01) & (expect > 1e-3 * s.max())
+    assert inside.sum() > 1000
+    np.testing.assert_allclose(met.density[inside], expect[inside], rtol=2e-3 if a < 0 else 2e-2)
+
+
+@pytest.mark.parametrize(
+    ("speed", "heading"), [(8.0, 150.0), (8.0, 45.0), (15.0, 0.0), (-4.0, 60.0)]
+)
+def test_the_variance_is_kept(speed: float, heading: float) -> None:
+    """∫S_e dωe = ∫S dω over the grid (the trapezoid of both, to rounding); m1 and m2 of the
+    grid within 1e-3 of ∫|ωe|ⁿ·S dω over the wave frequency (5-point Gauss–Legendre on every
+    wave interval split in 20, and at 1/a where ωe changes sign)."""
+    sea = rm.waves.pierson_moskowitz(hs=3.0, tp=9.0)
+    met = rm.waves.encountered(sea, speed, heading)
+    w, s = sea.frequency, sea.density
+    assert met.m0 == pytest.approx(float(np.trapezoid(s, w)), rel=1e-12)
+    a = doppler(speed, heading)
+    fine = np.interp(np.arange((len(w) - 1) * 20 + 1) / 20, np.arange(len(w)), w)
+    fine = np.union1d(fine, [1.0 / a] if a > 0 and w[0] < 1.0 / a < w[-1] else [])
+    x, weights = np.polynomial.legendre.leggauss(5)
+    mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
+    omega = (mid[:, None] + half[:, None] * x).ravel()
+    energy = (half[:, None] * weights).ravel() * np.interp(omega, w, s)
+    for n in (1, 2):
+        exact = float(np.sum(energy * np.abs(omega - a * omega**2) ** n))
+        assert met.moment(n) == pytest.approx(exact, rel=1e-3)
+
+
+def test_at_rest_and_in_beam_seas_the_grid_is_the_waves() -> None:
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    beam = rm.waves.beam_sea(sea, SHIP)
+    under_way = rm.waves.oblique_sea(sea, SHIP, heading=90.0, speed=10.0)
+    assert np.array_equal(under_way.frequency, beam.frequency)
+    assert np.array_equal(under_way.density, beam.density)
+    assert under_way.parameters["speed"] == 10.0 and under_way.parameters["heading"] == 90.0
+    at_rest = rm.waves.oblique_sea(sea, SHIP, heading=30.0)
+    assert np.array_equal(at_rest.frequency, beam.frequency)
+    np.testing.assert_allclose(at_rest.density, 0.25 * beam.density, rtol=1e-14)
+
+
+def test_port_and_starboard_are_the_same_sea() -> None:
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    one = rm.waves.oblique_sea(sea, SHIP, heading=150.0, speed=6.0)
+    for other in (-150.0, 210.0):
+        two = rm.waves.oblique_sea(sea, SHIP, heading=other, speed=6.0)
+        np.testing.assert_allclose(two.frequency, one.frequency, rtol=1e-14)
+        np.testing.assert_allclose(two.density, one.density, rtol=1e-12, atol=1e-300)
+
+
+def test_a_sweep_in_the_sea_met_rolls_as_the_spectrum_says() -> None:
+    """A Monte-Carlo sweep of the linear ship in the quartering sea met (fold e* = 0.283 rad/s
+    inside the spectrum): σx of 40 trajectories of 3000 s within 6 % (about 3 standard errors)
+    of the linear response."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    met = rm.waves.oblique_sea(sea, SHIP, heading=30.0, speed=10.0)
+    expect = rm.waves.linear_response(SHIP, met).roll_rms
+    seaway = rm.waves.Seaway(met, seed=3, warmup=200.0)
+    result = rm.sweep(SHIP, np.zeros(40), 0.0, t_end=3000.0, dt=0.1, sea=seaway)
+    measured = math.sqrt(float(np.mean(np.asarray(result.roll_rms) ** 2)))
+    assert measured == pytest.approx(expect, rel=0.06)
+
+
+def test_a_coarse_grid_of_ones_own_warns() -> None:
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    with pytest.warns(RangeWarning, match="too coarse"):
+        rm.waves.encountered(sea, 8.0, 30.0, frequency=np.linspace(0.0, 0.5, 50))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"speed": math.nan}, "speed = nan"),
+        ({"heading": math.inf}, "heading = inf"),
+        ({"gravity": 0.0}, "gravity = 0"),
+        ({"points": 1}, "points = 1"),
+        ({"points": 10**9}, "points = 1000000000"),
+        ({"points": 100, "frequency": [0.1, 0.2]}, "frequency and points"),
+        ({"frequency": [0.3, 0.2, 0.4]}, r"frequency\[1\]"),
+        ({"frequency": [-0.1, 0.2]}, r"frequency\[0\] = -0.1"),
+        ({"frequency": [50.0, 60.0]}, "no energy"),
+        ({"frequency": [0.1, 1e308]}, r"frequency\[-1\]"),
+        ({"speed": 1e300}, "overflow"),
+    ],
+)
+def test_bad_arguments_are_named(kwargs: dict[str, object], match: str) -> None:
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    args = {"speed": 5.0, "heading": 150.0, **kwargs}
+    with pytest.raises(InvalidArgumentError, match=match):
+        rm.waves.encountered(sea, **args)  # type: ignore[arg-type]
+
+
+def test_a_spectrum_is_met_once_and_along_the_waves_there_is_no_slope() -> None:
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    met = rm.waves.encountered(sea, 5.0, 150.0)
+    with pytest.raises(InvalidArgumentError, match="already met under way"):
+        rm.waves.encountered(met, 5.0, 150.0)
+    for heading in (0.0, 180.0, -180.0, 360.0):
+        with pytest.raises(InvalidArgumentError, match="heading = "):
+            rm.waves.oblique_sea(sea, SHIP, heading=heading, speed=5.0)
+    with pytest.raises(InvalidArgumentError, match="spectrum = "):
+        rm.waves.encountered([0.1, 0.2], 5.0, 150.0)  # type: ignore[arg-type]
