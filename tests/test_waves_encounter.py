@@ -209,3 +209,20 @@ def test_a_spectrum_is_met_once_and_along_the_waves_there_is_no_slope() -> None:
             rm.waves.oblique_sea(sea, SHIP, heading=heading, speed=5.0)
     with pytest.raises(InvalidArgumentError, match="spectrum = "):
         rm.waves.encountered([0.1, 0.2], 5.0, 150.0)  # type: ignore[arg-type]
+
+
+def test_the_guides_example() -> None:
+    """docs/guide/waves.rst, "Oblique seas and forward speed": the roll rms at 6 m/s."""
+    ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.02), rm.Restoring(c1=0.4, c3=-0.3))
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0, gamma=3.3)
+    rms = [
+        rm.waves.linear_response(
+            ship, rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
+        ).roll_rms
+        for beta in (150.0, 90.0, 60.0, 30.0)
+    ]
+    np.testing.assert_allclose(rms, [0.030, 0.219, 0.287, 0.076], atol=5e-4)
+    a = doppler(6.0, 60.0)
+    wp = 2 * math.pi / 10.0
+    assert wp - a * wp**2 == pytest.approx(0.507, abs=5e-4)
+    assert 0.25 / a == pytest.approx(0.817, abs=5e-4)

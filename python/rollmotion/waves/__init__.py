@@ -14,7 +14,8 @@ and the statistics of Monte-Carlo sweeps.
     rm.waves.capsize_probability(res), rm.waves.exceedance(res, [0.2, 0.3])
 
 Conventions: angular frequency ω in rad/s, one-sided densities per rad/s, wave elevation in m,
-moments per unit roll inertia (rad/s²), deep water, beam seas (heading 90°). Everything here
+moments per unit roll inertia (rad/s²), deep water, beam seas (heading 90°) unless the sea is
+met under way (:func:`encountered`, :func:`oblique_sea`: 180° head seas). Everything here
 is numpy and scipy; the sweep itself runs in the Rust core.
 """
 
