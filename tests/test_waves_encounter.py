@@ -224,5 +224,5 @@ def test_the_guides_example() -> None:
     np.testing.assert_allclose(rms, [0.030, 0.219, 0.287, 0.076], atol=5e-4)
     a = doppler(6.0, 60.0)
     wp = 2 * math.pi / 10.0
-    assert wp - a * wp**2 == pytest.approx(0.507, abs=5e-4)
+    assert wp - a * wp**2 == pytest.approx(0.508, abs=5e-4)
     assert 0.25 / a == pytest.approx(0.817, abs=5e-4)
