@@ -226,3 +226,40 @@ def test_the_guides_example() -> None:
     wp = 2 * math.pi / 10.0
     assert wp - a * wp**2 == pytest.approx(0.508, abs=5e-4)
     assert 0.25 / a == pytest.approx(0.817, abs=5e-4)
+
+
+def test_the_equivalent_linear_ship_in_a_quartering_sea_met() -> None:
+    """At 6 m/s, 45°, the fold (0.578 rad/s) beside the resonance makes the fixed point steep:
+    under-relaxed iterations took 396 to converge (a ConvergenceWarning at the default 200);
+    the root of the fixed point is polished by scipy. Against a fixed point solved here with
+    scipy's fsolve of d = d1 + d2·√(8/π)·σv, k = c1 + 3·c3·σx², σ² over the wave frequency."""
+    from scipy.optimize import fsolve
+
+    d1, d2, c1, c3 = 0.05, 0.02, 0.4, -0.3
+    ship = rm.RollModel(rm.Damping(linear=d1, quadratic=d2), rm.Restoring(c1=c1, c3=c3))
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0, gamma=3.3)
+    speed, heading = 6.0, 45.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        met = rm.waves.oblique_sea(sea, ship, heading=heading, speed=speed, effective_slope=0.8)
+        el = rm.waves.equivalent_linearisation(ship, met)
+    assert el.converged and el.iterations <= 200
+    w = sea.frequency
+    s_f = rm.waves.beam_sea(sea, ship, effective_slope=0.8).density * 0.5
+    a = doppler(speed, heading)
+    fine = np.interp(np.arange((len(w) - 1) * 40 + 1) / 40, np.arange(len(w)), w)
+    x, weights = np.polynomial.legendre.leggauss(5)
+    mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
+    omega = (mid[:, None] + half[:, None] * x).ravel()
+    energy = (half[:, None] * weights).ravel() * np.interp(omega, w, s_f)
+    we = np.abs(omega - a * omega**2)
+
+    def gap(z: np.ndarray) -> list[float]:
+        d, k = z
+        h2 = 1.0 / ((k - we**2) ** 2 + (d * we) ** 2)
+        var_x, var_v = np.sum(energy * h2), np.sum(energy * h2 * we**2)
+        return [d1 + d2 * math.sqrt(8.0 / math.pi * var_v) - d, c1 + 3.0 * c3 * var_x - k]
+
+    d, k = fsolve(gap, [0.06, 0.3], xtol=1e-13)
+    assert el.damping == pytest.approx(d, rel=1e-4)
+    assert el.stiffness == pytest.approx(k, rel=1e-4)

@@ -560,6 +560,10 @@ def _check_range(model: Any, sigma_x: float) -> None:
         )
 
 
+#: The fewest evaluations worth giving the root polish of a slow fixed point.
+_POLISH_LEAST = 8
+
+
 def _fixed_point(
     excitation: Excitation,
     damping: Any,
@@ -610,6 +614,13 @@ def _fixed_point(
             )
         if change < tol:
             break
+        if iterations == max_iter // 2 and tail <= _TABLE_TAIL:
+            polished = _polish(excitation, (damping, restoring), (d, k), k_first,
+                               (tol, max_iter - iterations))  # fmt: skip
+            if polished is not None:
+                d, k, change, evaluations = polished
+                iterations += evaluations
+                break
     if tail > _TABLE_TAIL:
         raise ConvergenceError(
             f"equivalent linearisation: a Gaussian roll of σx = {math.sqrt(var_x):.4g} rad "
@@ -618,6 +629,49 @@ def _fixed_point(
             "stability and beyond) or use rm.sweep"
         )
     return d, k, iterations, change
+
+
+def _polish(
+    excitation: Excitation,
+    terms: tuple[Any, Any],
+    start: tuple[float, float],
+    k_first: float,
+    budget: tuple[float, int],
+) -> tuple[float, float, float, int] | None:
+    """(d_eq, k_eq, relative change, evaluations) where under-relaxed iterations approach the
+    fixed point too slowly (a sea met under way, whose density peaks at the fold beside the
+    resonance, makes the map steep): scipy's hybrid Powell root of (d_new − d)/d =
+    (k_new − k)/k = 0 from their iterate halfway through ``max_iter``, with the other half of
+    it as its evaluations; None unless it converges to ``tol`` inside the GZ table.
+    """
+    from scipy.optimize import root
+
+    damping, restoring = terms
+    d0, k0 = start
+    tol, evaluations = budget
+    if evaluations < _POLISH_LEAST:
+        return None
+
+    def residual(z: NDArray[np.float64]) -> NDArray[np.float64]:
+        d, k = d0 * math.exp(z[0]), k0 * math.exp(z[1])  # logarithms keep both positive
+        var_x, var_v, _ = _response(excitation, d, k)
+        d_new = _equivalent_damping(damping, math.sqrt(var_v))
+        k_new = _equivalent_stiffness(restoring, math.sqrt(var_x), k_first)
+        return np.array([(d_new - d) / d, (k_new - k) / k])
+
+    try:
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            found = root(residual, np.zeros(2), method="hybr",
+                         options={"xtol": 1e-14, "maxfev": evaluations - 1})  # fmt: skip
+            d, k = d0 * math.exp(found.x[0]), k0 * math.exp(found.x[1])
+            change = float(np.max(np.abs(residual(found.x))))
+            tail = _table_tail(restoring, math.sqrt(_response(excitation, d, k)[0]))
+    except (ArithmeticError, ValueError, ConvergenceError):
+        return None
+    if not change < tol or tail > _TABLE_TAIL or _light(d, k):
+        return None
+    return d, k, change, int(found.nfev) + 1
 
 
 def equivalent_linearisation(
@@ -634,7 +688,9 @@ def equivalent_linearisation(
     restoring with a ``moment``, by Gauss–Hermite quadrature) are replaced by d_eq·v and
     k_eq·x, the linear terms closest in mean square under a Gaussian response (see the module);
     σx and σv come from the linear response with (d_eq, k_eq), and the two are iterated (with
-    under-relaxation when they oscillate) until d_eq and k_eq change by less than ``tol``.
+    under-relaxation when they oscillate) until d_eq and k_eq change by less than ``tol``;
+    iterations that have not converged halfway through ``max_iter`` hand their last iterate to
+    scipy's hybrid Powell root of the fixed point, with the other half as its evaluations.
 
     Parameters
     ----------

@@ -1,0 +1,62 @@
+"""
+Roll in oblique seas under way: the sea met at the frequency of encounter
+=========================================================================
+
+A ship at speed U with the waves at heading β (180° head seas, 90° beam, 0° following) meets a
+wave of frequency ω at ωe = |ω − ω²·U·cos β/g|. From abaft the beam three wave frequencies are
+met at each ωe below g/(4·U·cos β), where the spectrum met is infinite, and the shortest waves
+are overtaken. ``rm.waves.oblique_sea`` is the wave-slope moment with the slope across the
+ship, k0·r·|sin β|·α, carried into ωe; the ship's linear and equivalent-linear roll follow from
+it as in beam seas. Quartering seas bring the wave energy down to the ship's natural frequency:
+a ship under way may roll more than in beam seas at rest.
+"""
+
+# %%
+import numpy as np
+
+import rollmotion as rm
+
+ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.02), rm.Restoring(c1=0.4, c3=-0.3))
+sea = rm.waves.jonswap(hs=4.0, tp=10.0, gamma=3.3)
+print(f"ωn = {ship.natural_frequency:.3f} rad/s, the waves' peak ωp = "
+      f"{sea.peak_frequency:.3f} rad/s")  # fmt: skip
+
+# %%
+# The moment spectrum met at 6 m/s (11.7 kn)
+# -------------------------------------------
+import matplotlib.pyplot as plt
+
+fig, ax = plt.subplots(figsize=(7.5, 4), layout="constrained")
+for beta in (150.0, 90.0, 60.0, 30.0):
+    met = rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
+    ax.plot(met.frequency, met.density, label=f"β = {beta:g}°")
+ax.axvline(ship.natural_frequency, color="0.5", linestyle=":", label="ωn")
+ax.set_xlim(0.0, 2.0)
+ax.set_ylim(0.0, 0.02)
+ax.set_xlabel("frequency of encounter ωe (rad/s)")
+ax.set_ylabel("S_F(ωe) ((rad/s²)²·s/rad)")
+ax.set_title("Roll moment met, Hs = 4 m, Tp = 10 s, U = 6 m/s (180° head seas)")
+ax.legend()
+
+# %%
+# Roll against heading and speed
+# ------------------------------
+# The equivalent-linear roll standard deviation (nonlinear damping and restoring linearised
+# under a Gaussian roll) on a polar plot of the heading, one curve per speed.
+headings = np.arange(10.0, 171.0, 5.0)
+fig, ax = plt.subplots(figsize=(6, 5.5), subplot_kw={"projection": "polar"}, layout="constrained")
+for speed in (0.0, 3.0, 6.0, 9.0):
+    rms = [
+        rm.waves.equivalent_linearisation(
+            ship, rm.waves.oblique_sea(sea, ship, heading=b, speed=speed, effective_slope=0.8)
+        ).roll_rms
+        for b in headings
+    ]
+    ax.plot(np.radians(headings), np.degrees(rms), label=f"U = {speed:g} m/s")
+    print(f"U = {speed:g} m/s: the largest roll std {np.degrees(max(rms)):.2f} deg at "
+          f"β = {headings[int(np.argmax(rms))]:g} deg")  # fmt: skip
+ax.set_theta_zero_location("S")  # following seas (0°) from astern, head seas (180°) ahead
+ax.set_thetamin(0.0)
+ax.set_thetamax(180.0)
+ax.set_title("Roll std (deg) against wave heading β (deg), equivalent linear")
+ax.legend(loc="lower left", bbox_to_anchor=(0.85, 0.0), fontsize="small")
