@@ -31,8 +31,9 @@ for beta in (150.0, 90.0, 60.0, 30.0):
     met = rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
     ax.plot(met.frequency, met.density, label=f"β = {beta:g}°")
 ax.axvline(ship.natural_frequency, color="0.5", linestyle=":", label="ωn")
+ax.set_yscale("log")  # from abaft the beam the density is infinite at the fold g/(4·U·cos β)
 ax.set_xlim(0.0, 2.0)
-ax.set_ylim(0.0, 0.02)
+ax.set_ylim(1e-7, 1.0)
 ax.set_xlabel("frequency of encounter ωe (rad/s)")
 ax.set_ylabel("S_F(ωe) ((rad/s²)²·s/rad)")
 ax.set_title("Roll moment met, Hs = 4 m, Tp = 10 s, U = 6 m/s (180° head seas)")
@@ -42,21 +43,29 @@ ax.legend()
 # Roll against heading and speed
 # ------------------------------
 # The equivalent-linear roll standard deviation (nonlinear damping and restoring linearised
-# under a Gaussian roll) on a polar plot of the heading, one curve per speed.
-headings = np.arange(10.0, 171.0, 5.0)
-fig, ax = plt.subplots(figsize=(6, 5.5), subplot_kw={"projection": "polar"}, layout="constrained")
+# under a Gaussian roll), one curve per speed. Where 3σ passes the angle of vanishing stability
+# the Gaussian roll it assumes does not hold (a RangeWarning says so): run rm.sweep there.
+import warnings
+
+headings = np.arange(5.0, 176.0, 2.5)
+fig, ax = plt.subplots(figsize=(7.5, 4), layout="constrained")
 for speed in (0.0, 3.0, 6.0, 9.0):
-    rms = [
-        rm.waves.equivalent_linearisation(
-            ship, rm.waves.oblique_sea(sea, ship, heading=b, speed=speed, effective_slope=0.8)
-        ).roll_rms
-        for b in headings
-    ]
-    ax.plot(np.radians(headings), np.degrees(rms), label=f"U = {speed:g} m/s")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rm.RangeWarning)
+        rms = [
+            rm.waves.equivalent_linearisation(
+                ship, rm.waves.oblique_sea(sea, ship, heading=b, speed=speed, effective_slope=0.8)
+            ).roll_rms
+            for b in headings
+        ]
+    ax.plot(headings, np.degrees(rms), label=f"U = {speed:g} m/s")
     print(f"U = {speed:g} m/s: the largest roll std {np.degrees(max(rms)):.2f} deg at "
           f"β = {headings[int(np.argmax(rms))]:g} deg")  # fmt: skip
-ax.set_theta_zero_location("S")  # following seas (0°) from astern, head seas (180°) ahead
-ax.set_thetamin(0.0)
-ax.set_thetamax(180.0)
-ax.set_title("Roll std (deg) against wave heading β (deg), equivalent linear")
-ax.legend(loc="lower left", bbox_to_anchor=(0.85, 0.0), fontsize="small")
+ax.axhline(np.degrees(ship.angle_of_vanishing_stability) / 3.0, color="0.5", linestyle=":",
+           label="a third of the angle of vanishing stability")  # fmt: skip
+ax.set_xlim(0.0, 180.0)
+ax.set_xticks(np.arange(0.0, 181.0, 30.0))
+ax.set_xlabel("wave heading β (deg): 0 following, 90 beam, 180 head seas")
+ax.set_ylabel("roll standard deviation (deg)")
+ax.set_title("Equivalent-linear roll, Hs = 4 m, Tp = 10 s, r = 0.8")
+ax.legend(fontsize="small")

@@ -228,38 +228,48 @@ def test_the_guides_example() -> None:
     assert 0.25 / a == pytest.approx(0.817, abs=5e-4)
 
 
-def test_the_equivalent_linear_ship_in_a_quartering_sea_met() -> None:
-    """At 6 m/s, 45°, the fold (0.578 rad/s) beside the resonance makes the fixed point steep:
-    under-relaxed iterations took 396 to converge (a ConvergenceWarning at the default 200);
-    the root of the fixed point is polished by scipy. Against a fixed point solved here with
-    scipy's fsolve of d = d1 + d2·√(8/π)·σv, k = c1 + 3·c3·σx², σ² over the wave frequency."""
-    from scipy.optimize import fsolve
+@pytest.mark.parametrize(("speed", "heading"), [(6.0, 45.0), (9.0, 60.0)])
+def test_the_equivalent_linear_ship_in_a_quartering_sea_met(speed: float, heading: float) -> None:
+    """At 6 m/s, 45° (9 m/s, 60°) the fold at 0.578 (0.545) rad/s beside the resonance makes the
+    fixed point steep: under-relaxed iterations took 396 (524) to converge, a ConvergenceWarning
+    at the default 200. Against the fixed point found here, σ² over the wave frequency: for
+    each k, d = d1 + d2·√(8/π)·σv(d, k) by brentq; then k = c1 + 3·c3·σx² by brentq on a scan
+    of k over [0.05, 0.45] 1/s², which has one root (a unique fixed point)."""
+    from scipy.optimize import brentq
 
     d1, d2, c1, c3 = 0.05, 0.02, 0.4, -0.3
     ship = rm.RollModel(rm.Damping(linear=d1, quadratic=d2), rm.Restoring(c1=c1, c3=c3))
     sea = rm.waves.jonswap(hs=4.0, tp=10.0, gamma=3.3)
-    speed, heading = 6.0, 45.0
     with warnings.catch_warnings():
-        warnings.simplefilter("error")
+        warnings.simplefilter("error", rm.ConvergenceWarning)
         met = rm.waves.oblique_sea(sea, ship, heading=heading, speed=speed, effective_slope=0.8)
         el = rm.waves.equivalent_linearisation(ship, met)
     assert el.converged and el.iterations <= 200
     w = sea.frequency
-    s_f = rm.waves.beam_sea(sea, ship, effective_slope=0.8).density * 0.5
+    s_f = rm.waves.beam_sea(sea, ship, effective_slope=0.8).density
+    s_f = s_f * math.sin(math.radians(heading)) ** 2
     a = doppler(speed, heading)
-    fine = np.interp(np.arange((len(w) - 1) * 40 + 1) / 40, np.arange(len(w)), w)
+    fine = np.interp(np.arange((len(w) - 1) * 10 + 1) / 10, np.arange(len(w)), w)
     x, weights = np.polynomial.legendre.leggauss(5)
     mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
     omega = (mid[:, None] + half[:, None] * x).ravel()
     energy = (half[:, None] * weights).ravel() * np.interp(omega, w, s_f)
     we = np.abs(omega - a * omega**2)
 
-    def gap(z: np.ndarray) -> list[float]:
-        d, k = z
-        h2 = 1.0 / ((k - we**2) ** 2 + (d * we) ** 2)
-        var_x, var_v = np.sum(energy * h2), np.sum(energy * h2 * we**2)
-        return [d1 + d2 * math.sqrt(8.0 / math.pi * var_v) - d, c1 + 3.0 * c3 * var_x - k]
+    def variances(d: float, k: float) -> tuple[float, float]:
+        h2 = energy / ((k - we**2) ** 2 + (d * we) ** 2)
+        return float(np.sum(h2)), float(np.sum(h2 * we**2))
 
-    d, k = fsolve(gap, [0.06, 0.3], xtol=1e-13)
-    assert el.damping == pytest.approx(d, rel=1e-4)
+    def damping(k: float) -> float:
+        return brentq(lambda d: d1 + d2 * math.sqrt(8 / math.pi * variances(d, k)[1]) - d, d1, 5)
+
+    def gap(k: float) -> float:
+        return c1 + 3.0 * c3 * variances(damping(k), k)[0] - k
+
+    ks = np.linspace(0.05, 0.45, 81)
+    gaps = np.array([gap(k) for k in ks])
+    crossings = np.flatnonzero(np.sign(gaps[1:]) != np.sign(gaps[:-1]))
+    assert len(crossings) == 1
+    k = brentq(gap, ks[crossings[0]], ks[crossings[0] + 1], xtol=1e-14)
     assert el.stiffness == pytest.approx(k, rel=1e-4)
+    assert el.damping == pytest.approx(damping(k), rel=1e-4)

@@ -593,6 +593,8 @@ def _fixed_point(
         change = max(abs(d_new - d) / d, abs(k_new - k) / k)
         if change > previous:
             relax = max(0.05, 0.5 * relax)  # oscillating: move less of the way
+        else:
+            relax = min(1.0, 1.1 * relax)  # settling: take back some of the way
         previous = change
         d += relax * (d_new - d)
         step = k + relax * (k_new - k)
