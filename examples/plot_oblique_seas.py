@@ -36,7 +36,7 @@ ax.set_xlim(0.0, 2.0)
 ax.set_ylim(1e-7, 1.0)
 ax.set_xlabel("frequency of encounter ωe (rad/s)")
 ax.set_ylabel("S_F(ωe) ((rad/s²)²·s/rad)")
-ax.set_title("Roll moment met, Hs = 4 m, Tp = 10 s, U = 6 m/s (180° head seas)")
+ax.set_title("Roll moment met at U = 6 m/s, Hs = 4 m, Tp = 10 s (β = 180°: head seas)")
 ax.legend()
 
 # %%
@@ -44,7 +44,10 @@ ax.legend()
 # ------------------------------
 # The equivalent-linear roll standard deviation (nonlinear damping and restoring linearised
 # under a Gaussian roll), one curve per speed. Where 3σ passes the angle of vanishing stability
-# the Gaussian roll it assumes does not hold (a RangeWarning says so): run rm.sweep there.
+# the Gaussian roll it assumes does not hold (a RangeWarning says so): run rm.sweep there. The
+# steep rise where the fold g/(4·U·cos β) passes the ship's equivalent natural frequency is
+# that of a long-crested sea, whose spectrum met is infinite there; the spreading of a
+# short-crested sea over directions would smooth it.
 import warnings
 
 headings = np.arange(5.0, 176.0, 2.5)
