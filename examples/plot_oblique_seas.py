@@ -47,7 +47,7 @@ ax.legend()
 # the Gaussian roll it assumes does not hold (a RangeWarning says so): run rm.sweep there. The
 # steep rise where the fold g/(4·U·cos β) passes the ship's equivalent natural frequency is
 # that of a long-crested sea, whose spectrum met is infinite there; the spreading of a
-# short-crested sea over directions would smooth it.
+# short-crested sea over directions (``rm.waves.short_crested_sea``) smooths it.
 import warnings
 
 headings = np.arange(5.0, 176.0, 2.5)
@@ -64,6 +64,20 @@ for speed in (0.0, 3.0, 6.0, 9.0):
     ax.plot(headings, np.degrees(rms), label=f"U = {speed:g} m/s")
     print(f"U = {speed:g} m/s: the largest roll std {np.degrees(max(rms)):.2f} deg at "
           f"β = {headings[int(np.argmax(rms))]:g} deg")  # fmt: skip
+# the same sea short-crested (DNV's cos² spreading about the mean heading), at 6 m/s
+coarse = np.arange(5.0, 176.0, 5.0)
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore", rm.RangeWarning)
+    spread = [
+        rm.waves.equivalent_linearisation(
+            ship,
+            rm.waves.short_crested_sea(
+                sea, ship, heading=b, speed=6.0, spreading=2.0, directions=64, effective_slope=0.8
+            ),
+        ).roll_rms
+        for b in coarse
+    ]
+ax.plot(coarse, np.degrees(spread), "C2--", label="U = 6 m/s, short-crested (cos² spreading)")
 ax.axhline(np.degrees(ship.angle_of_vanishing_stability) / 3.0, color="0.5", linestyle=":",
            label="a third of the angle of vanishing stability")  # fmt: skip
 ax.set_xlim(0.0, 180.0)

@@ -458,6 +458,18 @@ def check_oblique_sea(met: Any, kw: dict[str, Any]) -> None:
     np.testing.assert_allclose(met.m0, beam.m0 * sin2, rtol=1e-9)  # S_e dωe = S dω
 
 
+def check_spreading(r: Any, kw: dict[str, Any]) -> None:
+    theta, weight = r
+    expect(len(theta) == len(weight) == int(kw["directions"]), f"{len(theta)} directions")
+    expect(np.all(np.abs(theta) < 90.0) and np.all(weight >= 0), repr(theta))
+    np.testing.assert_allclose(weight.sum(), 1.0, rtol=1e-12)
+
+
+def check_short_crested(met: Any, kw: dict[str, Any]) -> None:
+    check_excitation(met, kw)
+    expect(met.parameters["spreading"] == float(kw["spreading"]), repr(met.parameters))
+
+
 def check_seaway(sea: Any, kw: dict[str, Any]) -> None:
     n = sea.n_components
     expect(type(n) is int and 1 <= n <= 10**6 and type(sea.seed) is int, (n, sea.seed))
@@ -911,6 +923,29 @@ _WAVES: dict[str, Case] = {
             "gravity": Arg(st.floats(9.0, 10.0), hostile_real),
         },
         check_oblique_sea,
+        MODEL_NAMES,
+    ),
+    "waves.cos_power_spreading": Case(
+        W.cos_power_spreading,
+        {
+            "spreading": Arg(st.floats(0.5, 40.0), hostile_real),
+            "directions": Arg(st.integers(1, 300), hostile_count),
+        },
+        check_spreading,
+    ),
+    "waves.short_crested_sea": Case(
+        lambda **kw: _touched(W.short_crested_sea(**kw)),
+        {
+            "spectrum": _spectrum,
+            "model": _wave_model,
+            "heading": Arg(st.floats(-360, 360), hostile_real),
+            "speed": Arg(st.floats(-10, 15), hostile_real),
+            "spreading": Arg(st.floats(0.5, 20.0), hostile_real),
+            "directions": Arg(st.integers(1, 40), hostile_count),
+            "effective_slope": Arg(st.floats(0.1, 1.5), hostile_real),
+            "gravity": Arg(st.floats(9.0, 10.0), hostile_real),
+        },
+        check_short_crested,
         MODEL_NAMES,
     ),
     "waves.restoring_stiffness": Case(

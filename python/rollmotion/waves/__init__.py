@@ -21,6 +21,7 @@ is numpy and scipy; the sweep itself runs in the Rust core.
 
 from __future__ import annotations
 
+from .directional import DEFAULT_DIRECTIONS, cos_power_spreading, short_crested_sea
 from .encounter import ENCOUNTER_POINTS, encounter_frequency, encountered, oblique_sea
 from .excitation import GRAVITY, Excitation, beam_sea, excitation, restoring_stiffness
 from .linear import EquivalentLinear, LinearResponse, equivalent_linearisation, linear_response
@@ -47,6 +48,7 @@ from .statistics import (
 
 __all__ = [
     "DEFAULT_COMPONENTS",
+    "DEFAULT_DIRECTIONS",
     "ENCOUNTER_POINTS",
     "GRAVITY",
     "EquivalentLinear",
@@ -61,6 +63,7 @@ __all__ = [
     "capsize_probability",
     "capsize_rate",
     "clopper_pearson",
+    "cos_power_spreading",
     "default_frequencies",
     "dnv_gamma",
     "draw_components",
@@ -78,5 +81,6 @@ __all__ = [
     "realisations",
     "restoring_stiffness",
     "roll_spectrum",
+    "short_crested_sea",
     "significant_roll_amplitude",
 ]

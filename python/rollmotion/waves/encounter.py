@@ -129,7 +129,7 @@ MAX_ENCOUNTER_POINTS = 10_000_000
 MOMENT_TOLERANCE = 1e-3
 
 
-def _exact_cos_sin(heading: float) -> tuple[float, float]:
+def exact_cos_sin(heading: float) -> tuple[float, float]:
     """(cos β, sin β) of β in degrees, exact at multiples of 90° (cos 90° is 6e-17 in radians,
     which would turn beam seas under way into a transformation of the spectrum).
     """
@@ -140,7 +140,7 @@ def _exact_cos_sin(heading: float) -> tuple[float, float]:
     return math.cos(beta), math.sin(beta)
 
 
-def _doppler(speed: Any, heading: Any, gravity: Any) -> tuple[float, float, float, float]:
+def doppler(speed: Any, heading: Any, gravity: Any) -> tuple[float, float, float, float]:
     """(U, β, g, a = U·cos β/g) checked: ωe = ω − a·ω² (rad/s)."""
     u = finite_float("speed", speed)
     beta = finite_float("heading", heading)
@@ -148,7 +148,7 @@ def _doppler(speed: Any, heading: Any, gravity: Any) -> tuple[float, float, floa
     if g <= 0:
         raise InvalidArgumentError(f"gravity = {shown(g)}: must be > 0 (m/s²)")
     with np.errstate(over="ignore", under="ignore"):
-        a = u * _exact_cos_sin(beta)[0] / g
+        a = u * exact_cos_sin(beta)[0] / g
     if not math.isfinite(a):
         raise InvalidArgumentError(
             f"speed = {shown(u)}, gravity = {shown(g)}: U·cos β/g overflows a float"
@@ -216,9 +216,15 @@ def _default_grid(w: FloatArray, branches: _Branches, points: int) -> FloatArray
     split = max(1, -(-points // (len(w) - 1)))
     fine = np.interp(np.arange((len(w) - 1) * split + 1) / split, np.arange(len(w)), w)
     images = np.abs(_signed(np.concatenate((fine, inner)), branches.a))
-    grid = np.unique(images)
-    # images of two branches closer than rounding would make cells of no width: one of each
-    # pair goes, never an end (the grid must reach every ωe met, e* above all)
+    return distinct(images)
+
+
+def distinct(values: FloatArray) -> FloatArray:
+    """The sorted values without points closer than rounding (1e-12 of the largest), which
+    would make cells of no width; never the ends (a grid must reach every ωe met, e* above
+    all).
+    """
+    grid = np.unique(values)
     close = 1e-12 * grid[-1]
     keep = np.concatenate(([True], np.diff(grid) > close))
     kept = np.flatnonzero(keep)
@@ -340,11 +346,11 @@ def encountered(
             f"spectrum = {spectrum!r}: already met under way (speed = "
             f"{spectrum.parameters['speed']} m/s): give the spectrum in the wave frequency"
         )
-    u, beta, g, a = _doppler(speed, heading, gravity)
+    u, beta, g, a = doppler(speed, heading, gravity)
     if frequency is not None and points is not None:
         raise InvalidArgumentError("frequency and points: give the grid or its size, not both")
     parameters = {**spectrum.parameters, "speed": u, "heading": beta}
-    if a == 0.0:
+    if a == 0.0 and frequency is None:
         return dataclasses.replace(spectrum, parameters=parameters, tail=None)
     w, s = spectrum.frequency, spectrum.density
     branches = _Branches(a)
@@ -385,7 +391,7 @@ def _met_under_way(parameters: dict[str, float | str | bool]) -> bool:
     speed, heading = parameters.get("speed"), parameters.get("heading")
     if not isinstance(speed, float) or not isinstance(heading, float):
         return False
-    return speed * _exact_cos_sin(heading)[0] != 0.0
+    return speed * exact_cos_sin(heading)[0] != 0.0
 
 
 def _density(w: FloatArray, s: FloatArray, branches: _Branches, grid: FloatArray) -> FloatArray:
@@ -500,8 +506,8 @@ def oblique_sea(
     >>> round(rm.waves.linear_response(ship, bow).roll_rms / beam, 3)
     0.274
     """
-    _, beta, g, _ = _doppler(speed, heading, gravity)
-    sin_beta = abs(_exact_cos_sin(beta)[1])
+    _, beta, g, _ = doppler(speed, heading, gravity)
+    sin_beta = abs(exact_cos_sin(beta)[1])
     if sin_beta == 0.0:
         raise InvalidArgumentError(
             f"heading = {shown(beta)}: along the waves (head or following seas) their slope "
@@ -516,3 +522,23 @@ def oblique_sea(
     if not isinstance(met, Excitation):  # pragma: no cover - replace keeps the class
         raise TypeError(type(met))
     return met
+
+
+# -- for the seas of many directions (directional.py), one direction at a time ---------------
+def met_grid(w: FloatArray, a: float, points: int) -> FloatArray:
+    """The default grid of ωe of :func:`encountered` for the wave grid ``w`` met with
+    a = U·cos β/g (s), from ``points`` wave frequencies.
+    """
+    return _default_grid(w, _Branches(a), points)
+
+
+def met_density(w: FloatArray, s: FloatArray, a: float, grid: FloatArray) -> FloatArray:
+    """S_e on ``grid`` (increasing, spanning every ωe met) of the piecewise-linear S on ``w``
+    met with a = U·cos β/g: the node values of :func:`encountered`.
+    """
+    return _density(w, s, _Branches(a), grid)
+
+
+def met_moments(w: FloatArray, s: FloatArray, a: float) -> tuple[float, float, float]:
+    """The exact (m0, m1, m2) = ∫|ωe|ⁿ·S dω of the piecewise-linear S on ``w`` met with a."""
+    return (float(np.trapezoid(s, w)), *_exact_moments(w, s, _Branches(a)))
