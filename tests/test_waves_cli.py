@@ -64,10 +64,28 @@ def test_a_heading_and_a_speed_meet_the_sea_under_way(tmp_path):
     assert np.array_equal(res.max_abs_x, data["max_abs_x"])
 
 
+def test_a_short_crested_sea(tmp_path):
+    r = run(*SHIP, "--hs", "6", "--tp", "10", "--heading", "180", "--speed", "5", "--spreading",
+            "2", "--exposure", "300", "--dt", "0.1", "--realisations", "10", "--capsize-angle",
+            "0.9", "--out", str(tmp_path / "r.csv"), "--no-progress")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "speed 5 m/s, short-crested (cos^2): the roll moment is met" in r.stdout
+    data = np.genfromtxt(tmp_path / "r.csv", delimiter=",", names=True)
+    import rollmotion as rm
+
+    ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.1), rm.Restoring(c1=0.4, c3=-0.3))
+    exc = rm.waves.short_crested_sea(rm.waves.jonswap(6.0, 10.0), ship, heading=180.0,
+                                     speed=5.0, spreading=2.0)  # fmt: skip
+    res = rm.sweep(ship, np.zeros(10), 0.0, t_end=300.0, dt=0.1, capsize_angle=0.9,
+                   sea=rm.waves.Seaway(exc, seed=1))  # fmt: skip
+    assert np.array_equal(res.max_abs_x, data["max_abs_x"])
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
         ((*SHIP, "--tp", "10"), "--hs and --tp are required"),
+        ((*SHIP, "--hs", "4", "--tp", "10", "--spreading", "0"), "spreading = 0"),
         ((*SHIP, "--hs", "4", "--tp", "10", "--heading", "180", "--speed", "5"), "heading = 180"),
         ((*SHIP, "--hs", "-1", "--tp", "10"), "hs = -1.0: must be > 0"),
         (

@@ -53,6 +53,9 @@ def add(sub: Any) -> None:
     sea.add_argument("--speed", type=float, default=0.0,
                      help="forward speed (m/s; default 0): the sea is met at the frequency of "
                      "encounter")  # fmt: skip
+    sea.add_argument("--spreading", type=float,
+                     help="short-crested sea: n of DNV-RP-C205's cos^n spreading about the "
+                     "heading (2 to 4 wind sea, 6+ swell; default: long-crested)")  # fmt: skip
     run = p.add_argument_group("the run")
     run.add_argument("--exposure", type=float,
                      help="exposure per realisation (s); required here or as [run] t_end in "
@@ -196,7 +199,11 @@ def _sea(args: argparse.Namespace) -> int:
     if args.realisations < 1:
         raise CommandError(f"--realisations {args.realisations}: must be >= 1")
     spectrum = _spectrum(args)
-    if args.heading == 90.0 and args.speed == 0.0:
+    if args.spreading is not None:
+        excitation = waves.short_crested_sea(spectrum, model, heading=args.heading,
+                                             speed=args.speed, spreading=args.spreading,
+                                             effective_slope=args.effective_slope)  # fmt: skip
+    elif args.heading == 90.0 and args.speed == 0.0:
         excitation = waves.beam_sea(spectrum, model, effective_slope=args.effective_slope)
     else:
         excitation = waves.oblique_sea(spectrum, model, heading=args.heading, speed=args.speed,
@@ -249,11 +256,12 @@ def _report(args: argparse.Namespace, spectrum: Any, excitation: Any, model: Any
 
 
 def _encounter(args: argparse.Namespace, excitation: Any) -> list[str]:
-    if args.heading == 90.0 and args.speed == 0.0:
+    spread = "" if args.spreading is None else f", short-crested (cos^{args.spreading:g})"
+    if args.heading == 90.0 and args.speed == 0.0 and not spread:
         return []
     return [
-        f"heading {args.heading:g} deg, speed {args.speed:g} m/s: the roll moment is met at the "
-        f"frequency of encounter (its peak at {excitation.peak_frequency:.4g} rad/s)"
+        f"heading {args.heading:g} deg, speed {args.speed:g} m/s{spread}: the roll moment is met "
+        f"at the frequency of encounter (its peak at {excitation.peak_frequency:.4g} rad/s)"
     ]
 
 
