@@ -18,6 +18,7 @@ from scipy.special import gamma
 
 import rollmotion as rm
 from rollmotion.errors import InvalidArgumentError, RangeWarning
+from waves_reference import wave_grid_energy
 
 G = 9.80665
 K0, D1 = 0.4, 0.05
@@ -56,11 +57,7 @@ def test_at_rest_the_roll_is_the_long_crested_one_times_the_mean_slope(
 def double_integral(sea: rm.waves.Spectrum, speed: float, heading: float, n: float) -> float:
     w = sea.frequency
     s_f = rm.waves.beam_sea(sea, SHIP).density
-    fine = np.interp(np.arange((len(w) - 1) * 10 + 1) / 10, np.arange(len(w)), w)
-    x, weights = np.polynomial.legendre.leggauss(5)
-    mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
-    omega = (mid[:, None] + half[:, None] * x).ravel()
-    energy = (half[:, None] * weights).ravel() * np.interp(omega, w, s_f)
+    omega, energy = wave_grid_energy(w, s_f, 10)
     directions = 2000
     total = 0.0
     for theta in (np.arange(directions) + 0.5) / directions * math.pi - math.pi / 2:

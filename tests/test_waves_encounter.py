@@ -16,6 +16,7 @@ import pytest
 
 import rollmotion as rm
 from rollmotion.errors import InvalidArgumentError, RangeWarning
+from waves_reference import wave_grid_energy
 
 G = 9.80665
 K0, D1 = 0.4, 0.05  # 1/s², 1/s: ωn = 0.632 rad/s, ζ = 0.04
@@ -34,14 +35,10 @@ def wave_frequency_roll_variance(sea: rm.waves.Spectrum, speed: float, heading: 
     w = sea.frequency
     s_f = rm.waves.beam_sea(sea, SHIP).density * math.sin(math.radians(heading)) ** 2
     a = doppler(speed, heading)
-    split = 40
-    fine = np.interp(np.arange((len(w) - 1) * split + 1) / split, np.arange(len(w)), w)
-    x, weights = np.polynomial.legendre.leggauss(5)
-    mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
-    omega = (mid[:, None] + half[:, None] * x).ravel()
+    omega, energy = wave_grid_energy(w, s_f, 40)
     we = np.abs(omega - a * omega**2)
     h2 = 1.0 / ((K0 - we**2) ** 2 + (D1 * we) ** 2)
-    return float(np.sum((half[:, None] * weights).ravel() * np.interp(omega, w, s_f) * h2))
+    return float(np.sum(energy * h2))
 
 
 CASES = [
@@ -125,12 +122,8 @@ def test_the_variance_is_kept(speed: float, heading: float) -> None:
     w, s = sea.frequency, sea.density
     assert met.m0 == pytest.approx(float(np.trapezoid(s, w)), rel=1e-12)
     a = doppler(speed, heading)
-    fine = np.interp(np.arange((len(w) - 1) * 20 + 1) / 20, np.arange(len(w)), w)
-    fine = np.union1d(fine, [1.0 / a] if a > 0 and w[0] < 1.0 / a < w[-1] else [])
-    x, weights = np.polynomial.legendre.leggauss(5)
-    mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
-    omega = (mid[:, None] + half[:, None] * x).ravel()
-    energy = (half[:, None] * weights).ravel() * np.interp(omega, w, s)
+    sign_change = [1.0 / a] if a > 0 and w[0] < 1.0 / a < w[-1] else []
+    omega, energy = wave_grid_energy(w, s, 20, sign_change)
     for n in (1, 2):
         exact = float(np.sum(energy * np.abs(omega - a * omega**2) ** n))
         assert met.moment(n) == pytest.approx(exact, rel=1e-3)
@@ -249,11 +242,7 @@ def test_the_equivalent_linear_ship_in_a_quartering_sea_met(speed: float, headin
     s_f = rm.waves.beam_sea(sea, ship, effective_slope=0.8).density
     s_f = s_f * math.sin(math.radians(heading)) ** 2
     a = doppler(speed, heading)
-    fine = np.interp(np.arange((len(w) - 1) * 10 + 1) / 10, np.arange(len(w)), w)
-    x, weights = np.polynomial.legendre.leggauss(5)
-    mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
-    omega = (mid[:, None] + half[:, None] * x).ravel()
-    energy = (half[:, None] * weights).ravel() * np.interp(omega, w, s_f)
+    omega, energy = wave_grid_energy(w, s_f, 10)
     we = np.abs(omega - a * omega**2)
 
     def variances(d: float, k: float) -> tuple[float, float]:

@@ -98,3 +98,17 @@ def components_of(
     else:
         amplitude = np.sqrt(-mean_square * np.log1p(-u[..., 2]))
     return amplitude, frequency, phase
+
+
+def wave_grid_energy(
+    w: FloatArray, density: FloatArray, split: int, extra: ArrayLike = ()
+) -> tuple[FloatArray, FloatArray]:
+    """(ω, S(ω)·dω) of 5-point Gauss–Legendre on every interval of the grid ``w`` split evenly
+    in ``split`` (and at the points ``extra``), S linear on ``w``: the reference quadrature over
+    the wave frequency of the tests of seas met under way."""
+    fine = np.interp(np.arange((len(w) - 1) * split + 1) / split, np.arange(len(w)), w)
+    fine = np.union1d(fine, np.asarray(extra, dtype=float))
+    x, weights = np.polynomial.legendre.leggauss(5)
+    mid, half = 0.5 * (fine[1:] + fine[:-1]), 0.5 * np.diff(fine)
+    omega = (mid[:, None] + half[:, None] * x).ravel()
+    return omega, (half[:, None] * weights).ravel() * np.interp(omega, w, density)
