@@ -1,14 +1,15 @@
-"""
+r"""
 Roll in oblique seas under way: the sea met at the frequency of encounter
 =========================================================================
 
 A ship at speed U with the waves at heading β (180° head seas, 90° beam, 0° following) meets a
-wave of frequency ω at ωe = |ω − ω²·U·cos β/g|. From abaft the beam three wave frequencies are
-met at each ωe below g/(4·U·cos β), where the spectrum met is infinite, and the shortest waves
-are overtaken. ``rm.waves.oblique_sea`` is the wave-slope moment with the slope across the
-ship, k0·r·|sin β|·α, carried into ωe; the ship's linear and equivalent-linear roll follow from
-it as in beam seas. Quartering seas bring the wave energy down to the ship's natural frequency:
-a ship under way may roll more than in beam seas at rest.
+wave of frequency ω at :math:`\omega_e = |\omega - \omega^2 U\cos\beta/g|`. From abaft the beam
+three wave frequencies are met at each ωe below :math:`g/(4U\cos\beta)`, where the spectrum met
+is infinite, and the shortest waves are overtaken. ``rm.waves.oblique_sea`` is the wave-slope
+moment with the slope across the ship, :math:`k_0 r |\sin\beta|\,\alpha(t)`, carried into ωe;
+the ship's linear and equivalent-linear roll follow from it as in beam seas. Quartering seas
+bring the wave energy down to the ship's natural frequency: a ship under way may roll more
+than in beam seas at rest.
 """
 
 # %%

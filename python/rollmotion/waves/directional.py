@@ -65,7 +65,7 @@ def cos_power_spreading(spreading: float, directions: int = DEFAULT_DIRECTIONS) 
         n, finite and > 0 (DNV-RP-C205: 2 to 4 for wind seas, 6 and more for swell; large n
         is a long-crested sea).
     directions : int
-        The number of directions, 1 to :data:`MAX_DIRECTIONS`.
+        The number of directions, 1 to ``MAX_DIRECTIONS`` (2000).
 
     Returns
     -------
@@ -142,7 +142,7 @@ def short_crested_sea(
     spreading : float
         n of DNV's cos^n θ, > 0 (default 2).
     directions : int
-        Directions of the Gauss–Legendre rule (default :data:`DEFAULT_DIRECTIONS`).
+        Directions of the Gauss–Legendre rule (default ``DEFAULT_DIRECTIONS``, 256).
     effective_slope : float
         r, finite and > 0 (see :func:`beam_sea`).
     gravity : float

@@ -306,7 +306,7 @@ def encountered(
         and 0 where they are met, so that the grid is fine where the energy is.
     points : int, optional
         Wave frequencies of the default grid: twice the spectrum's, and at least
-        :data:`ENCOUNTER_POINTS`. Not with ``frequency``.
+        ``ENCOUNTER_POINTS`` (4000). Not with ``frequency``.
     gravity : float
         g (m/s²).
 
@@ -321,7 +321,7 @@ def encountered(
     -----
     RangeWarning
         When the grid's variance, m1 or m2 differs from the exact ∫|ωe|ⁿ·S dω of the
-        spectrum (n = 0, 1, 2) by more than :data:`MOMENT_TOLERANCE` relative: a grid that
+        spectrum (n = 0, 1, 2) by more than ``MOMENT_TOLERANCE`` (1e-3) relative: a grid that
         misses part of the spectrum met, or is too coarse for it (give more ``points``).
 
     Raises
