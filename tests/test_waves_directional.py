@@ -132,3 +132,15 @@ def test_the_guides_example() -> None:
         for b in (150.0, 90.0, 60.0, 30.0, 180.0)
     ]
     np.testing.assert_allclose(rms, [0.076, 0.192, 0.202, 0.169, 0.042], atol=5e-4)
+
+
+def test_a_sweep_in_the_short_crested_sea_rolls_as_the_spectrum_says() -> None:
+    """Head seas at 6 m/s, cos² spreading: σx of 40 trajectories of 3000 s within 2 % of the
+    linear response to the spectrum met (seeds 5, 6, 7 gave −0.35, −0.12, −0.42 %)."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    met = rm.waves.short_crested_sea(sea, SHIP, heading=180.0, speed=6.0, spreading=2.0)
+    expect = rm.waves.linear_response(SHIP, met).roll_rms
+    result = rm.sweep(SHIP, np.zeros(40), 0.0, t_end=3000.0, dt=0.1,
+                      sea=rm.waves.Seaway(met, seed=5, warmup=200.0))  # fmt: skip
+    measured = math.sqrt(float(np.mean(np.asarray(result.roll_rms) ** 2)))
+    assert measured == pytest.approx(expect, rel=0.02)

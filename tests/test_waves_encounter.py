@@ -152,15 +152,15 @@ def test_port_and_starboard_are_the_same_sea() -> None:
 
 def test_a_sweep_in_the_sea_met_rolls_as_the_spectrum_says() -> None:
     """A Monte-Carlo sweep of the linear ship in the quartering sea met (fold e* = 0.283 rad/s
-    inside the spectrum): σx of 40 trajectories of 3000 s within 6 % (about 3 standard errors)
-    of the linear response."""
+    inside the spectrum): σx of 40 trajectories of 3000 s within 3 % of the linear response
+    (seeds 3 to 6 gave +1.2, −0.2, +1.0, +0.5 %)."""
     sea = rm.waves.jonswap(hs=4.0, tp=10.0)
     met = rm.waves.oblique_sea(sea, SHIP, heading=30.0, speed=10.0)
     expect = rm.waves.linear_response(SHIP, met).roll_rms
     seaway = rm.waves.Seaway(met, seed=3, warmup=200.0)
     result = rm.sweep(SHIP, np.zeros(40), 0.0, t_end=3000.0, dt=0.1, sea=seaway)
     measured = math.sqrt(float(np.mean(np.asarray(result.roll_rms) ** 2)))
-    assert measured == pytest.approx(expect, rel=0.06)
+    assert measured == pytest.approx(expect, rel=0.03)
 
 
 def test_a_coarse_grid_of_ones_own_warns() -> None:
