@@ -144,3 +144,13 @@ def test_a_sweep_in_the_short_crested_sea_rolls_as_the_spectrum_says() -> None:
                       sea=rm.waves.Seaway(met, seed=5, warmup=200.0))  # fmt: skip
     measured = math.sqrt(float(np.mean(np.asarray(result.roll_rms) ** 2)))
     assert measured == pytest.approx(expect, rel=0.02)
+
+
+def test_a_sea_without_energy_or_beyond_a_float_is_refused() -> None:
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    calm = rm.waves.Spectrum(sea.frequency, np.zeros(len(sea)))
+    for call in (rm.waves.short_crested_sea, rm.waves.oblique_sea):
+        with pytest.raises(InvalidArgumentError, match=r"spectrum = Spectrum\(.*no energy"):
+            call(calm, SHIP, heading=150.0, speed=5.0)
+    with pytest.raises(InvalidArgumentError, match="speed = 1e"):
+        rm.waves.short_crested_sea(sea, SHIP, heading=150.0, speed=1e300)

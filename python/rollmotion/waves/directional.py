@@ -123,8 +123,9 @@ def short_crested_sea(
         \\right)^2 S(\\omega) \\text{ met at } \\omega_e = |\\omega - \\omega^2 U \\cos\\beta/g|
 
     with (θ_j, w_j) of :func:`cos_power_spreading` and every direction's spectrum met exactly
-    on one grid of ωe (the union of the grids that :func:`encountered` makes for each), so that
-    the variance is kept to rounding. Spreading smooths the folds of the long-crested sea met
+    on one grid of ωe (the union of the grids that :func:`encountered` makes for eight of the
+    directions, and of an even grid of 4000 points over every ωe met), so that the variance is
+    kept to rounding. Spreading smooths the folds of the long-crested sea met
     from abaft the beam (each direction has its own), and gives head and following seas a roll
     moment from their oblique components.
 
@@ -157,7 +158,8 @@ def short_crested_sea(
     Warns
     -----
     RangeWarning
-        From :func:`encountered`, if a direction's spectrum is not resolved on the grid.
+        When the grid's m0, m1 or m2 differs from the exact ∫|ωe|ⁿ·S dω of the sea met (the
+        sum over directions) by more than ``MOMENT_TOLERANCE`` (1e-3) relative.
 
     Raises
     ------
@@ -181,6 +183,15 @@ def short_crested_sea(
     theta, weight = cos_power_spreading(spreading, directions)
     across = beam_sea(spectrum, model, effective_slope=r, gravity=g)
     w, s_f = across.frequency, across.density
+    if not np.any(s_f > 0):
+        raise InvalidArgumentError(f"spectrum = {spectrum!r}: has no energy to meet")
+    with np.errstate(over="ignore"):
+        reach = 4.0 * (u / g * w[-1]) ** 2  # 4·|a|·ωe at the grid's end, as encountered asks
+    if not math.isfinite(reach):
+        raise InvalidArgumentError(
+            f"speed = {shown(u)}, gravity = {shown(g)}: the frequencies of encounter of the "
+            f"spectrum's grid (up to {shown(w[-1])} rad/s) overflow a float"
+        )
     # direction j: beam_sea's moment times sin²(β + θj), met with aj = U·cos(β + θj)/g
     parts = []
     for t, wt in zip(theta, weight, strict=True):

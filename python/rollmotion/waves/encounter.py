@@ -347,6 +347,8 @@ def encountered(
             f"{spectrum.parameters['speed']} m/s): give the spectrum in the wave frequency"
         )
     u, beta, g, a = doppler(speed, heading, gravity)
+    if not np.any(spectrum.density > 0):
+        raise InvalidArgumentError(f"spectrum = {spectrum!r}: has no energy to meet")
     if frequency is not None and points is not None:
         raise InvalidArgumentError("frequency and points: give the grid or its size, not both")
     parameters = {**spectrum.parameters, "speed": u, "heading": beta}
@@ -517,6 +519,8 @@ def oblique_sea(
     if r <= 0:
         raise InvalidArgumentError(f"effective_slope = {shown(r)}: must be > 0")
     across = beam_sea(spectrum, model, effective_slope=r * sin_beta, gravity=g)
+    if not np.any(across.density > 0):
+        raise InvalidArgumentError(f"spectrum = {spectrum!r}: has no energy to meet")
     across = dataclasses.replace(across, parameters={**across.parameters, "effective_slope": r})
     met = encountered(across, speed, beta, points=points, gravity=g)
     if not isinstance(met, Excitation):  # pragma: no cover - replace keeps the class
