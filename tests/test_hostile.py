@@ -452,7 +452,7 @@ def check_encountered(met: Any, kw: dict[str, Any]) -> None:
 
 def check_oblique_sea(met: Any, kw: dict[str, Any]) -> None:
     check_excitation(met, kw)
-    sin2 = math.sin(math.radians(kw["heading"])) ** 2
+    sin2 = math.sin(math.radians(math.fmod(kw["heading"], 360.0))) ** 2  # exact turns
     beam = W.beam_sea(kw["spectrum"], kw["model"], effective_slope=kw["effective_slope"],
                       gravity=kw["gravity"])  # fmt: skip
     np.testing.assert_allclose(met.m0, beam.m0 * sin2, rtol=1e-9)  # S_e dωe = S dω

@@ -226,3 +226,64 @@ def test_the_guides_example() -> None:
     wp = 2 * math.pi / 10.0
     assert wp - a * wp**2 == pytest.approx(0.508, abs=5e-4)
     assert 0.25 / a == pytest.approx(0.817, abs=5e-4)
+
+
+# -- review 25 ---------------------------------------------------------------------------------
+
+
+def test_an_empty_grid_is_refused_by_name() -> None:
+    """Was an IndexError (grid[-1] of an empty array)."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    with pytest.raises(InvalidArgumentError, match="frequency has 0 values"):
+        rm.waves.encountered(sea, 5.0, 150.0, frequency=[])
+
+
+@pytest.mark.parametrize("kwargs", [{"points": 10**9}, {"frequency": [0.1, math.nan]},
+                                    {"frequency": [0.5]}])  # fmt: skip
+def test_a_bad_grid_is_refused_in_beam_seas_too(kwargs: dict[str, object]) -> None:
+    """Beam seas (no shift) returned the spectrum before the grid or its size was checked."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    with pytest.raises(InvalidArgumentError, match=r"points|frequency"):
+        rm.waves.encountered(sea, 5.0, 90.0, **kwargs)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("speed", [1e-300, 1e-310, 1e-318, -1e-318])
+def test_a_speed_too_small_to_shift_is_no_shift(speed: float) -> None:
+    """A subnormal U·cos β/g made the fold g/(4U cos β) overflow, and every energy 0: 'no energy
+    of the spectrum is met on this grid' for a grid of the package's own."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    met = rm.waves.encountered(sea, speed, 30.0)
+    assert np.array_equal(met.frequency, sea.frequency)
+    assert met.m0 == pytest.approx(float(np.trapezoid(sea.density, sea.frequency)), rel=1e-15)
+
+
+def test_no_slope_across_the_ship_under_way_is_no_moment() -> None:
+    """A heading 1e-300° off following seas: S_F underflows to 0; at rest that was a zero
+    moment, under way a refusal naming a grid the caller never gave."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    for speed in (0.0, 5.0):
+        met = rm.waves.oblique_sea(sea, SHIP, heading=1e-300, speed=speed)
+        assert met.m0 == 0.0
+
+
+def test_a_roll_spectrum_is_not_a_sea() -> None:
+    """The ship's roll spectrum is in the frequency of encounter already: meeting it again was
+    accepted."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    roll = rm.waves.linear_response(SHIP, rm.waves.beam_sea(sea, SHIP)).spectrum
+    with pytest.raises(InvalidArgumentError, match="roll angle"):
+        rm.waves.encountered(roll, 5.0, 150.0)
+
+
+def test_a_heading_of_many_turns_is_its_remainder() -> None:
+    """cos(radians(β)) of β = 360·2⁴⁰ + 30° kept 4e-4 of error, of 1e300° no angle at all;
+    fmod(β, 360) is exact."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    turns = 360.0 * 2.0**40
+    one = rm.waves.encountered(sea, 8.0, 30.0)
+    many = rm.waves.encountered(sea, 8.0, turns + 30.0)
+    np.testing.assert_allclose(many.frequency, one.frequency, rtol=1e-13)
+    far = rm.waves.encounter_frequency(1.0, 8.0, 1e300)  # 1e300 = 0 (mod 360)
+    assert far == pytest.approx(abs(1.0 - 8.0 / G), rel=1e-15)
+    with pytest.raises(InvalidArgumentError, match="along the waves"):
+        rm.waves.oblique_sea(sea, SHIP, heading=1e300, speed=5.0)  # sin(1e300°) = 0 exactly

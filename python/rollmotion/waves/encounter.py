@@ -102,7 +102,7 @@ def encounter_frequency(
             f"wave_frequency {w.shape}, speed {u.shape}, heading {beta.shape}: shapes that do "
             "not broadcast together"
         ) from None
-    along = u * np.cos(np.radians(beta))
+    along = u * np.cos(np.radians(np.fmod(beta, 360.0)))  # fmod is exact; radians() is not
     with np.errstate(over="ignore", invalid="ignore"):
         we = np.asarray(w - w * w * along / g)
         bad = ~np.isfinite(we)
@@ -133,6 +133,7 @@ def _exact_cos_sin(heading: float) -> tuple[float, float]:
     """(cos β, sin β) of β in degrees, exact at multiples of 90° (cos 90° is 6e-17 in radians,
     which would turn beam seas under way into a transformation of the spectrum).
     """
+    heading = math.fmod(heading, 360.0)  # exact: radians() of 1e17° would keep no angle
     quarter, rest = divmod(heading, 90.0)
     if rest == 0.0:
         return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[int(quarter) % 4]
@@ -308,8 +309,9 @@ def encountered(
     -------
     Spectrum or Excitation
         Of the same type, quantity and unit, on the grid of ωe, with ``speed`` (m/s) and
-        ``heading`` (deg) among its parameters. With U·cos β = 0 (at rest, or beam seas) it
-        is the spectrum itself, on its own grid.
+        ``heading`` (deg) among its parameters. With U·cos β = 0 (at rest, or beam seas; or a
+        shift U·cos β·ω²/g below rounding against ω) it is the spectrum itself, on its own
+        grid; a spectrum of no energy is met as none.
 
     Warns
     -----
@@ -321,7 +323,8 @@ def encountered(
     Raises
     ------
     InvalidArgumentError
-        Not a Spectrum, one already met under way (``speed`` among its parameters), a speed,
+        Not a Spectrum, a spectrum of the roll (the ship's response, quantity "roll ...", not an
+        :class:`Excitation`), one already met under way (``speed`` among its parameters), a speed,
         heading or g that is not finite (g <= 0), both ``frequency`` and ``points``, or a grid
         that :class:`Spectrum` refuses, or one on which no energy is met.
 
@@ -333,34 +336,20 @@ def encountered(
     >>> round(met.peak_frequency / sea.peak_frequency, 2)   # met sooner in bow seas
     1.28
     """
-    if not isinstance(spectrum, Spectrum):
-        raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
-    if _met_under_way(spectrum.parameters):
-        raise InvalidArgumentError(
-            f"spectrum = {spectrum!r}: already met under way (speed = "
-            f"{spectrum.parameters['speed']} m/s): give the spectrum in the wave frequency"
-        )
+    _check_spectrum(spectrum)
     u, beta, g, a = _doppler(speed, heading, gravity)
     if frequency is not None and points is not None:
         raise InvalidArgumentError("frequency and points: give the grid or its size, not both")
     parameters = {**spectrum.parameters, "speed": u, "heading": beta}
-    if a == 0.0:
-        return dataclasses.replace(spectrum, parameters=parameters, tail=None)
     w, s = spectrum.frequency, spectrum.density
+    count, grid = _grid_arguments(frequency, points, len(w))
+    # a·ω² below rounding against ω over the whole grid is no shift (a subnormal a would
+    # also make the fold 1/(4a) overflow)
+    if abs(a) * w[-1] < 1e-17:
+        return dataclasses.replace(spectrum, parameters=parameters, tail=None)
     branches = _Branches(a)
-    if frequency is None:
-        count = max(2 * len(w), ENCOUNTER_POINTS)
-        if points is not None:
-            count = positive_int("points", points)
-            if not 2 <= count <= MAX_ENCOUNTER_POINTS:
-                raise InvalidArgumentError(
-                    f"points = {count}: must be in [2, {MAX_ENCOUNTER_POINTS}]"
-                )
+    if grid is None:
         grid = _default_grid(w, branches, count)
-    else:
-        grid = float_array("frequency", frequency)
-        if grid.size and grid[0] < 0:
-            raise InvalidArgumentError(f"frequency[0] = {shown(grid[0])}: must be >= 0 (rad/s)")
     with np.errstate(over="ignore"):
         finite = bool(np.all(np.isfinite(grid))) and math.isfinite(4.0 * abs(a) * grid[-1])
     if grid.size and not finite:
@@ -378,6 +367,42 @@ def encountered(
                               parameters=parameters, tail=None)  # fmt: skip
     _check_moments(met, w, s, branches)
     return met
+
+
+def _check_spectrum(spectrum: Any) -> None:
+    """Refuses what is not a spectrum in the wave frequency (see :func:`encountered`)."""
+    if not isinstance(spectrum, Spectrum):
+        raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
+    if spectrum.quantity.startswith("roll") and not isinstance(spectrum, Excitation):
+        raise InvalidArgumentError(
+            f"spectrum = {spectrum!r}: a spectrum of the {spectrum.quantity}, the ship's "
+            "response, is met in the frequency of encounter already: give the waves' S(ω) or a "
+            "roll moment (rm.waves.excitation) in the wave frequency"
+        )
+    if _met_under_way(spectrum.parameters):
+        raise InvalidArgumentError(
+            f"spectrum = {spectrum!r}: already met under way (speed = "
+            f"{spectrum.parameters['speed']} m/s): give the spectrum in the wave frequency"
+        )
+
+
+def _grid_arguments(frequency: Any, points: Any, size: int) -> tuple[int, FloatArray | None]:
+    """(wave frequencies of the default grid, the grid given or None), checked: before the
+    case of no shift returns, so that a bad grid or size is always refused.
+    """
+    count = max(2 * size, ENCOUNTER_POINTS)
+    if points is not None:
+        count = positive_int("points", points)
+        if not 2 <= count <= MAX_ENCOUNTER_POINTS:
+            raise InvalidArgumentError(f"points = {count}: must be in [2, {MAX_ENCOUNTER_POINTS}]")
+    grid = None
+    if frequency is not None:
+        grid = float_array("frequency", frequency)
+        if grid.size < 2:
+            raise InvalidArgumentError(f"frequency has {grid.size} values: needs at least 2")
+        if grid[0] < 0:
+            raise InvalidArgumentError(f"frequency[0] = {shown(grid[0])}: must be >= 0 (rad/s)")
+    return count, grid
 
 
 def _met_under_way(parameters: dict[str, float | str | bool]) -> bool:
@@ -405,6 +430,8 @@ def _density(w: FloatArray, s: FloatArray, branches: _Branches, grid: FloatArray
 
 def _check_moments(met: Spectrum, w: FloatArray, s: FloatArray, branches: _Branches) -> None:
     exact = (float(np.trapezoid(s, w)), *_exact_moments(w, s, branches))
+    if exact[0] == 0.0:
+        return  # no energy to meet (a calm sea, or no slope across the ship): zero, as at rest
     if met.m0 == 0.0:
         raise InvalidArgumentError(
             f"frequency = {shown(met.frequency)}: no energy of the spectrum is met on this grid"
