@@ -237,3 +237,18 @@ def test_the_parametric_page_fold_past_which_a_roll_lingers() -> None:
     upper = max(folds, key=lambda f: f.amplitude)
     assert upper.frequency / 0.5 == pytest.approx(fold[2], abs=1e-7)
     assert upper.amplitude == pytest.approx(0.8407, abs=1e-4)
+
+
+def test_every_section_title_of_the_guide_stands_after_a_blank_line() -> None:
+    """A title right after a paragraph's last line (waves.rst, "Oblique seas and forward
+    speed", review 25) is no section to docutils: "Unexpected section title"."""
+    bad = []
+    for page in sorted(GUIDE.glob("*.rst")):
+        lines = page.read_text("utf-8").splitlines()
+        for i in range(2, len(lines)):
+            under, title, before = lines[i], lines[i - 1], lines[i - 2]
+            if (re.fullmatch(r"([-=~^])\1{2,}", under) and title.strip()
+                    and len(under) >= len(title.rstrip()) and before.strip()
+                    and not re.fullmatch(r"([-=~^])\1{2,}", before)):  # fmt: skip
+                bad.append(f"{page.name}:{i}: {title}")
+    assert not bad, bad

@@ -287,3 +287,19 @@ def test_a_heading_of_many_turns_is_its_remainder() -> None:
     assert far == pytest.approx(abs(1.0 - 8.0 / G), rel=1e-15)
     with pytest.raises(InvalidArgumentError, match="along the waves"):
         rm.waves.oblique_sea(sea, SHIP, heading=1e300, speed=5.0)  # sin(1e300°) = 0 exactly
+
+
+def test_the_moment_check_does_not_see_a_grid_coarse_at_the_resonance() -> None:
+    """The guide's caveat (review 25): 200 equally spaced ωe in bow seas keep m0, m1, m2 within
+    1e-3, so no RangeWarning, yet the linear ship's roll rms is 7 % high (the resonance is met in
+    the steep low-frequency flank, 0.069 rad/s a cell); the default grid is within 5e-5."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    across = rm.waves.oblique_sea(sea, SHIP, heading=150.0)
+    a = doppler(8.0, 150.0)
+    top = float(np.max(np.abs(sea.frequency - a * sea.frequency**2)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RangeWarning)
+        coarse = rm.waves.encountered(across, 8.0, 150.0, frequency=np.linspace(0.0, top, 200))
+    reference = math.sqrt(wave_frequency_roll_variance(sea, 8.0, 150.0))
+    off = rm.waves.linear_response(SHIP, coarse).roll_rms / reference - 1
+    assert 0.05 < off < 0.10

@@ -318,7 +318,10 @@ def encountered(
     RangeWarning
         When the grid's variance, m1 or m2 differs from the exact ∫|ωe|ⁿ·S dω of the
         spectrum (n = 0, 1, 2) by more than :data:`MOMENT_TOLERANCE` relative: a grid that
-        misses part of the spectrum met, or is too coarse for it (give more ``points``).
+        misses part of the spectrum met, or is too coarse for it (give more ``points``). A
+        grid coarse only where a ship's resonance is met is not seen by these moments (200
+        equally spaced ωe in bow seas put a linear ship's roll rms 7 % off, unwarned): the
+        default grid resolves the wave grid's own spacing everywhere.
 
     Raises
     ------
