@@ -303,3 +303,22 @@ def test_the_moment_check_does_not_see_a_grid_coarse_at_the_resonance() -> None:
     reference = math.sqrt(wave_frequency_roll_variance(sea, 8.0, 150.0))
     off = rm.waves.linear_response(SHIP, coarse).roll_rms / reference - 1
     assert 0.05 < off < 0.10
+
+
+def test_the_default_grid_of_a_large_spectrum_keeps_to_the_limit(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Twice the spectrum's points was taken past MAX_ENCOUNTER_POINTS (a spectrum of 6e6
+    points met on 1.8e7, 1.9 GB): the limit, here lowered to 10 000, holds unless the
+    spectrum's own grid is larger."""
+    from rollmotion.waves import encounter
+
+    monkeypatch.setattr(encounter, "MAX_ENCOUNTER_POINTS", 10_000)
+    w = np.linspace(0.1, 4.0, 6000)
+    sea = rm.waves.Spectrum(w, np.exp(-(((w - 0.7) / 0.2) ** 2)))
+    met = rm.waves.encountered(sea, 8.0, 30.0)
+    assert len(met.frequency) <= 10_000 + 2  # and e* and 0
+    assert met.m0 == pytest.approx(float(np.trapezoid(sea.density, w)), rel=1e-12)
+    w = np.linspace(0.1, 4.0, 12_001)  # larger than the limit: its own grid, not split
+    sea = rm.waves.Spectrum(w, np.exp(-(((w - 0.7) / 0.2) ** 2)))
+    assert len(rm.waves.encountered(sea, 8.0, 30.0).frequency) <= 12_001 + 2

@@ -122,7 +122,8 @@ def encounter_frequency(
 #: The least number of wave frequencies whose frequencies of encounter make the grid of
 #: :func:`encountered` when none is given (and at least twice the spectrum's own).
 ENCOUNTER_POINTS = 4000
-#: The most wave frequencies the default grid of :func:`encountered` takes (80 MB of arrays).
+#: The most wave frequencies the default grid of :func:`encountered` takes, unless the
+#: spectrum's own grid has more (80 MB an array; about 1 GB at the peak, measured).
 MAX_ENCOUNTER_POINTS = 10_000_000
 #: The relative difference of m1 or m2 (the grid's against their exact values) above which
 #: :func:`encountered` warns that its grid does not resolve the spectrum it met.
@@ -214,7 +215,8 @@ def _default_grid(w: FloatArray, branches: _Branches, points: int) -> FloatArray
     spectrum is, at dωe = |1 − 2aω|·dω.
     """
     inner = branches.turning_points(w)
-    split = max(1, -(-points // (len(w) - 1)))
+    # never past MAX_ENCOUNTER_POINTS by splitting: twice a spectrum of 6e6 points was 1.8e7
+    split = max(1, min(-(-points // (len(w) - 1)), MAX_ENCOUNTER_POINTS // (len(w) - 1)))
     fine = np.interp(np.arange((len(w) - 1) * split + 1) / split, np.arange(len(w)), w)
     images = np.abs(_signed(np.concatenate((fine, inner)), branches.a))
     grid = np.unique(images)
@@ -301,7 +303,8 @@ def encountered(
         and 0 where they are met, so that the grid is fine where the energy is.
     points : int, optional
         Wave frequencies of the default grid: twice the spectrum's, and at least
-        :data:`ENCOUNTER_POINTS`. Not with ``frequency``.
+        :data:`ENCOUNTER_POINTS`; at most :data:`MAX_ENCOUNTER_POINTS` (about 1 GB at the
+        peak), or the spectrum's own where it has more. Not with ``frequency``.
     gravity : float
         g (m/s²).
 
