@@ -215,13 +215,24 @@ def test_the_guides_example() -> None:
     """docs/guide/waves.rst, "Oblique seas and forward speed": the roll rms at 6 m/s."""
     ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.02), rm.Restoring(c1=0.4, c3=-0.3))
     sea = rm.waves.jonswap(hs=4.0, tp=10.0, gamma=3.3)
-    rms = [
-        rm.waves.linear_response(
-            ship, rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
-        ).roll_rms
-        for beta in (150.0, 90.0, 60.0, 30.0)
-    ]
+    with pytest.warns(RangeWarning, match=r"3\.811 rad/s") as caught:  # at 60° alone
+        rms = [
+            rm.waves.linear_response(
+                ship, rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
+            ).roll_rms
+            for beta in (150.0, 90.0, 60.0, 30.0)
+        ]
+    assert len(caught) == 1
     np.testing.assert_allclose(rms, [0.030, 0.219, 0.287, 0.076], atol=5e-4)
+    # and the guide's caveat: at 60° the resonance is met too by waves of 3.81 rad/s, past the
+    # default grid's 6·ωp = 3.77 rad/s (review 25)
+    wide = rm.waves.jonswap(
+        hs=4.0, tp=10.0, frequency=np.linspace(0.3, 10.0, 4000) * 2 * math.pi / 10
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RangeWarning)
+        met = rm.waves.oblique_sea(wide, ship, heading=60.0, speed=6.0, effective_slope=0.8)
+    assert rm.waves.linear_response(ship, met).roll_rms == pytest.approx(0.296, abs=5e-4)
     a = doppler(6.0, 60.0)
     wp = 2 * math.pi / 10.0
     assert wp - a * wp**2 == pytest.approx(0.508, abs=5e-4)
@@ -322,3 +333,26 @@ def test_the_default_grid_of_a_large_spectrum_keeps_to_the_limit(
     w = np.linspace(0.1, 4.0, 12_001)  # larger than the limit: its own grid, not split
     sea = rm.waves.Spectrum(w, np.exp(-(((w - 0.7) / 0.2) ** 2)))
     assert len(rm.waves.encountered(sea, 8.0, 30.0).frequency) <= 12_001 + 2
+
+
+def test_a_resonance_met_by_waves_beyond_the_grid_warns() -> None:
+    """From abaft the beam ωn is met also by short waves (ω2, ω3 about 1/a): at 45° and 3 m/s in a
+    Tp 10 s sea ω2 = 3.87 rad/s, just past the default grid's 3.77, and σx was 15 % low with no
+    warning (review 25). The grid to 10·ωp reaches them: no warning, and σx within 1e-3 of the
+    grid to 20·ωp; bow seas never meet ωn beyond the grid."""
+    wp = 2 * math.pi / 10.0
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    with pytest.warns(RangeWarning, match=r"met by waves of 3\.867 rad/s"):
+        short = rm.waves.oblique_sea(sea, SHIP, heading=45.0, speed=3.0)
+    rms = {}
+    for top in (10, 20):
+        wide = rm.waves.jonswap(hs=4.0, tp=10.0, frequency=np.linspace(0.3, top, 400 * top) * wp)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RangeWarning)
+            met = rm.waves.oblique_sea(wide, SHIP, heading=45.0, speed=3.0)
+        rms[top] = rm.waves.linear_response(SHIP, met).roll_rms
+    assert rms[10] == pytest.approx(rms[20], rel=1e-3)
+    assert rm.waves.linear_response(SHIP, short).roll_rms / rms[20] < 0.9
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RangeWarning)
+        rm.waves.oblique_sea(sea, SHIP, heading=150.0, speed=8.0)

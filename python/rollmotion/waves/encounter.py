@@ -34,7 +34,7 @@ from .._validation import (
     shown,
 )
 from ..errors import InvalidArgumentError, RangeWarning
-from .excitation import GRAVITY, Excitation, beam_sea
+from .excitation import GRAVITY, Excitation, beam_sea, restoring_stiffness
 from .spectra import Spectrum
 
 __all__ = ["ENCOUNTER_POINTS", "encounter_frequency", "encountered", "oblique_sea"]
@@ -125,6 +125,9 @@ ENCOUNTER_POINTS = 4000
 #: The most wave frequencies the default grid of :func:`encountered` takes, unless the
 #: spectrum's own grid has more (80 MB an array; about 1 GB at the peak, measured).
 MAX_ENCOUNTER_POINTS = 10_000_000
+#: The part of the density met at the ship's natural frequency that may come from waves beyond
+#: the wave spectrum's grid (its closed-form tail) before :func:`oblique_sea` warns.
+RESONANCE_TAIL_TOLERANCE = 1e-2
 #: The relative difference of m1 or m2 (the grid's against their exact values) above which
 #: :func:`encountered` warns that its grid does not resolve the spectrum it met.
 MOMENT_TOLERANCE = 1e-3
@@ -516,7 +519,12 @@ def oblique_sea(
     Warns
     -----
     RangeWarning
-        From :func:`encountered`, for a grid too coarse for the spectrum met.
+        From :func:`encountered`, for a grid too coarse for the spectrum met; and where the
+        ship's natural frequency √k0 is met also by short waves beyond the spectrum's grid
+        (from abaft the beam, ω2 < 1/a < ω3 of ωe = ωn) whose closed-form tail holds more than
+        :data:`RESONANCE_TAIL_TOLERANCE` of S_e(ωn): that roll is left out (at 60° and 6 m/s
+        in a Tp 10 s JONSWAP, waves of 3.81 rad/s past the default 3.77: σx 0.287 rad, 0.296
+        with the grid to 10·ωp).
 
     Raises
     ------
@@ -548,4 +556,53 @@ def oblique_sea(
     met = encountered(across, speed, beta, points=points, gravity=g)
     if not isinstance(met, Excitation):  # pragma: no cover - replace keeps the class
         raise TypeError(type(met))
+    _check_resonance_on_grid(spectrum, across, model, met.parameters["speed"], beta, g)
     return met
+
+
+def _check_resonance_on_grid(
+    spectrum: Spectrum, across: Excitation, model: Any, speed: Any, beta: float, g: float
+) -> None:
+    """Warns where the ship's natural frequency ωn = √k0 is met by waves beyond the spectrum's
+    grid whose closed-form tail holds a part of S_e(ωn) above RESONANCE_TAIL_TOLERANCE.
+
+    From abaft the beam ωn is met also by short waves, ω2 in (1/(2a), 1/a) and ω3 > 1/a,
+    which the grid (6·ωp by default) may not reach: at 3 m/s and 45° in a Tp 10 s sea ω2 =
+    3.87 rad/s lies just past 3.77, and the roll rms of the grid is 15 % below that of a grid
+    to 10·ωp, unwarned.
+    """
+    a = float(speed) * _exact_cos_sin(beta)[0] / g
+    if a <= 0.0 or spectrum.tail is None or abs(a) * spectrum.frequency[-1] < 1e-17:
+        return
+    wn = math.sqrt(restoring_stiffness(model))
+    w, s_f = across.frequency, across.density
+    c, b = spectrum.tail
+    factor = float(s_f[-1] / spectrum.density[-1]) / w[-1] ** 4 if spectrum.density[-1] > 0 else 0.0
+    branches = _Branches(a).frequencies(np.array([wn]))
+    met_at = branches if wn < 0.25 / a else branches[2:]  # ω1 = ω2 = ω* above the fold
+    within = beyond = 0.0
+    far = math.inf  # the shortest of the waves beyond the grid that meet ωn, for the message
+    for omega in (float(branch[0]) for branch in met_at):
+        jacobian = abs(1.0 - 2.0 * a * omega)
+        if jacobian == 0.0 or not math.isfinite(omega):
+            continue
+        if omega > w[-1]:
+            # S_F = (k0·r·|sin β|·ω²/g)²·S: the grid's last ratio S_F/S, times (ω/ω_c)⁴
+            with np.errstate(under="ignore"):
+                tail = c * omega**-5.0 * math.exp(-b * omega**-4.0)
+            beyond += factor * omega**4 * tail / jacobian
+            far = min(far, omega)
+        elif omega >= w[0]:
+            within += float(np.interp(omega, w, s_f)) / jacobian
+    if beyond > RESONANCE_TAIL_TOLERANCE * within:
+        length = 2.0 * math.pi * g / far**2
+        warnings.warn(
+            f"oblique_sea: the ship's natural frequency {wn:.4g} rad/s is met by waves of "
+            f"{far:.4g} rad/s ({length:.3g} m long), beyond the spectrum's grid (to "
+            f"{w[-1]:.4g} rad/s), whose tail holds {beyond / (beyond + within):.2g} of the "
+            "density met there: that roll is left out. Extend the grid (jonswap(..., "
+            "frequency=...)) to count it; the slope model gives such short waves their full "
+            "slope k·ζ·|sin β|, more than a ship of their length's beam feels",
+            RangeWarning,
+            stacklevel=3,
+        )
