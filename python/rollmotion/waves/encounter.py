@@ -577,7 +577,8 @@ def _check_resonance_on_grid(
     wn = math.sqrt(restoring_stiffness(model))
     w, s_f = across.frequency, across.density
     c, b = spectrum.tail
-    factor = float(s_f[-1] / spectrum.density[-1]) / w[-1] ** 4 if spectrum.density[-1] > 0 else 0.0
+    # S_F/S = (k0·r·|sin β|·ω²/g)²: the grid's last ratio times (ω/ω_c)⁴
+    ratio = float(s_f[-1] / spectrum.density[-1]) if spectrum.density[-1] > 0 else 0.0
     branches = _Branches(a).frequencies(np.array([wn]))
     met_at = branches if wn < 0.25 / a else branches[2:]  # ω1 = ω2 = ω* above the fold
     within = beyond = 0.0
@@ -587,10 +588,10 @@ def _check_resonance_on_grid(
         if jacobian == 0.0 or not math.isfinite(omega):
             continue
         if omega > w[-1]:
-            # S_F = (k0·r·|sin β|·ω²/g)²·S: the grid's last ratio S_F/S, times (ω/ω_c)⁴
-            with np.errstate(under="ignore"):
-                tail = c * omega**-5.0 * math.exp(-b * omega**-4.0)
-            beyond += factor * omega**4 * tail / jacobian
+            with np.errstate(all="ignore"):  # a non-finite part (hostile grids) tells nothing
+                x = np.float64(omega)
+                part = ratio * (x / w[-1]) ** 4 * c * x**-5.0 * np.exp(-b * x**-4.0) / jacobian
+            beyond += float(part) if np.isfinite(part) else 0.0
             far = min(far, omega)
         elif omega >= w[0]:
             within += float(np.interp(omega, w, s_f)) / jacobian
