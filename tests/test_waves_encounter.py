@@ -215,7 +215,7 @@ def test_the_guides_example() -> None:
     """docs/guide/waves.rst, "Oblique seas and forward speed": the roll rms at 6 m/s."""
     ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.02), rm.Restoring(c1=0.4, c3=-0.3))
     sea = rm.waves.jonswap(hs=4.0, tp=10.0, gamma=3.3)
-    with pytest.warns(RangeWarning, match=r"3\.811 rad/s") as caught:  # at 60° alone
+    with pytest.warns(RangeWarning, match=r"ωn = 0\.6325 rad/s") as caught:  # at 60° alone
         rms = [
             rm.waves.linear_response(
                 ship, rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
@@ -342,7 +342,7 @@ def test_a_resonance_met_by_waves_beyond_the_grid_warns() -> None:
     grid to 20·ωp; bow seas never meet ωn beyond the grid."""
     wp = 2 * math.pi / 10.0
     sea = rm.waves.jonswap(hs=4.0, tp=10.0)
-    with pytest.warns(RangeWarning, match=r"met by waves of 3\.867 rad/s"):
+    with pytest.warns(RangeWarning, match=r"ωn = 0\.6325 rad/s\) is met by waves from 3\.7"):
         short = rm.waves.oblique_sea(sea, SHIP, heading=45.0, speed=3.0)
     rms = {}
     for top in (10, 20):
