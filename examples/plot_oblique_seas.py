@@ -1,12 +1,12 @@
-r"""
+"""
 Roll in oblique seas under way: the sea met at the frequency of encounter
 =========================================================================
 
 A ship at speed U with the waves at heading β (180° head seas, 90° beam, 0° following) meets a
-wave of frequency ω at :math:`\omega_e = |\omega - \omega^2 U\cos\beta/g|`. From abaft the beam
-three wave frequencies are met at each ωe below :math:`g/(4U\cos\beta)`, where the spectrum met
+wave of frequency ω at :math:`\\omega_e = |\\omega - \\omega^2 U\\cos\\beta/g|`. From abaft the beam
+three wave frequencies are met at each ωe below :math:`g/(4U\\cos\\beta)`, where the spectrum met
 is infinite, and the shortest waves are overtaken. ``rm.waves.oblique_sea`` is the wave-slope
-moment with the slope across the ship, :math:`k_0 r |\sin\beta|\,\alpha(t)`, carried into ωe;
+moment with the slope across the ship, :math:`k_0 r |\\sin\\beta|\\,\\alpha(t)`, carried into ωe;
 the ship's linear and equivalent-linear roll follow from it as in beam seas. Quartering seas
 bring the wave energy down to the ship's natural frequency: a ship under way may roll more
 than in beam seas at rest.
@@ -29,6 +29,8 @@ import matplotlib.pyplot as plt
 
 fig, ax = plt.subplots(figsize=(7.5, 4), layout="constrained")
 for beta in (150.0, 90.0, 60.0, 30.0):
+    # at 60° short waves beyond the grid (6·ωp) meet ωn too: a RangeWarning says their roll
+    # is left out (the wave-slope model overstates what such short waves do to a hull)
     met = rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
     ax.plot(met.frequency, met.density, label=f"β = {beta:g}°")
 ax.axvline(ship.natural_frequency, color="0.5", linestyle=":", label="ωn")

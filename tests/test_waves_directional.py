@@ -83,7 +83,10 @@ def test_a_linear_ships_roll_is_the_double_integral(
 ) -> None:
     sea = rm.waves.jonswap(hs=4.0, tp=8.0)
     with warnings.catch_warnings():
-        warnings.simplefilter("error", RangeWarning)
+        # the grid must resolve the sea met; the short waves beyond it that meet the resonance
+        # from the following directions (warned of) are left out of the reference too
+        warnings.filterwarnings("error", message=".*too coarse", category=RangeWarning)
+        warnings.filterwarnings("ignore", message=".*resonance", category=RangeWarning)
         short = rm.waves.short_crested_sea(sea, SHIP, heading=heading, speed=speed, spreading=n)
     rms = rm.waves.linear_response(SHIP, short).roll_rms
     assert rms == pytest.approx(double_integral(sea, speed, heading, n), rel=rel)
@@ -146,11 +149,28 @@ def test_a_sweep_in_the_short_crested_sea_rolls_as_the_spectrum_says() -> None:
     assert measured == pytest.approx(expect, rel=0.02)
 
 
-def test_a_sea_without_energy_or_beyond_a_float_is_refused() -> None:
+def test_a_calm_sea_is_no_moment_and_a_speed_beyond_a_float_is_refused() -> None:
     sea = rm.waves.jonswap(hs=4.0, tp=10.0)
     calm = rm.waves.Spectrum(sea.frequency, np.zeros(len(sea)))
     for call in (rm.waves.short_crested_sea, rm.waves.oblique_sea):
-        with pytest.raises(InvalidArgumentError, match=r"spectrum = Spectrum\(.*no energy"):
-            call(calm, SHIP, heading=150.0, speed=5.0)
+        assert call(calm, SHIP, heading=150.0, speed=5.0).m0 == 0.0  # as at rest (review 25)
     with pytest.raises(InvalidArgumentError, match="speed = 1e"):
         rm.waves.short_crested_sea(sea, SHIP, heading=150.0, speed=1e300)
+
+
+def test_the_resonance_met_beyond_the_grid_warns_as_in_a_long_crested_sea() -> None:
+    """Stern-quartering at 3 m/s: short waves past the grid's 6·ωp meet ωn (review 25's check,
+    summed over directions). The wave-slope moment spectrum falls only as 1/ω, and directions
+    near the beam meet ωn at ω ≈ g/(U·cos(β + θ)), however far: a wider grid holds less of it
+    beyond (5.4 % of the density met at 6·ωp, less at 12·ωp), never none."""
+    import re
+
+    wp = 2 * math.pi / 10.0
+    fractions = []
+    for top in (6.0, 12.0):
+        sea = rm.waves.jonswap(hs=4.0, tp=10.0, frequency=np.linspace(0.3 * wp, top * wp, 4000))
+        with pytest.warns(RangeWarning, match="short_crested_sea: the ship's resonance") as got:
+            rm.waves.short_crested_sea(sea, SHIP, heading=45.0, speed=3.0, directions=64)
+        message = next(str(w.message) for w in got if "resonance" in str(w.message))
+        fractions.append(float(re.search(r"tail holds ([0-9.e-]+)", message).group(1)))
+    assert fractions[1] < fractions[0]

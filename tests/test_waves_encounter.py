@@ -208,13 +208,24 @@ def test_the_guides_example() -> None:
     """docs/guide/waves.rst, "Oblique seas and forward speed": the roll rms at 6 m/s."""
     ship = rm.RollModel(rm.Damping(linear=0.05, quadratic=0.02), rm.Restoring(c1=0.4, c3=-0.3))
     sea = rm.waves.jonswap(hs=4.0, tp=10.0, gamma=3.3)
-    rms = [
-        rm.waves.linear_response(
-            ship, rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
-        ).roll_rms
-        for beta in (150.0, 90.0, 60.0, 30.0)
-    ]
+    with pytest.warns(RangeWarning, match=r"ωn = 0\.6325 rad/s") as caught:  # at 60° alone
+        rms = [
+            rm.waves.linear_response(
+                ship, rm.waves.oblique_sea(sea, ship, heading=beta, speed=6.0, effective_slope=0.8)
+            ).roll_rms
+            for beta in (150.0, 90.0, 60.0, 30.0)
+        ]
+    assert len(caught) == 1
     np.testing.assert_allclose(rms, [0.030, 0.219, 0.287, 0.076], atol=5e-4)
+    # and the guide's caveat: at 60° the resonance is met too by waves of 3.81 rad/s, past the
+    # default grid's 6·ωp = 3.77 rad/s (review 25)
+    wide = rm.waves.jonswap(
+        hs=4.0, tp=10.0, frequency=np.linspace(0.3, 10.0, 4000) * 2 * math.pi / 10
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RangeWarning)
+        met = rm.waves.oblique_sea(wide, ship, heading=60.0, speed=6.0, effective_slope=0.8)
+    assert rm.waves.linear_response(ship, met).roll_rms == pytest.approx(0.296, abs=5e-4)
     a = doppler(6.0, 60.0)
     wp = 2 * math.pi / 10.0
     assert wp - a * wp**2 == pytest.approx(0.508, abs=5e-4)
@@ -262,3 +273,122 @@ def test_the_equivalent_linear_ship_in_a_quartering_sea_met(speed: float, headin
     k = brentq(gap, ks[crossings[0]], ks[crossings[0] + 1], xtol=1e-14)
     assert el.stiffness == pytest.approx(k, rel=1e-4)
     assert el.damping == pytest.approx(damping(k), rel=1e-4)
+
+
+# -- review 25 ---------------------------------------------------------------------------------
+
+
+def test_an_empty_grid_is_refused_by_name() -> None:
+    """Was an IndexError (grid[-1] of an empty array)."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    with pytest.raises(InvalidArgumentError, match="frequency has 0 values"):
+        rm.waves.encountered(sea, 5.0, 150.0, frequency=[])
+
+
+@pytest.mark.parametrize("kwargs", [{"points": 10**9}, {"frequency": [0.1, math.nan]},
+                                    {"frequency": [0.5]}])  # fmt: skip
+def test_a_bad_grid_is_refused_in_beam_seas_too(kwargs: dict[str, object]) -> None:
+    """Beam seas (no shift) returned the spectrum before the grid or its size was checked."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    with pytest.raises(InvalidArgumentError, match=r"points|frequency"):
+        rm.waves.encountered(sea, 5.0, 90.0, **kwargs)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("speed", [1e-300, 1e-310, 1e-318, -1e-318])
+def test_a_speed_too_small_to_shift_is_no_shift(speed: float) -> None:
+    """A subnormal U·cos β/g made the fold g/(4U cos β) overflow, and every energy 0: 'no energy
+    of the spectrum is met on this grid' for a grid of the package's own."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    met = rm.waves.encountered(sea, speed, 30.0)
+    assert np.array_equal(met.frequency, sea.frequency)
+    assert met.m0 == pytest.approx(float(np.trapezoid(sea.density, sea.frequency)), rel=1e-15)
+
+
+def test_no_slope_across_the_ship_under_way_is_no_moment() -> None:
+    """A heading 1e-300° off following seas: S_F underflows to 0; at rest that was a zero
+    moment, under way a refusal naming a grid the caller never gave."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    for speed in (0.0, 5.0):
+        met = rm.waves.oblique_sea(sea, SHIP, heading=1e-300, speed=speed)
+        assert met.m0 == 0.0
+
+
+def test_a_roll_spectrum_is_not_a_sea() -> None:
+    """The ship's roll spectrum is in the frequency of encounter already: meeting it again was
+    accepted."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    roll = rm.waves.linear_response(SHIP, rm.waves.beam_sea(sea, SHIP)).spectrum
+    with pytest.raises(InvalidArgumentError, match="roll angle"):
+        rm.waves.encountered(roll, 5.0, 150.0)
+
+
+def test_a_heading_of_many_turns_is_its_remainder() -> None:
+    """cos(radians(β)) of β = 360·2⁴⁰ + 30° kept 4e-4 of error, of 1e300° no angle at all;
+    fmod(β, 360) is exact."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    turns = 360.0 * 2.0**40
+    one = rm.waves.encountered(sea, 8.0, 30.0)
+    many = rm.waves.encountered(sea, 8.0, turns + 30.0)
+    np.testing.assert_allclose(many.frequency, one.frequency, rtol=1e-13)
+    far = rm.waves.encounter_frequency(1.0, 8.0, 1e300)  # 1e300 = 0 (mod 360)
+    assert far == pytest.approx(abs(1.0 - 8.0 / G), rel=1e-15)
+    with pytest.raises(InvalidArgumentError, match="along the waves"):
+        rm.waves.oblique_sea(sea, SHIP, heading=1e300, speed=5.0)  # sin(1e300°) = 0 exactly
+
+
+def test_the_moment_check_does_not_see_a_grid_coarse_at_the_resonance() -> None:
+    """The guide's caveat (review 25): 200 equally spaced ωe in bow seas keep m0, m1, m2 within
+    1e-3, so no RangeWarning, yet the linear ship's roll rms is 7 % high (the resonance is met in
+    the steep low-frequency flank, 0.069 rad/s a cell); the default grid is within 5e-5."""
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    across = rm.waves.oblique_sea(sea, SHIP, heading=150.0)
+    a = doppler(8.0, 150.0)
+    top = float(np.max(np.abs(sea.frequency - a * sea.frequency**2)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RangeWarning)
+        coarse = rm.waves.encountered(across, 8.0, 150.0, frequency=np.linspace(0.0, top, 200))
+    reference = math.sqrt(wave_frequency_roll_variance(sea, 8.0, 150.0))
+    off = rm.waves.linear_response(SHIP, coarse).roll_rms / reference - 1
+    assert 0.05 < off < 0.10
+
+
+def test_the_default_grid_of_a_large_spectrum_keeps_to_the_limit(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Twice the spectrum's points was taken past MAX_ENCOUNTER_POINTS (a spectrum of 6e6
+    points met on 1.8e7, 1.9 GB): the limit, here lowered to 10 000, holds unless the
+    spectrum's own grid is larger."""
+    from rollmotion.waves import encounter
+
+    monkeypatch.setattr(encounter, "MAX_ENCOUNTER_POINTS", 10_000)
+    w = np.linspace(0.1, 4.0, 6000)
+    sea = rm.waves.Spectrum(w, np.exp(-(((w - 0.7) / 0.2) ** 2)))
+    met = rm.waves.encountered(sea, 8.0, 30.0)
+    assert len(met.frequency) <= 10_000 + 2  # and e* and 0
+    assert met.m0 == pytest.approx(float(np.trapezoid(sea.density, w)), rel=1e-12)
+    w = np.linspace(0.1, 4.0, 12_001)  # larger than the limit: its own grid, not split
+    sea = rm.waves.Spectrum(w, np.exp(-(((w - 0.7) / 0.2) ** 2)))
+    assert len(rm.waves.encountered(sea, 8.0, 30.0).frequency) <= 12_001 + 2
+
+
+def test_a_resonance_met_by_waves_beyond_the_grid_warns() -> None:
+    """From abaft the beam ωn is met also by short waves (ω2, ω3 about 1/a): at 45° and 3 m/s in a
+    Tp 10 s sea ω2 = 3.87 rad/s, just past the default grid's 3.77, and σx was 15 % low with no
+    warning (review 25). The grid to 10·ωp reaches them: no warning, and σx within 1e-3 of the
+    grid to 20·ωp; bow seas never meet ωn beyond the grid."""
+    wp = 2 * math.pi / 10.0
+    sea = rm.waves.jonswap(hs=4.0, tp=10.0)
+    with pytest.warns(RangeWarning, match=r"ωn = 0\.6325 rad/s\) is met by waves from 3\.7"):
+        short = rm.waves.oblique_sea(sea, SHIP, heading=45.0, speed=3.0)
+    rms = {}
+    for top in (10, 20):
+        wide = rm.waves.jonswap(hs=4.0, tp=10.0, frequency=np.linspace(0.3, top, 400 * top) * wp)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RangeWarning)
+            met = rm.waves.oblique_sea(wide, SHIP, heading=45.0, speed=3.0)
+        rms[top] = rm.waves.linear_response(SHIP, met).roll_rms
+    assert rms[10] == pytest.approx(rms[20], rel=1e-3)
+    assert rm.waves.linear_response(SHIP, short).roll_rms / rms[20] < 0.9
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RangeWarning)
+        rm.waves.oblique_sea(sea, SHIP, heading=150.0, speed=8.0)

@@ -32,6 +32,8 @@ from .encounter import (
     met_density,
     met_grid,
     met_moments,
+    resonance_tail,
+    warn_resonance_tail,
 )
 from .excitation import GRAVITY, Excitation, beam_sea
 from .spectra import Spectrum
@@ -159,7 +161,9 @@ def short_crested_sea(
     -----
     RangeWarning
         When the grid's m0, m1 or m2 differs from the exact ∫|ωe|ⁿ·S dω of the sea met (the
-        sum over directions) by more than ``MOMENT_TOLERANCE`` (1e-3) relative.
+        sum over directions) by more than ``MOMENT_TOLERANCE`` (1e-3) relative, or, as
+        :func:`oblique_sea`, where the ship's resonance is met by short waves beyond the
+        spectrum's grid (their roll is left out).
 
     Raises
     ------
@@ -183,8 +187,6 @@ def short_crested_sea(
     theta, weight = cos_power_spreading(spreading, directions)
     across = beam_sea(spectrum, model, effective_slope=r, gravity=g)
     w, s_f = across.frequency, across.density
-    if not np.any(s_f > 0):
-        raise InvalidArgumentError(f"spectrum = {spectrum!r}: has no energy to meet")
     with np.errstate(over="ignore"):
         reach = 4.0 * (u / g * w[-1]) ** 2  # 4·|a|·ωe at the grid's end, as encountered asks
     if not math.isfinite(reach):
@@ -211,13 +213,19 @@ def short_crested_sea(
         density = np.zeros(len(grid))
         for a, c in parts:
             density += c * met_density(w, s_f, a, grid)
+    beyond = within = 0.0
+    far = math.inf
     for a, c in parts:
         exact += c * np.array(met_moments(w, s_f, a))
+        # the waves beyond the grid that meet the resonance, as oblique_sea warns of them
+        out, inside, shortest = resonance_tail(spectrum, across, model, a)
+        beyond, within, far = beyond + c * out, within + c * inside, min(far, shortest)
+    warn_resonance_tail("short_crested_sea", spectrum, model, (beyond, within, far), g, 3)
     parameters = {**across.parameters, "heading": beta, "speed": u,
                   "spreading": float(spreading), "directions": len(theta)}  # fmt: skip
     met = Excitation(grid, density, wave=spectrum, parameters=parameters)
     on_grid = np.array([met.moment(0), met.moment(1), met.moment(2)])
-    worst = float(np.max(np.abs(on_grid - exact) / exact))
+    worst = float(np.max(np.abs(on_grid - exact) / exact)) if exact[0] > 0 else 0.0
     if worst > MOMENT_TOLERANCE:
         warnings.warn(
             f"short_crested_sea: the grid of ωe ({len(grid)} points) gives m0, m1, m2 "

@@ -34,7 +34,7 @@ from .._validation import (
     shown,
 )
 from ..errors import InvalidArgumentError, RangeWarning
-from .excitation import GRAVITY, Excitation, beam_sea
+from .excitation import GRAVITY, Excitation, beam_sea, restoring_stiffness
 from .spectra import Spectrum
 
 __all__ = ["ENCOUNTER_POINTS", "encounter_frequency", "encountered", "oblique_sea"]
@@ -102,7 +102,7 @@ def encounter_frequency(
             f"wave_frequency {w.shape}, speed {u.shape}, heading {beta.shape}: shapes that do "
             "not broadcast together"
         ) from None
-    along = u * np.cos(np.radians(beta))
+    along = u * np.cos(np.radians(np.fmod(beta, 360.0)))  # fmod is exact; radians() is not
     with np.errstate(over="ignore", invalid="ignore"):
         we = np.asarray(w - w * w * along / g)
         bad = ~np.isfinite(we)
@@ -122,8 +122,12 @@ def encounter_frequency(
 #: The least number of wave frequencies whose frequencies of encounter make the grid of
 #: :func:`encountered` when none is given (and at least twice the spectrum's own).
 ENCOUNTER_POINTS = 4000
-#: The most wave frequencies the default grid of :func:`encountered` takes (80 MB of arrays).
+#: The most wave frequencies the default grid of :func:`encountered` takes, unless the
+#: spectrum's own grid has more (80 MB an array; about 1 GB at the peak, measured).
 MAX_ENCOUNTER_POINTS = 10_000_000
+#: The part of the density met over the ship's resonance (weighted by |H|²) that may come from
+#: waves beyond the wave spectrum's grid (its closed-form tail) before :func:`oblique_sea` warns.
+RESONANCE_TAIL_TOLERANCE = 1e-2
 #: The relative difference of m1 or m2 (the grid's against their exact values) above which
 #: :func:`encountered` warns that its grid does not resolve the spectrum it met.
 MOMENT_TOLERANCE = 1e-3
@@ -133,6 +137,7 @@ def exact_cos_sin(heading: float) -> tuple[float, float]:
     """(cos β, sin β) of β in degrees, exact at multiples of 90° (cos 90° is 6e-17 in radians,
     which would turn beam seas under way into a transformation of the spectrum).
     """
+    heading = math.fmod(heading, 360.0)  # exact: radians() of 1e17° would keep no angle
     quarter, rest = divmod(heading, 90.0)
     if rest == 0.0:
         return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[int(quarter) % 4]
@@ -213,7 +218,8 @@ def _default_grid(w: FloatArray, branches: _Branches, points: int) -> FloatArray
     spectrum is, at dωe = |1 − 2aω|·dω.
     """
     inner = branches.turning_points(w)
-    split = max(1, -(-points // (len(w) - 1)))
+    # never past MAX_ENCOUNTER_POINTS by splitting: twice a spectrum of 6e6 points was 1.8e7
+    split = max(1, min(-(-points // (len(w) - 1)), MAX_ENCOUNTER_POINTS // (len(w) - 1)))
     fine = np.interp(np.arange((len(w) - 1) * split + 1) / split, np.arange(len(w)), w)
     images = np.abs(_signed(np.concatenate((fine, inner)), branches.a))
     return distinct(images)
@@ -306,7 +312,8 @@ def encountered(
         and 0 where they are met, so that the grid is fine where the energy is.
     points : int, optional
         Wave frequencies of the default grid: twice the spectrum's, and at least
-        ``ENCOUNTER_POINTS`` (4000). Not with ``frequency``.
+        :data:`ENCOUNTER_POINTS`; at most :data:`MAX_ENCOUNTER_POINTS` (about 1 GB at the
+        peak), or the spectrum's own where it has more. Not with ``frequency``.
     gravity : float
         g (m/s²).
 
@@ -314,20 +321,25 @@ def encountered(
     -------
     Spectrum or Excitation
         Of the same type, quantity and unit, on the grid of ωe, with ``speed`` (m/s) and
-        ``heading`` (deg) among its parameters. With U·cos β = 0 (at rest, or beam seas) it
-        is the spectrum itself, on its own grid.
+        ``heading`` (deg) among its parameters. With U·cos β = 0 (at rest, or beam seas; or a
+        shift U·cos β·ω²/g below rounding against ω) it is the spectrum itself, on its own
+        grid; a spectrum of no energy is met as none.
 
     Warns
     -----
     RangeWarning
         When the grid's variance, m1 or m2 differs from the exact ∫|ωe|ⁿ·S dω of the
-        spectrum (n = 0, 1, 2) by more than ``MOMENT_TOLERANCE`` (1e-3) relative: a grid that
-        misses part of the spectrum met, or is too coarse for it (give more ``points``).
+        spectrum (n = 0, 1, 2) by more than :data:`MOMENT_TOLERANCE` relative: a grid that
+        misses part of the spectrum met, or is too coarse for it (give more ``points``). A
+        grid coarse only where a ship's resonance is met is not seen by these moments (200
+        equally spaced ωe in bow seas put a linear ship's roll rms 7 % off, unwarned): the
+        default grid resolves the wave grid's own spacing everywhere.
 
     Raises
     ------
     InvalidArgumentError
-        Not a Spectrum, one already met under way (``speed`` among its parameters), a speed,
+        Not a Spectrum, a spectrum of the roll (the ship's response, quantity "roll ...", not an
+        :class:`Excitation`), one already met under way (``speed`` among its parameters), a speed,
         heading or g that is not finite (g <= 0), both ``frequency`` and ``points``, or a grid
         that :class:`Spectrum` refuses, or one on which no energy is met.
 
@@ -339,36 +351,20 @@ def encountered(
     >>> round(met.peak_frequency / sea.peak_frequency, 2)   # met sooner in bow seas
     1.28
     """
-    if not isinstance(spectrum, Spectrum):
-        raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
-    if _met_under_way(spectrum.parameters):
-        raise InvalidArgumentError(
-            f"spectrum = {spectrum!r}: already met under way (speed = "
-            f"{spectrum.parameters['speed']} m/s): give the spectrum in the wave frequency"
-        )
+    _check_spectrum(spectrum)
     u, beta, g, a = doppler(speed, heading, gravity)
-    if not np.any(spectrum.density > 0):
-        raise InvalidArgumentError(f"spectrum = {spectrum!r}: has no energy to meet")
     if frequency is not None and points is not None:
         raise InvalidArgumentError("frequency and points: give the grid or its size, not both")
     parameters = {**spectrum.parameters, "speed": u, "heading": beta}
-    if a == 0.0 and frequency is None:
-        return dataclasses.replace(spectrum, parameters=parameters, tail=None)
     w, s = spectrum.frequency, spectrum.density
+    count, grid = _grid_arguments(frequency, points, len(w))
+    # a·ω² below rounding against ω over the whole grid is no shift (a subnormal a would
+    # also make the fold 1/(4a) overflow)
+    if abs(a) * w[-1] < 1e-17:
+        return dataclasses.replace(spectrum, parameters=parameters, tail=None)
     branches = _Branches(a)
-    if frequency is None:
-        count = max(2 * len(w), ENCOUNTER_POINTS)
-        if points is not None:
-            count = positive_int("points", points)
-            if not 2 <= count <= MAX_ENCOUNTER_POINTS:
-                raise InvalidArgumentError(
-                    f"points = {count}: must be in [2, {MAX_ENCOUNTER_POINTS}]"
-                )
+    if grid is None:
         grid = _default_grid(w, branches, count)
-    else:
-        grid = float_array("frequency", frequency)
-        if grid.size and grid[0] < 0:
-            raise InvalidArgumentError(f"frequency[0] = {shown(grid[0])}: must be >= 0 (rad/s)")
     with np.errstate(over="ignore"):
         finite = bool(np.all(np.isfinite(grid))) and math.isfinite(4.0 * abs(a) * grid[-1])
     if grid.size and not finite:
@@ -386,6 +382,42 @@ def encountered(
                               parameters=parameters, tail=None)  # fmt: skip
     _check_moments(met, w, s, branches)
     return met
+
+
+def _check_spectrum(spectrum: Any) -> None:
+    """Refuses what is not a spectrum in the wave frequency (see :func:`encountered`)."""
+    if not isinstance(spectrum, Spectrum):
+        raise InvalidArgumentError(f"spectrum = {spectrum!r}: must be a rollmotion.waves.Spectrum")
+    if spectrum.quantity.startswith("roll") and not isinstance(spectrum, Excitation):
+        raise InvalidArgumentError(
+            f"spectrum = {spectrum!r}: a spectrum of the {spectrum.quantity}, the ship's "
+            "response, is met in the frequency of encounter already: give the waves' S(ω) or a "
+            "roll moment (rm.waves.excitation) in the wave frequency"
+        )
+    if _met_under_way(spectrum.parameters):
+        raise InvalidArgumentError(
+            f"spectrum = {spectrum!r}: already met under way (speed = "
+            f"{spectrum.parameters['speed']} m/s): give the spectrum in the wave frequency"
+        )
+
+
+def _grid_arguments(frequency: Any, points: Any, size: int) -> tuple[int, FloatArray | None]:
+    """(wave frequencies of the default grid, the grid given or None), checked: before the
+    case of no shift returns, so that a bad grid or size is always refused.
+    """
+    count = max(2 * size, ENCOUNTER_POINTS)
+    if points is not None:
+        count = positive_int("points", points)
+        if not 2 <= count <= MAX_ENCOUNTER_POINTS:
+            raise InvalidArgumentError(f"points = {count}: must be in [2, {MAX_ENCOUNTER_POINTS}]")
+    grid = None
+    if frequency is not None:
+        grid = float_array("frequency", frequency)
+        if grid.size < 2:
+            raise InvalidArgumentError(f"frequency has {grid.size} values: needs at least 2")
+        if grid[0] < 0:
+            raise InvalidArgumentError(f"frequency[0] = {shown(grid[0])}: must be >= 0 (rad/s)")
+    return count, grid
 
 
 def _met_under_way(parameters: dict[str, float | str | bool]) -> bool:
@@ -413,6 +445,8 @@ def _density(w: FloatArray, s: FloatArray, branches: _Branches, grid: FloatArray
 
 def _check_moments(met: Spectrum, w: FloatArray, s: FloatArray, branches: _Branches) -> None:
     exact = (float(np.trapezoid(s, w)), *_exact_moments(w, s, branches))
+    if exact[0] == 0.0:
+        return  # no energy to meet (a calm sea, or no slope across the ship): zero, as at rest
     if met.m0 == 0.0:
         raise InvalidArgumentError(
             f"frequency = {shown(met.frequency)}: no energy of the spectrum is met on this grid"
@@ -491,7 +525,14 @@ def oblique_sea(
     Warns
     -----
     RangeWarning
-        From :func:`encountered`, for a grid too coarse for the spectrum met.
+        From :func:`encountered`, for a grid too coarse for the spectrum met; and where the
+        ship's resonance (√k0) is met also by short waves beyond the spectrum's grid (from
+        abaft the beam, ω2 < 1/a < ω3) whose closed-form tail holds more than
+        :data:`RESONANCE_TAIL_TOLERANCE` of |H|²·S_e over the resonance: that roll is left out
+        (at 60° and 6 m/s in a Tp 10 s JONSWAP, waves of 3.81 rad/s past the default 3.77:
+        σx 0.287 rad, 0.296 with the grid to 10·ωp). In 384 cases (4 ships, Tp 6 to 16 s, U −5
+        to 15 m/s, β 10° to 390°) it warned on the 68 whose σx moved by more than 0.5 % with
+        the grid to 40·ωp (2 % to 94 %), on none of the others, and missed 2 of 0.6 %.
 
     Raises
     ------
@@ -519,13 +560,98 @@ def oblique_sea(
     if r <= 0:
         raise InvalidArgumentError(f"effective_slope = {shown(r)}: must be > 0")
     across = beam_sea(spectrum, model, effective_slope=r * sin_beta, gravity=g)
-    if not np.any(across.density > 0):
-        raise InvalidArgumentError(f"spectrum = {spectrum!r}: has no energy to meet")
     across = dataclasses.replace(across, parameters={**across.parameters, "effective_slope": r})
     met = encountered(across, speed, beta, points=points, gravity=g)
     if not isinstance(met, Excitation):  # pragma: no cover - replace keeps the class
         raise TypeError(type(met))
+    _check_resonance_on_grid(spectrum, across, model, met.parameters["speed"], beta, g)
     return met
+
+
+def _check_resonance_on_grid(
+    spectrum: Spectrum, across: Excitation, model: Any, speed: Any, beta: float, g: float
+) -> None:
+    """Warns where the ship's resonance is met by waves beyond the spectrum's grid whose
+    closed-form tail holds more than RESONANCE_TAIL_TOLERANCE of Σ|H(e)|²·S_e(e) over the
+    resonance (see :func:`resonance_tail`).
+
+    From abaft the beam ωn is met also by short waves, ω2 in (1/(2a), 1/a) and ω3 > 1/a,
+    which the grid (6·ωp by default) may not reach: at 3 m/s and 45° in a Tp 10 s sea ω2 =
+    3.87 rad/s lies just past 3.77, and the roll rms of the grid is 15 % below that of a grid
+    to 10·ωp, unwarned.
+    """
+    a = float(speed) * exact_cos_sin(beta)[0] / g
+    beyond, within, far = resonance_tail(spectrum, across, model, a)
+    warn_resonance_tail("oblique_sea", spectrum, model, (beyond, within, far), g)
+
+
+def resonance_tail(
+    spectrum: Spectrum, across: Excitation, model: Any, a: float
+) -> tuple[float, float, float]:
+    """(beyond, within, far): Σ|H(e)|²·S_e(e) over the resonance e = ωn·(1 + ζ·t), |t| <= 6
+    (ωn = √k0, ζ = d1/(2ωn), at least 0.02) of the waves met beyond the spectrum's grid (its
+    closed-form tail) and within it, for the moment spectrum ``across`` met with a = U·cos β/g,
+    and the shortest wave frequency beyond the grid met there (inf where none).
+    """
+    if a <= 0.0 or spectrum.tail is None or abs(a) * spectrum.frequency[-1] < 1e-17:
+        return 0.0, 0.0, math.inf
+    wn = math.sqrt(restoring_stiffness(model))
+    d1 = getattr(getattr(model, "damping", None), "linear", 0.0)
+    zeta = max(float(d1) / (2.0 * wn), 0.02) if math.isfinite(float(d1)) else 0.02
+    e = wn * (1.0 + zeta * np.linspace(-6.0, 6.0, 49))
+    e = e[e > 0]
+    w, s_f = across.frequency, across.density
+    c, b = spectrum.tail
+    # S_F/S = (k0·r·|sin β|·ω²/g)²: the grid's last ratio times (ω/ω_c)⁴
+    ratio = float(s_f[-1] / spectrum.density[-1]) if spectrum.density[-1] > 0 else 0.0
+    weight = 1.0 / ((wn * wn - e * e) ** 2 + (2.0 * zeta * wn * e) ** 2)
+    within = beyond = 0.0
+    far = math.inf  # the shortest of the waves beyond the grid met there, for the message
+    with np.errstate(all="ignore"):  # non-finite parts (hostile grids) tell nothing: dropped
+        for i, omega in enumerate(_Branches(a).frequencies(e)):
+            jacobian = np.abs(1.0 - 2.0 * a * omega)
+            valid = np.isfinite(omega) & (jacobian > 0)
+            if i < 2:
+                valid &= e < 0.25 / a  # ω1 = ω2 = ω* at and above the fold: not met
+            out = valid & (omega > w[-1])
+            tail = ratio * (omega / w[-1]) ** 4 * c * omega**-5.0 * np.exp(-b * omega**-4.0)
+            part = np.where(out, weight * tail / jacobian, 0.0)
+            beyond += float(np.sum(np.where(np.isfinite(part), part, 0.0)))
+            inside = valid & (omega >= w[0]) & (omega <= w[-1])
+            within += float(
+                np.sum(np.where(inside, weight * np.interp(omega, w, s_f) / jacobian, 0.0))
+            )
+            if np.any(out & (part > 0)):
+                far = min(far, float(np.min(omega[out & (part > 0)])))
+    return beyond, within, far
+
+
+def warn_resonance_tail(
+    who: str,
+    spectrum: Spectrum,
+    model: Any,
+    tail: tuple[float, float, float],
+    g: float,
+    stacklevel: int = 4,
+) -> None:
+    """The RangeWarning of :func:`resonance_tail`'s (beyond, within, far), if beyond is more
+    than RESONANCE_TAIL_TOLERANCE of within.
+    """
+    beyond, within, far = tail
+    if not beyond > RESONANCE_TAIL_TOLERANCE * within:
+        return
+    wn = math.sqrt(restoring_stiffness(model))
+    length = 2.0 * math.pi * g / far**2
+    warnings.warn(
+        f"{who}: the ship's resonance (ωn = {wn:.4g} rad/s) is met by waves from "
+        f"{far:.4g} rad/s ({length:.3g} m long), beyond the spectrum's grid (to "
+        f"{spectrum.frequency[-1]:.4g} rad/s), whose tail holds {beyond / (beyond + within):.2g} "
+        "of the density met there: that roll is left out. Extend the grid (jonswap(..., "
+        "frequency=...)) to count it; the slope model gives such short waves their full "
+        "slope k·ζ·|sin β|, more than a ship of their length's beam feels",
+        RangeWarning,
+        stacklevel=stacklevel,
+    )
 
 
 # -- for the seas of many directions (directional.py), one direction at a time ---------------
