@@ -385,8 +385,52 @@ def test_decay_analysis_figure(tmp_path):
     assert bottom.get_xlabel() == "amplitude of the cycle (deg)"
     assert bottom.get_ylabel() == "damping ratio zeta (-)"
     line = bottom.lines[1].get_xdata()
-    assert line.min() == pytest.approx(result.cycle_amplitudes.min())
-    assert line.max() == pytest.approx(result.cycle_amplitudes.max())
+    assert line.min() == pytest.approx(math.degrees(result.cycle_amplitudes.min()), rel=1e-12)
+    assert line.max() == pytest.approx(math.degrees(result.cycle_amplitudes.max()), rel=1e-12)
+
+
+def test_decay_analysis_figure_draws_degrees_when_labelled_deg():
+    """Review 25: units="deg" only relabelled the axes; the record, the peaks, the envelopes
+    and the cycle amplitudes stayed in rad (a 0.2 rad decay drawn as 0.2 "deg")."""
+    pytest.importorskip("matplotlib")
+    from rollmotion.plotting import decay_analysis
+
+    t = np.arange(0.0, 40.0, 0.01)
+    x = linear_decay(0.04, 1.5, 0.2, t)
+    result = rm.decay.analyze(t, x)
+    figure = decay_analysis(result, t, x, units="deg")
+    top, bottom = figure.axes
+    record, peaks, envelope = top.lines[0], top.lines[1], top.lines[2]
+    # independent: np.degrees of the rad values, to 1e-12 (the scale is one multiplication)
+    np.testing.assert_allclose(record.get_ydata(), np.degrees(x), rtol=1e-12, atol=0)
+    np.testing.assert_allclose(peaks.get_ydata(), np.degrees(result.peak_values), rtol=1e-12)
+    after = t[t >= result.t_start]
+    expected = np.degrees(result.offset + result.envelope(after))
+    np.testing.assert_allclose(envelope.get_ydata(), expected, rtol=1e-12)
+    expected = np.degrees(result.cycle_amplitudes)
+    np.testing.assert_allclose(bottom.lines[0].get_xdata(), expected, rtol=1e-12)
+    assert abs(top.get_ylim()[1]) > 10.0  # 0.2 rad = 11.5 deg
+    rad = decay_analysis(result, t, x)  # the default draws rad, unchanged
+    np.testing.assert_array_equal(rad.axes[0].lines[0].get_ydata(), x)
+    assert rad.axes[0].get_ylabel() == "roll angle (rad)"
+
+
+def test_decay_analysis_figure_refuses_a_record_in_degrees():
+    pytest.importorskip("matplotlib")
+    from rollmotion.plotting import decay_analysis
+
+    t = np.arange(0.0, 40.0, 0.01)
+    x = linear_decay(0.04, 1.5, 0.2, t)
+    result = rm.decay.analyze(t, x)
+    with pytest.raises(rm.InvalidArgumentError, match=r"^x: the record is .* in rad"):
+        decay_analysis(result, t, np.degrees(x), units="deg")
+    with pytest.warns(rm.RangeWarning):
+        in_degrees = rm.decay.analyze(t, np.degrees(x))
+    beyond = r"^analysis: amplitudes up to 1\d\.\d+ are beyond π/2 rad"
+    with pytest.raises(rm.InvalidArgumentError, match=beyond):
+        decay_analysis(in_degrees, t, np.degrees(x), units="deg")
+    with pytest.raises(rm.InvalidArgumentError, match=r"^units = 'degrees'"):
+        decay_analysis(result, t, x, units="degrees")  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("scale", [1e-250, 1e-12, 1e12, 1e300])

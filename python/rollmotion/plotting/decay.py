@@ -28,7 +28,7 @@ def decay_analysis(
     x: ArrayLike,
     path: str | os.PathLike[str] | None = None,
     *,
-    units: str = "rad",
+    units: Literal["rad", "deg"] = "rad",
 ) -> Figure:
     """The record with its refined peaks, the envelope through them and the paper's Eq. (25)
     envelope, above the cycles' damping ratio against amplitude.
@@ -36,13 +36,13 @@ def decay_analysis(
     Parameters
     ----------
     analysis : DecayAnalysis
-        What :func:`rollmotion.decay.analyze` found in the record.
+        What :func:`rollmotion.decay.analyze` found in the record (angles in rad).
     t, x : array_like
-        The record: times (s) and roll angles, in the unit ``units``.
+        The record the analysis was made of: times (s) and roll angles (rad).
     path : path-like, optional
         Where to write the figure (PNG, PDF or SVG by its suffix).
-    units : str
-        The unit of the record's angles, for the axis labels (default "rad").
+    units : "rad" or "deg"
+        The unit the angles are drawn in (the analysis and the record are in rad).
 
     Returns
     -------
@@ -50,29 +50,41 @@ def decay_analysis(
 
     Raises
     ------
+    InvalidArgumentError
+        An unknown unit; a record ``x`` whose values at the analysis' peak times are not its
+        peaks (another record, or one in degrees); an analysis of amplitudes beyond π/2 rad
+        (of a record in degrees).
     MissingDependencyError
         matplotlib is not installed.
     """
     import numpy as np
 
-    plt = pyplot()
-    figure, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), constrained_layout=True)
+    from ..errors import InvalidArgumentError
+
+    if units not in ("rad", "deg"):
+        raise InvalidArgumentError(f"units = {units!r}: must be 'rad' or 'deg'")
     t = np.asarray(t, dtype=np.float64)
     x = np.asarray(x, dtype=np.float64)
-    top.plot(t, x, lw=0.8, color="0.3", label="record")
-    top.plot(analysis.peak_times, analysis.peak_values, "o", ms=3, color="C3", label="peaks")
+    _check_record(analysis, t, x)
+    # the analysis is in rad: drawing it in degrees scales every angle, not only the labels
+    scale = math.degrees(1.0) if units == "deg" else 1.0
+    plt = pyplot()
+    figure, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), constrained_layout=True)
+    top.plot(t, scale * x, lw=0.8, color="0.3", label="record")
+    top.plot(analysis.peak_times, scale * analysis.peak_values, "o", ms=3, color="C3",
+             label="peaks")  # fmt: skip
     after = t[t >= analysis.t_start]
     for sign in (1.0, -1.0):
-        top.plot(after, analysis.offset + sign * analysis.envelope(after), color="C0", lw=1.2,
-                 label="envelope through the peaks" if sign > 0 else None)  # fmt: skip
-        top.plot(after, analysis.offset + sign * analysis.paper_envelope(after), "--",
+        top.plot(after, scale * (analysis.offset + sign * analysis.envelope(after)), color="C0",
+                 lw=1.2, label="envelope through the peaks" if sign > 0 else None)  # fmt: skip
+        top.plot(after, scale * (analysis.offset + sign * analysis.paper_envelope(after)), "--",
                  color="C1", lw=1.2, label="Eq. (25) envelope" if sign > 0 else None)  # fmt: skip
     top.axvline(analysis.t_start, color="0.6", lw=0.8, ls=":")
     title = (f"T_d = {analysis.damped_period:.4g} s, T_n = {analysis.natural_period:.4g} s, "
              f"zeta = {analysis.damping_ratio:.4g}")  # fmt: skip
     top.set(xlabel="time t (s)", ylabel=f"roll angle ({units})", title=title)
     top.legend(loc="upper right", fontsize=8)
-    _zeta_panel(bottom, analysis, units, 1.0)
+    _zeta_panel(bottom, analysis, units, scale)
     if path is not None:
         save_figure(figure, path)
     return cast("Figure", figure)  # pyplot is imported lazily, as Any
@@ -135,6 +147,35 @@ def decay_fit(
     if path is not None:
         save_figure(figure, path)
     return cast("Figure", figure)  # pyplot is imported lazily, as Any
+
+
+def _check_record(analysis: DecayAnalysis, t: Any, x: Any) -> None:
+    """Refuses a record that is not the analysed one in rad: at the peak times the record is
+    within a quarter of the largest amplitude of the peaks (refined peaks lie between samples;
+    a record in degrees beside an analysis in rad is 57 times off), and no amplitude is beyond
+    π/2 rad (an analysis of a record in degrees, which ``analyze`` warned about).
+    """
+    import numpy as np
+
+    from ..errors import InvalidArgumentError
+
+    peaks = np.asarray(analysis.peak_values, dtype=np.float64)
+    largest = float(np.max(np.abs(peaks - analysis.offset))) if peaks.size else 0.0
+    if largest > 0.5 * math.pi:
+        raise InvalidArgumentError(
+            f"analysis: amplitudes up to {largest:.4g} are beyond π/2 rad, so the record was "
+            "in degrees; analyse np.radians(x) and draw it with units='deg'"
+        )
+    if x.shape != t.shape or not peaks.size:
+        return  # the length and the time checks are matplotlib's and analyze's
+    drawn = np.interp(analysis.peak_times, t, x)
+    worst = int(np.argmax(np.abs(drawn - peaks)))
+    if abs(drawn[worst] - peaks[worst]) > 0.25 * largest:
+        raise InvalidArgumentError(
+            f"x: the record is {drawn[worst]:.4g} at t = {analysis.peak_times[worst]:.4g} s "
+            f"where the analysis has a peak of {peaks[worst]:.4g} rad; give the record the "
+            "analysis was made of, in rad (units='deg' draws it in degrees)"
+        )
 
 
 def _measured_range(analysis: DecayAnalysis, n: int) -> Any:
