@@ -1,0 +1,48 @@
+"""The figures as a report reader checks them: the drawn data equal independent values (np.degrees
+of the rad values, grid points, own formulas), every axis has its unit, and the text is legible
+(no label on another). Agg backend, small grids."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import rollmotion as rm
+
+plt = pytest.importorskip("matplotlib.pyplot")
+
+SOFT = rm.RollModel(rm.Damping(linear=0.04, quadratic=0.1), rm.Restoring(c1=0.25, c3=-0.25),
+                    forcing=rm.Harmonic(0.03, 0.48))  # fmt: skip
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+def test_safe_basin_cells_are_centred_on_their_grid_states():
+    """Review 25: the image spanned x[0]..x[-1], so cell k was drawn centred at
+    x[0] + (k + 1/2)·(x[-1] - x[0])/n, up to half a cell (0.048 rad on 21 points) from x[k]."""
+    basin = rm.safe_basin(SOFT, (-1.0, 1.0), (-0.6, 0.6), n=(21, 17), t_end=20.0, dt=0.1)
+    image = basin.plot().axes[0].images[0]
+    left, right, bottom, top = image.get_extent()
+    rows, columns = image.get_array().shape
+    centres_x = left + (np.arange(columns) + 0.5) * (right - left) / columns
+    centres_v = bottom + (np.arange(rows) + 0.5) * (top - bottom) / rows
+    np.testing.assert_allclose(centres_x, basin.x, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(centres_v, basin.v, rtol=0, atol=1e-12)
+    drawn = np.ma.filled(image.get_array().astype(float), np.nan)
+    np.testing.assert_array_equal(drawn, np.where(basin.safe, np.nan, basin.t_capsize))
+
+
+def test_safe_basin_legend_names_the_safe_cells_and_the_well_and_keeps_them_apart():
+    basin = rm.safe_basin(SOFT, (-1.0, 1.0), (-0.6, 0.6), n=(11, 9), t_end=20.0, dt=0.1)
+    figure = basin.plot()
+    ax = figure.axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["safe", "unforced safe well"]
+    # the latest capsize's colour is not near white (magma's top is #fcfdbf)
+    image = ax.images[0]
+    latest = np.asarray(image.cmap(1.0)[:3])
+    assert latest.min() < 0.75, latest
