@@ -46,3 +46,38 @@ def test_safe_basin_legend_names_the_safe_cells_and_the_well_and_keeps_them_apar
     image = ax.images[0]
     latest = np.asarray(image.cmap(1.0)[:3])
     assert latest.min() < 0.75, latest
+
+
+HARDENING = rm.RollModel(rm.Damping(linear=0.05), rm.Restoring(c1=1.0, c3=0.5),
+                         forcing=rm.Harmonic(0.1, 1.0))  # fmt: skip
+
+
+def _overlaps(figure, artists):
+    """Pairs of artists whose drawn boxes intersect (pixels of the rendered figure)."""
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    boxes = [a.get_window_extent(renderer) for a in artists]
+    return [(i, j) for i in range(len(boxes)) for j in range(i + 1, len(boxes))
+            if boxes[i].overlaps(boxes[j])]  # fmt: skip
+
+
+def test_response_fold_labels_do_not_overlap_and_the_legend_names_each_jump():
+    """Review 25: a hardening curve's jump-up (left fold) was labelled right of its arrow and
+    its jump-down (right fold) left of its arrow, so the two labels were drawn on each other
+    (W = 1.134 and 1.353 rad/s here); the legend, inside the axes, covered the unstable branch."""
+    curve = rm.frequency_response(HARDENING, (0.5, 2.0), harmonics=7)
+    assert sorted(f.kind for f in curve.folds) == ["jump-down", "jump-up"]
+    figure = curve.plot()
+    ax = figure.axes[0]
+    texts = [t for t in ax.texts if t.get_text().strip()]
+    assert _overlaps(figure, texts) == []
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    for fold in curve.folds:
+        assert f"fold, {fold.kind} at W = {fold.frequency:.4g} rad/s" in labels
+    # the legend lies outside the axes, so it covers no curve
+    legend = ax.get_legend().get_window_extent(figure.canvas.get_renderer())
+    assert legend.y1 < ax.get_window_extent().y0
+    # the right-hand axis is the left one in degrees (independent: np.degrees)
+    right = next(c for c in ax.child_axes if c.get_ylabel())
+    assert right.get_ylabel() == "max |x| (deg)"
+    np.testing.assert_allclose(right.get_ylim(), np.degrees(ax.get_ylim()), rtol=1e-12)

@@ -86,7 +86,7 @@ def frequency_response(
         if sweep is not None:
             _draw_sweep(ax, sweep)
         ax.set_ylim(bottom=0.0)
-        ax.secondary_yaxis("right", functions=(np.degrees, np.radians)).set_ylabel("(deg)")
+        ax.secondary_yaxis("right", functions=(np.degrees, np.radians)).set_ylabel("max |x| (deg)")
     name = "encounter frequency We" if parametric else "wave frequency W"
     ax.set_xlabel(f"{name} (rad/s)")
     w0 = _natural_frequency(curve)
@@ -102,7 +102,9 @@ def frequency_response(
         top.set_xlabel("tuning We/ω0" if parametric else "tuning W/ω0", fontsize=8)
     ax.set_ylabel(_LABELS[quantity])
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    # below the axes: inside, "best" still fell on the unstable branch and the jump arrows
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2,
+              frameon=False)  # fmt: skip
     if parametric:
         title = f"parametric roll (at We/2), H = {curve.harmonics}"
     else:
@@ -169,12 +171,17 @@ def _upright_is_stable(curve: FrequencyResponse, frequency: float) -> bool:
 
 
 def _draw_folds(ax: Any, curve: FrequencyResponse, name: str) -> None:
-    """Folds as markers, with the jump they cause as an arrow to the other stable response."""
-    marked = False
-    for fold in curve.folds:
+    """Folds as markers, with the jump they cause as an arrow to the other stable response; the
+    kind and frequency of each (the first four) in the legend, since text beside the arrows
+    fell on the curve and, for a hardening curve whose jumps face each other, on each other.
+    """
+    shown = 4
+    for k, fold in enumerate(curve.folds):
+        what = "no jump" if fold.kind == "none" else fold.kind
+        label = (f"fold, {what} at {name} = {fold.frequency:.4g} rad/s" if k < shown
+                 else "further folds" if k == shown else None)  # fmt: skip
         ax.plot(fold.frequency, fold.amplitude, "o", color="tab:orange", markersize=5,
-                label=None if marked else "fold")  # fmt: skip
-        marked = True
+                label=label)  # fmt: skip
         if fold.kind == "none":
             continue
         targets = curve.at(fold.frequency)
@@ -191,11 +198,6 @@ def _draw_folds(ax: Any, curve: FrequencyResponse, name: str) -> None:
         target = float(candidates.min() if up else candidates.max())
         ax.annotate("", xy=(fold.frequency, target), xytext=(fold.frequency, fold.amplitude),
                     arrowprops={"arrowstyle": "->", "color": "tab:orange", "lw": 1.0})  # fmt: skip
-        # jump-up labels right of their arrow, jump-down left, clear of the curve between
-        ax.annotate(f"{fold.kind}\n{name} = {fold.frequency:.4g}",
-                    (fold.frequency, 0.5 * (target + fold.amplitude)), fontsize=7,
-                    color="tab:orange", xytext=(5 if up else -5, 0), textcoords="offset points",
-                    va="center", ha="left" if up else "right")  # fmt: skip
 
 
 def _draw_backbone(ax: Any, curve: FrequencyResponse, backbone: Any) -> None:
