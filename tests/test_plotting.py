@@ -10,6 +10,7 @@ import pytest
 import rollmotion as rm
 
 plt = pytest.importorskip("matplotlib.pyplot")
+from matplotlib.text import Text  # noqa: E402
 
 SOFT = rm.RollModel(rm.Damping(linear=0.04, quadratic=0.1), rm.Restoring(c1=0.25, c3=-0.25),
                     forcing=rm.Harmonic(0.03, 0.48))  # fmt: skip
@@ -81,3 +82,28 @@ def test_response_fold_labels_do_not_overlap_and_the_legend_names_each_jump():
     right = next(c for c in ax.child_axes if c.get_ylabel())
     assert right.get_ylabel() == "max |x| (deg)"
     np.testing.assert_allclose(right.get_ylim(), np.degrees(ax.get_ylim()), rtol=1e-12)
+
+
+@pytest.mark.parametrize("d1", [0.02, 0.08])  # a sharp tip low, a round one higher up
+def test_stability_chart_tongue_label_is_clear_of_the_threshold_line(d1):
+    """Review 25: the label "principal tongue ωe = 2ω0" was centred over the tongue's tip, on
+    the threshold line (and the shaded cells)."""
+    ship = rm.RollModel(rm.Damping(linear=d1), rm.Restoring(c1=0.25, c3=-0.1))
+    chart = rm.stability_chart(ship, np.linspace(1.5, 2.7, 41), np.linspace(0.0, 1.0, 13))
+    figure = chart.plot()
+    ax = figure.axes[0]
+    figure.canvas.draw()
+    label = next(t for t in ax.texts if "principal" in t.get_text())
+    # the text's own box (an Annotation's get_window_extent includes its arrow)
+    box = Text.get_window_extent(label, figure.canvas.get_renderer())
+    line = next(li for li in ax.lines if li.get_label() == "threshold (Floquet)")
+    r, h = line.get_xdata(), line.get_ydata()
+    dense = np.linspace(r[0], r[-1], 4000)
+    finite = np.isfinite(h)
+    curve = np.column_stack([dense, np.interp(dense, r[finite], h[finite])])
+    points = ax.transData.transform(curve)
+    inside = ((points[:, 0] > box.x0) & (points[:, 0] < box.x1) & (points[:, 1] > box.y0)
+              & (points[:, 1] < box.y1))  # fmt: skip
+    assert not inside.any()
+    # it still points at the tip: ωe = 2ω0, the threshold there
+    assert label.xy == pytest.approx((2.0, float(h[np.argmin(np.abs(r - 2.0))])))

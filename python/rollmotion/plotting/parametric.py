@@ -66,9 +66,14 @@ def stability_chart(chart: StabilityChart, path: str | os.PathLike[str] | None =
     if r[0] <= 2.0 <= r[-1]:
         j = int(np.argmin(np.abs(r - 2.0)))
         h = float(chart.threshold[j]) if threshold else float("nan")
-        y = (h if np.isfinite(h) else a[0]) + 0.08 * (a[-1] - a[0])
-        ax.annotate("principal tongue\nωe = 2ω0", (2.0, min(y, a[-1])), ha="center",
-                    va="bottom", fontsize="small")  # fmt: skip
+        tip = min(h if np.isfinite(h) else a[0], a[-1])
+        # beside the tip and below it where there is room (no tongue reaches below its tip),
+        # pointing at it: centred above it the text lay on the threshold line and the cells
+        below = tip - a[0] > 0.15 * (a[-1] - a[0])
+        ax.annotate("principal tongue\nωe = 2ω0", (2.0, tip), xytext=(24, -4 if below else 8),
+                    textcoords="offset points", ha="left", va="top" if below else "bottom",
+                    fontsize="small",
+                    arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.8})  # fmt: skip
     ax.set_xlabel(_RATIO)
     ax.set_ylabel(_amplitude_label(chart.k1_per_amplitude, chart.natural_frequency**2))
     ax.set_title(f"Stability of upright (d1 = {chart.damping:g} 1/s, ω0 = "
