@@ -107,3 +107,59 @@ def test_stability_chart_tongue_label_is_clear_of_the_threshold_line(d1):
     assert not inside.any()
     # it still points at the tip: ωe = 2ω0, the threshold there
     assert label.xy == pytest.approx((2.0, float(h[np.argmin(np.abs(r - 2.0))])))
+
+
+def _dnv_jonswap(w, hs, tp, gamma):
+    """DNV-RP-C205 (3.5.5.2), written out here: A_γ·S_PM·γ^exp(-(ω-ωp)²/(2σ²ωp²))."""
+    wp = 2 * np.pi / tp
+    pm = 5 / 16 * hs**2 * wp**4 * w**-5 * np.exp(-1.25 * (w / wp) ** -4)
+    sigma = np.where(w <= wp, 0.07, 0.09)
+    peak = gamma ** np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
+    return (1 - 0.287 * np.log(gamma)) * pm * peak
+
+
+def test_spectrum_figures_draw_the_density_and_give_the_std_with_its_unit():
+    """Review 25: the legend of a roll or moment spectrum gave 'std 0.0523' with no unit, and
+    the figure had no title."""
+    waves = rm.waves.jonswap(hs=4.0, tp=10.0, gamma=3.3)
+    figure = waves.plot()
+    ax = figure.axes[0]
+    w, s = ax.lines[0].get_xydata().T
+    np.testing.assert_allclose(s, _dnv_jonswap(w, 4.0, 10.0, 3.3), rtol=1e-12)
+    assert ax.get_ylabel() == "spectral density S(ω) (m²·s/rad)"
+    assert ax.get_xlabel() == "angular frequency ω (rad/s)"
+    assert ax.get_title() == "wave elevation spectrum"
+    ship = rm.RollModel(rm.Damping(linear=0.012, quadratic=0.05), rm.Restoring(c1=0.2025))
+    moment = rm.waves.beam_sea(waves, ship, effective_slope=0.8)
+    roll = rm.waves.linear_response(ship, moment)
+    for spectrum, unit in ((moment, "rad/s²"), (roll.spectrum, "rad")):
+        ax = rm.plotting.spectrum(spectrum).axes[0]
+        w, s = ax.lines[0].get_xydata().T
+        own = np.sqrt(np.trapezoid(s, w))  # the std of the drawn density, by the trapezoid rule
+        label = ax.get_legend().get_texts()[0].get_text()
+        assert f"std {own:.3g} {unit}, peak" in label, label
+        assert ax.get_title() == f"{spectrum.quantity} spectrum"
+    # an overlay keeps the first figure's title
+    figure = waves.plot()
+    rm.plotting.spectrum(roll.spectrum, ax=figure.axes[0])
+    assert figure.axes[0].get_title() == "wave elevation spectrum"
+
+
+def test_exceedance_figure_draws_degrees_and_refuses_another_unit():
+    """Review 25: units="degrees" (or any string but "deg") drew radians without a word."""
+    model = rm.RollModel(rm.Damping(linear=0.05), rm.Restoring(c1=0.2, c3=-0.2))
+    sea = rm.waves.Seaway(rm.waves.beam_sea(rm.waves.jonswap(hs=6.0, tp=11.0), model), seed=3)
+    result = rm.sweep(model, np.zeros(40), np.zeros(40), t_end=300.0, dt=0.1, sea=sea,
+                      capsize_angle=1.0)  # fmt: skip
+    thresholds = np.radians([0.0, 5.0, 10.0, 20.0, 40.0])
+    e = rm.waves.exceedance(result, thresholds)
+    ax = e.plot().axes[0]
+    theta, p = ax.lines[0].get_xydata().T
+    np.testing.assert_allclose(theta, np.degrees(thresholds), rtol=1e-14)
+    own = np.array([np.mean((result.max_abs_x > t) | result.capsized) for t in thresholds])
+    shown = own > 0
+    np.testing.assert_allclose(p[shown], own[shown], rtol=1e-14)
+    assert ax.get_xlabel() == "roll angle θ (deg)"
+    assert ax.get_title() == "exceedance of the largest roll angle"
+    with pytest.raises(rm.InvalidArgumentError, match=r"^units = 'degrees': must be one of"):
+        e.plot(units="degrees")

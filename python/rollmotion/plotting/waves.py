@@ -63,10 +63,15 @@ def spectrum(
         elif s.quantity == "wave elevation":
             label += f": Hs {s.hs:.3g} m, Tp {s.tp:.3g} s, Tz {s.tz:.3g} s"
         else:
-            label += f": std {s.std:.3g}, peak {s.peak_frequency:.3g} rad/s"
+            unit = _std_unit(s.unit)
+            label += f": std {s.std:.3g}{' ' + unit if unit else ''}, "
+            label += f"peak {s.peak_frequency:.3g} rad/s"
+    overlay = bool(ax.lines)
     ax.plot(s.frequency, s.density, label=label, **style)
     ax.set_xlabel("angular frequency ω (rad/s)")
     ax.set_ylabel(f"spectral density S(ω) ({s.unit})")
+    if not overlay and not ax.get_title():  # an overlay keeps the first title
+        ax.set_title(f"{s.quantity} spectrum", fontsize=10)
     ax.set_xlim(left=0.0)
     ax.set_ylim(bottom=0.0)
     ax.grid(alpha=0.3)
@@ -111,11 +116,16 @@ def exceedance(
     ------
     MissingDependencyError
         matplotlib is not installed (the extra ``[plot]``).
+    InvalidArgumentError
+        ``units`` other than "deg" or "rad".
     OSError
         ``path`` cannot be written.
     """
     import numpy as np
 
+    from .._validation import choice
+
+    choice("units", units, ("deg", "rad"))  # anything else was drawn in rad, labelled rad
     figure, ax = figure_and_axes(ax)
     overlay = bool(ax.lines)
     scale = 180.0 / math.pi if units == "deg" else 1.0
@@ -138,8 +148,22 @@ def exceedance(
     ax.set_ylim(bottom=min(floor, ax.get_ylim()[0]) if overlay else floor)
     ax.set_xlabel(f"roll angle θ ({'deg' if units == 'deg' else 'rad'})")
     ax.set_ylabel("P(largest |roll| over the exposure > θ)")
+    if not ax.get_title():
+        ax.set_title("exceedance of the largest roll angle", fontsize=10)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     if path is not None:
         save_figure(figure, path)
     return figure
+
+
+def _std_unit(unit: str) -> str:
+    """The unit of √m0 for a density in ``unit``: X of "X²·s/rad" (m, rad), rad/s² for the
+    roll moment's (rad/s²)²·s/rad, or "" when it is not one of those.
+    """
+    from ..waves.excitation import MOMENT_UNIT
+
+    if unit == MOMENT_UNIT:
+        return "rad/s²"
+    tail = "²·s/rad"
+    return unit[: -len(tail)] if unit.endswith(tail) and len(unit) > len(tail) else ""
