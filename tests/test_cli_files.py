@@ -92,6 +92,30 @@ def test_a_figure_suffix_that_is_no_format_is_refused_before_the_run(tmp_path, m
     assert not target.exists()
 
 
+def test_a_plot_without_matplotlib_is_refused_before_the_run(tmp_path, monkeypatch, capsys):
+    """Review 25: without matplotlib, `basin --plot b.png` ran the whole grid, printed its
+    summary, then failed on the figure; it is refused before the run now, naming the extra."""
+    import importlib.util
+
+    from rollmotion import cli
+    from rollmotion.cli import basin as basin_command
+
+    found = importlib.util.find_spec
+
+    def missing(name, *args):
+        return None if name == "matplotlib" else found(name, *args)
+
+    monkeypatch.setattr(importlib.util, "find_spec", missing)
+    monkeypatch.setattr(basin_command, "_basin", lambda args: pytest.fail("ran"))
+    target = tmp_path / "b.png"
+    assert cli.main(["basin", "--c1", "1", "--c3", "-1", "--t-end", "5", "--dt", "0.05",
+                     "--plot", str(target)]) == 1  # fmt: skip
+    err = capsys.readouterr().err
+    assert err == (f"rollmotion: error: --plot {target}: matplotlib is needed for figures: "
+                   "pip install 'rollmotion[plot]'\n")  # fmt: skip
+    assert not target.exists()
+
+
 def test_a_figure_suffix_in_capitals_is_its_format(tmp_path):
     target = tmp_path / "basin.SVG"
     result = run("basin", "--c1", "1", "--c3", "-1", "--t-end", "5", "--dt", "0.05", "--n", "3",

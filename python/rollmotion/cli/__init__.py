@@ -115,7 +115,8 @@ def _check_files(args: argparse.Namespace) -> None:
     everything, then failed; ``sweep --initial s.csv --out s.csv`` replaced the states and
     their coefficients with the summaries). The inputs include the files the ``--config``
     TOML names (``--out tables/gz.csv`` replaced the ship's GZ table); a ``--plot`` whose
-    suffix is no figure format is refused too (``basin.jpg`` got PNG data after the run).
+    suffix is no figure format is refused too (``basin.jpg`` got PNG data after the run), and
+    one without matplotlib installed.
 
     Raises
     ------
@@ -175,6 +176,8 @@ def _named_by_config(args: argparse.Namespace) -> list[tuple[str, Path]]:
 
 
 def _check_figure(path: Path) -> None:
+    import importlib.util
+
     from ..errors import InvalidArgumentError
     from ..plotting._base import figure_format
 
@@ -183,6 +186,11 @@ def _check_figure(path: Path) -> None:
     except InvalidArgumentError:
         raise CommandError(f"--plot {path}: {path.suffix} is not a figure format rollmotion "
                            "writes; name the file .png, .pdf or .svg") from None  # fmt: skip
+    # found, not imported (the run stays light): without it the whole run went first and the
+    # figure failed at the end
+    if importlib.util.find_spec("matplotlib") is None:
+        raise CommandError(f"--plot {path}: matplotlib is needed for figures: "
+                           "pip install 'rollmotion[plot]'")  # fmt: skip
 
 
 def _os_error(args: argparse.Namespace, err: OSError) -> str:
