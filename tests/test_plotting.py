@@ -163,3 +163,19 @@ def test_exceedance_figure_draws_degrees_and_refuses_another_unit():
     assert ax.get_title() == "exceedance of the largest roll angle"
     with pytest.raises(rm.InvalidArgumentError, match=r"^units = 'degrees': must be one of"):
         e.plot(units="degrees")
+
+
+def test_decay_fit_title_gives_each_coefficient_with_its_unit():
+    """Review 25: the title listed 'd1 = 0.005274, d2 = 0.1035, c1 = 6.055, ...' with no units
+    (x'' + d1·x' + d2·|x'|x' + c1·x + c3·x³ = 0 in rad and s: 1/s, 1/rad, 1/s², 1/(rad²·s²))."""
+    model = rm.RollModel(rm.Damping(linear=0.02, quadratic=0.1), rm.Restoring(c1=1.0, c3=-0.1))
+    traj = rm.simulate(model, 0.3, 0.0, t_end=60.0, dt=0.01)
+    fit = rm.identify(traj.t, traj.x, damping=("linear", "quadratic"), restoring=("c1", "c3"))
+    figure = rm.plotting.decay_fit(fit, units="deg")
+    title = figure.axes[0].get_title()
+    c = fit.coefficients
+    for name, unit in (("d1", "1/s"), ("d2", "1/rad"), ("c1", "1/s²"), ("c3", "1/(rad²·s²)")):
+        assert f"{name} = {c[name]:.4g} {unit}" in title, title
+    assert c["d2"] == pytest.approx(0.1, rel=1e-3)  # a noiseless decay: the model's own values
+    np.testing.assert_allclose(figure.axes[0].lines[0].get_ydata(), np.degrees(fit.measured),
+                               rtol=1e-14)  # fmt: skip

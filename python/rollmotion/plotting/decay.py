@@ -21,6 +21,18 @@ if TYPE_CHECKING:
 
 __all__ = ["decay_analysis", "decay_fit"]
 
+#: The units of the coefficients of x'' + d1·x' + d2·|x'|·x' + d3·x'³ + s2·x'² + c1·x + c3·x³
+#: + c5·x⁵ = 0 (x in rad, t in s): each term is in rad/s².
+_COEFFICIENT_UNITS = {
+    "d1": "1/s",
+    "d2": "1/rad",
+    "d3": "s/rad²",
+    "s2": "1/rad",
+    "c1": "1/s²",
+    "c3": "1/(rad²·s²)",
+    "c5": "1/(rad⁴·s²)",
+}
+
 
 def decay_analysis(
     analysis: DecayAnalysis,
@@ -132,10 +144,12 @@ def decay_fit(
     top.plot(fit.t, scale * fit.measured, lw=0.9, color="0.3", label="measured")
     top.plot(fit.t, scale * fit.fitted, lw=0.9, color="C3", ls="--", label="fitted")
     top.plot(fit.t, scale * fit.residual, lw=0.6, color="C2", label="measured - fitted")
-    coefficients = ", ".join(f"{k} = {v:.4g}" for k, v in fit.coefficients.items())
-    title = f"{coefficients}; rms = {100 * fit.relative_rms:.2g} % of the release"
+    coefficients = ", ".join(f"{k} = {v:.4g} {_COEFFICIENT_UNITS.get(k, '')}".rstrip()
+                             for k, v in fit.coefficients.items())  # fmt: skip
+    title = (f"measured and fitted decay, rms {100 * fit.relative_rms:.2g} % of the release\n"
+             f"{coefficients}")  # fmt: skip
     top.set(xlabel="time t (s)", ylabel=f"roll angle ({units})")
-    top.set_title(title, fontsize=9)  # six coefficients fit the width at 9 points
+    top.set_title(title, fontsize=9)  # six coefficients with units fit the width at 9 points
     top.legend(loc="upper right", fontsize=8)
     _zeta_panel(bottom, fit.analysis, units, scale)
     amplitudes = _measured_range(fit.analysis, 200)
