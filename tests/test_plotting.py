@@ -4,6 +4,8 @@ of the rad values, grid points, own formulas), every axis has its unit, and the 
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -179,3 +181,20 @@ def test_decay_fit_title_gives_each_coefficient_with_its_unit():
     assert c["d2"] == pytest.approx(0.1, rel=1e-3)  # a noiseless decay: the model's own values
     np.testing.assert_allclose(figure.axes[0].lines[0].get_ydata(), np.degrees(fit.measured),
                                rtol=1e-14)  # fmt: skip
+
+
+def test_parametric_map_draws_degrees_and_names_the_amplitude_as_the_chart_does():
+    """Review 25: the map's amplitude axis read "parametric amplitude a (-)" beside the chart's
+    "parametric amplitude h = k1/k0 (-)" for the same Mathieu-form ship."""
+    ship = rm.RollModel(rm.Damping(linear=0.02, quadratic=0.01), rm.Restoring(c1=0.25, c3=-0.1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rm.ConvergenceWarning)
+        m = rm.parametric_roll(ship, [1.8, 2.0, 2.2], [0.0, 0.3], x0=0.05, t_end=100.0, dt=0.1)
+    figure = m.plot()
+    ax = figure.axes[0]
+    assert ax.get_ylabel() == m.chart().plot().axes[0].get_ylabel()
+    assert ax.get_ylabel() == "parametric amplitude h = k1/k0 (-)"
+    drawn = np.ma.filled(ax.collections[0].get_array().astype(float), np.nan).reshape(2, 3)
+    np.testing.assert_allclose(drawn, np.degrees(m.steady_amplitude.reshape(2, 3)), rtol=1e-14)
+    assert figure.axes[-1].get_ylabel() == "steady roll amplitude (deg)"
+    assert m.plot(chart=False).axes[0].get_ylabel() == "parametric amplitude a (-)"

@@ -166,7 +166,10 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
         title = f"x0 = {x0:.3g} {units}" + ("\n" + "; ".join(notes) if notes else "")
         ax.set_title(title, fontsize="medium")
         ax.set_xlabel(_RATIO)
-    axes[0][0].set_ylabel("parametric amplitude a (-)")
+    # the chart's name for the amplitude (h = k1/k0 in the Mathieu form), as beside it
+    axes[0][0].set_ylabel("parametric amplitude a (-)" if linear is None else
+                          _amplitude_label(linear.k1_per_amplitude,
+                                           linear.natural_frequency**2))  # fmt: skip
     if mesh is not None:
         figure.colorbar(mesh, ax=list(axes[0]), label=f"steady roll amplitude ({units})")
     if linear is not None:
