@@ -198,3 +198,22 @@ def test_parametric_map_draws_degrees_and_names_the_amplitude_as_the_chart_does(
     np.testing.assert_allclose(drawn, np.degrees(m.steady_amplitude.reshape(2, 3)), rtol=1e-14)
     assert figure.axes[-1].get_ylabel() == "steady roll amplitude (deg)"
     assert m.plot(chart=False).axes[0].get_ylabel() == "parametric amplitude a (-)"
+
+
+def _beyond_canvas(figure):
+    """How far (in) the drawn artists reach beyond the figure: what a plain savefig cuts off."""
+    figure.canvas.draw()
+    tight = figure.get_tightbbox(figure.canvas.get_renderer())
+    width, height = figure.get_size_inches()
+    return max(-tight.x0, -tight.y0, tight.x1 - width, tight.y1 - height, 0.0)
+
+
+def test_a_plain_savefig_cuts_nothing_off():
+    """Review 25: without save_figure's tight box, the legends below the basin and the response
+    curve (0.22 and 0.56 in) and the moment spectrum's y label (0.13 in) were off the canvas."""
+    basin = rm.safe_basin(SOFT, (-1.0, 1.0), (-0.6, 0.6), n=(9, 7), t_end=10.0, dt=0.1)
+    curve = rm.frequency_response(HARDENING, (0.5, 2.0), harmonics=7)
+    ship = rm.RollModel(rm.Damping(linear=0.012), rm.Restoring(c1=0.2025))
+    moment = rm.waves.beam_sea(rm.waves.jonswap(hs=4.0, tp=10.0), ship, effective_slope=0.8)
+    for figure in (basin.plot(), curve.plot(), moment.plot()):
+        assert _beyond_canvas(figure) < 0.01

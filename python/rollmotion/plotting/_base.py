@@ -92,7 +92,11 @@ def figure_format(path: str | os.PathLike[str]) -> str:
 
 
 def figure_and_axes(ax: Axes | None) -> tuple[Figure, Axes]:
+    """``ax`` and its figure, or a new 6 x 4.5 in figure whose constrained layout keeps every
+    label and the legends below the axes on the canvas: a plain ``figure.savefig`` (without
+    save_figure's tight box) cut them off.
+    """
     if ax is None:
-        figure, ax = pyplot().subplots(figsize=(6.0, 4.5))
+        figure, ax = pyplot().subplots(figsize=(6.0, 4.5), layout="constrained")
         return figure, ax
     return ax.figure, ax  # type: ignore[return-value]
