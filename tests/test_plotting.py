@@ -4,6 +4,7 @@ of the rad values, grid points, own formulas), every axis has its unit, and the 
 
 from __future__ import annotations
 
+import io
 import warnings
 
 import numpy as np
@@ -217,3 +218,34 @@ def test_a_plain_savefig_cuts_nothing_off():
     moment = rm.waves.beam_sea(rm.waves.jonswap(hs=4.0, tp=10.0), ship, effective_slope=0.8)
     for figure in (basin.plot(), curve.plot(), moment.plot()):
         assert _beyond_canvas(figure) < 0.01
+
+
+def test_no_figure_raises_a_warning():
+    """Every figure, drawn and saved, with every warning recorded: none (the inputs are made
+    outside, so that only the plotting is watched)."""
+    basin = rm.safe_basin(SOFT, (-1.0, 1.0), (-0.6, 0.6), n=(9, 7), t_end=10.0, dt=0.1)
+    integrity = rm.integrity_curve(SOFT, [0.0, 0.03], n=(7, 7), t_end=10.0, dt=0.1)
+    curve = rm.frequency_response(HARDENING, (0.5, 2.0), harmonics=7)
+    mathieu = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25, c3=-0.1))
+    chart = rm.stability_chart(mathieu, np.linspace(1.6, 2.4, 9), np.linspace(0.0, 0.4, 5))
+    waves = rm.waves.jonswap(hs=4.0, tp=10.0)
+    t = np.arange(0.0, 40.0, 0.02)
+    traj = rm.simulate(rm.RollModel(rm.Damping(linear=0.05), rm.Restoring(c1=1.0)), 0.2, 0.0,
+                       t_end=40.0, dt=0.02)  # fmt: skip
+    analysis = rm.decay.analyze(traj.t, traj.x)
+    ex = rm.paper.example1("paper")
+    series = rm.hpm(ex.model, ex.x0, ex.v0, order=3)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        figures = [basin.plot(), integrity.plot(), curve.plot(backbone=True),
+                   curve.plot(quantity="phase"), chart.plot(), waves.plot(),
+                   rm.plotting.decay_analysis(analysis, traj.t, traj.x, units="deg"),
+                   rm.plotting.hpm_comparison_figure(t, {"order 3": series.x(t)},
+                                                     rm.simulate(ex.model, ex.x0, ex.v0,
+                                                                 t_end=t[-1], dt=0.02).x,
+                                                     ylabel="roll angle x (rad)", title="x"),
+                   rm.plotting.envelope_figure(t, series.x(t), series.x(t), x0=ex.x0,
+                                               d1=ex.model.damping.linear, title="e")]  # fmt: skip
+        for figure in figures:
+            figure.savefig(io.BytesIO(), format="png")
+    assert [str(w.message) for w in caught] == []
