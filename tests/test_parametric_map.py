@@ -649,4 +649,5 @@ def test_runs_that_leave_the_gz_table_are_warned_of_counted_and_drawn(tmp_path) 
     assert run.status == 1 and 60 < run.t_events[0][0] < 65  # 62.6 s
     pytest.importorskip("matplotlib")
     figure = m.plot(tmp_path / "map.png")
-    assert "left the GZ table or overflowed: grey" in figure.axes[0].get_title()
+    title = figure.axes[0].get_title()  # what happened there, not "or overflowed" as well
+    assert "left the GZ table: grey" in title and "overflowed" not in title

@@ -249,3 +249,19 @@ def test_no_figure_raises_a_warning():
         for figure in figures:
             figure.savefig(io.BytesIO(), format="png")
     assert [str(w.message) for w in caught] == []
+
+
+def test_parametric_map_panel_titles_do_not_run_into_each_other():
+    """Review 25: each panel's notes were one line under its x0 ("left the GZ table or overflowed:
+    grey; not settled: × growing, · decaying"), wider than the panel, so the two panels' titles
+    overlapped; and a polynomial ship, which has no GZ table, was said to have left it."""
+    ship = rm.RollModel(rm.Damping(linear=0.02), rm.Restoring(c1=0.25, c3=-0.1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rm.ConvergenceWarning)
+        m = rm.parametric_roll(ship, np.linspace(1.6, 2.4, 5), [0.0, 0.25, 0.5], x0=[0.01, 0.6],
+                               t_end=200.0, dt=0.1)  # fmt: skip
+    assert m.non_finite.any() and not m.out_of_range.any()
+    figure = m.plot()
+    left, right = figure.axes[0].title, figure.axes[1].title
+    assert _overlaps(figure, [left, right]) == []
+    assert "overflowed: grey" in right.get_text() and "GZ table" not in right.get_text()

@@ -145,8 +145,11 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
             ax.pcolormesh(r, a, np.where(stopped[k], 0.5, np.nan), shading="nearest",
                           cmap="Greys", vmin=0.0, vmax=1.0)  # fmt: skip
         notes = ["capsized: black"] if capsized[k].any() else []
-        if stopped[k].any():
-            notes.append("left the GZ table or overflowed: grey")
+        if stopped[k].any():  # the words of what happened there
+            left = (result.out_of_range.reshape(amplitude.shape)[k] & stopped[k]).any()
+            ran = (result.non_finite.reshape(amplitude.shape)[k] & stopped[k]).any()
+            what = " or ".join(["left the GZ table"] * bool(left) + ["overflowed"] * bool(ran))
+            notes.append(f"{what or 'stopped'}: grey")
         marks = []
         for cells, marker, colour, note in (
             (growing[k], "x", "tab:red", "× growing"),
@@ -163,7 +166,8 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
             ax.contour(r, a, linear.unstable.astype(float), levels=[0.5], colors="w",
                        linewidths=1.0, linestyles="--")  # fmt: skip
         x0 = result.x0[k] if units == "rad" else np.degrees(result.x0[k])
-        title = f"x0 = {x0:.3g} {units}" + ("\n" + "; ".join(notes) if notes else "")
+        # a note a line: on one line the notes of two panels ran into each other
+        title = "\n".join([f"x0 = {x0:.3g} {units}", *notes])
         ax.set_title(title, fontsize="medium")
         ax.set_xlabel(_RATIO)
     # the chart's name for the amplitude (h = k1/k0 in the Mathieu form), as beside it
