@@ -265,3 +265,52 @@ def test_parametric_map_panel_titles_do_not_run_into_each_other():
     left, right = figure.axes[0].title, figure.axes[1].title
     assert _overlaps(figure, [left, right]) == []
     assert "overflowed: grey" in right.get_text() and "GZ table" not in right.get_text()
+
+
+# Machado, Oliveira and Fernandes (2009), severity 1, on linear RGB
+_CVD = {"deuteranopia": np.array([[0.367322, 0.860646, -0.227968], [0.280085, 0.672501, 0.047413],
+                                  [-0.011820, 0.042940, 0.968881]]),
+        "protanopia": np.array([[0.152286, 1.052583, -0.204868], [0.114503, 0.786281, 0.099216],
+                                [-0.003882, -0.048116, 1.051998]])}  # fmt: skip
+
+
+def _lab(rgb):
+    """CIE Lab (D65) of an sRGB colour seen by each kind of colour-blind eye."""
+    c = np.asarray(rgb[:3], dtype=float)
+    linear = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    to_xyz = np.array([[0.4124, 0.3576, 0.1805], [0.2126, 0.7152, 0.0722],
+                       [0.0193, 0.1192, 0.9505]])  # fmt: skip
+    out = []
+    for m in _CVD.values():
+        xyz = to_xyz @ np.clip(m @ linear, 0, 1) / np.array([0.95047, 1.0, 1.08883])
+        f = np.where(xyz > 216 / 24389, np.cbrt(xyz), (24389 / 27 * xyz + 16) / 116)
+        out.append(np.array([116 * f[1] - 16, 500 * (f[0] - f[1]), 200 * (f[1] - f[2])]))
+    return out
+
+
+def _closest(colours):
+    """The smallest CIE76 ΔE between two of ``colours`` for a deuteranope or a protanope."""
+    labs = [_lab(c) for c in colours]
+    return min(float(np.linalg.norm(a[k] - b[k])) for i, a in enumerate(labs)
+               for b in labs[i + 1:] for k in range(len(_CVD)))  # fmt: skip
+
+
+def test_ikeda_bands_and_sweep_markers_stay_apart_for_colour_blind_readers():
+    """Review 25: tab10's orange and green bands (wave and eddy making) were ΔE 4.6 apart for a
+    protanope, green and red (eddy, bilge keels) 7.3 for a deuteranope, as were the sweep-up and
+    sweep-down markers; 10 is about what tells two colours apart."""
+    ik = rm.ikeda.simplified(lpp=320, beam=58, draft=20.8, cb=0.81, cmid=0.98, kg=18.6,
+                             natural_frequency=0.32, amplitude=np.radians([2.0, 10.0, 20.0]),
+                             bilge_keel_length=96.0, bilge_keel_breadth=0.6)  # fmt: skip
+    bands = ik.plot().axes[0].collections[:4]
+    assert _closest([band.get_facecolor()[0] for band in bands]) > 15.0
+    damped = HARDENING.replace(d1=0.3)  # steady within 200 s
+    curve = rm.frequency_response(damped, (0.5, 2.0), harmonics=7)
+    sweep = rm.response_sweep(damped, [0.6, 1.8], t_end=200.0, dt=0.05)
+    lines = curve.plot(sweep=sweep).axes[0].lines
+    marks = [li.get_color() for li in lines if li.get_label().startswith("sweep")]
+    assert len(marks) == 2
+    from matplotlib.colors import to_rgb
+
+    # apart from each other, and from the curve's blue and the folds' orange
+    assert _closest([to_rgb(c) for c in (*marks, "tab:blue", "tab:orange")]) > 15.0

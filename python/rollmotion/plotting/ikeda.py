@@ -21,6 +21,10 @@ _LABELS = {
     "eddy": "eddy making $\\hat B_E$",
     "bilge_keel": "bilge keels $\\hat B_{BK}$",
 }
+#: Okabe and Ito's colour-blind-safe blue, orange, bluish green and reddish purple, one a
+#: component: tab10's adjacent bands (orange and green, green and red) merge for protanopes
+#: and deuteranopes.
+_COLOURS = ("#0072B2", "#E69F00", "#009E73", "#CC79A7")
 
 
 def ikeda_components(
@@ -106,11 +110,11 @@ def _components(ax: Axes, columns: dict[str, Any], key: str) -> Any:
     x = columns[key][order]
     parts = [columns[name][order] for name in _LABELS]
     if all(np.all(part >= 0.0) for part in parts):
-        ax.stackplot(x, parts, labels=list(_LABELS.values()), alpha=0.85)
+        ax.stackplot(x, parts, labels=list(_LABELS.values()), colors=_COLOURS, alpha=0.85)
         ax.set_ylim(0.0, None)
     else:  # a stack of a negative band hides the others: lines, and zero marked
-        for part, label in zip(parts, _LABELS.values()):
-            ax.plot(x, part, lw=1.4, label=label)
+        for part, label, colour in zip(parts, _LABELS.values(), _COLOURS):
+            ax.plot(x, part, lw=1.4, label=label, color=colour)
         ax.axhline(0.0, color="0.4", lw=0.8)
     ax.plot(x, columns["total"][order], color="k", lw=1.2, label="total $\\hat B_{44}$")
     return x

@@ -24,8 +24,10 @@ _LABELS = {
     "first_harmonic": "first-harmonic amplitude (rad)",
     "phase": "phase lag behind the wave moment (rad)",
 }
-_SWEEP_MARKERS = {"up": ("^", "tab:green", "sweep up (RK4)"),
-                  "down": ("v", "tab:red", "sweep down (RK4)"),
+# Okabe and Ito's bluish green and reddish purple, apart from each other, the curve's blue and
+# the folds' orange for colour-blind readers too (tab:green and tab:red merge for deuteranopes)
+_SWEEP_MARKERS = {"up": ("^", "#009E73", "sweep up (RK4)"),
+                  "down": ("v", "#CC79A7", "sweep down (RK4)"),
                   "grid": (".", "0.3", "RK4 from a grid of states")}  # fmt: skip
 
 
