@@ -314,3 +314,31 @@ def test_ikeda_bands_and_sweep_markers_stay_apart_for_colour_blind_readers():
 
     # apart from each other, and from the curve's blue and the folds' orange
     assert _closest([to_rgb(c) for c in (*marks, "tab:blue", "tab:orange")]) > 15.0
+
+
+def test_fit_command_draws_its_figure_in_the_record_s_unit(tmp_path, monkeypatch):
+    """Review 25: `rollmotion fit decay.csv --units deg --plot fit.png` drew the record in rad
+    (labelled rad, so right, but not in the unit the record was given in)."""
+    from rollmotion import plotting
+    from rollmotion.cli import main
+
+    model = rm.RollModel(rm.Damping(linear=0.02, quadratic=0.1), rm.Restoring(c1=1.0, c3=-0.1))
+    traj = rm.simulate(model, 0.3, 0.0, t_end=40.0, dt=0.01)
+    csv = tmp_path / "decay.csv"
+    np.savetxt(csv, np.column_stack([traj.t, np.degrees(traj.x)]), delimiter=",",
+               header="time,phi", comments="")  # fmt: skip
+    drawn = []
+    original = plotting.decay_fit
+
+    def spy(*args, **kwargs):
+        drawn.append(original(*args, **kwargs))
+        return drawn[-1]
+
+    monkeypatch.setattr(plotting, "decay_fit", spy)
+    plot = tmp_path / "fit.png"
+    assert main(["fit", str(csv), "--units", "deg", "--plot", str(plot)]) == 0
+    (figure,) = drawn
+    top = figure.axes[0]
+    assert top.get_ylabel() == "roll angle (deg)"
+    record = top.lines[0].get_ydata()  # the CSV's own degrees, over the fit window
+    assert np.max(np.abs(record)) == pytest.approx(np.degrees(0.3), rel=0.02)  # not 0.3

@@ -39,7 +39,11 @@ def add(sub: Any) -> None:
     p.add_argument("--t-start", dest="t_start", type=float,
                    help="the release (s); found automatically by default")  # fmt: skip
     p.add_argument("--t-end", dest="t_end", type=float, help="end of the fit window (s)")
-    p.add_argument("--plot", type=Path, help="write a figure of the fit (PNG, PDF or SVG)")
+    p.add_argument(
+        "--plot",
+        type=Path,
+        help="write a figure of the fit (PNG, PDF or SVG), its angles in --units",
+    )
     p.set_defaults(run=_fit)
 
 
@@ -111,5 +115,5 @@ def _report(args: argparse.Namespace, fit: DecayFit, samples: int) -> None:
     if args.plot is not None:
         from ..plotting import decay_fit
 
-        decay_fit(fit, args.plot)
+        decay_fit(fit, args.plot, units=args.units)  # in the record's unit, as it was given
         print(f"wrote {args.plot}")
