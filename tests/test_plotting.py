@@ -342,3 +342,19 @@ def test_fit_command_draws_its_figure_in_the_record_s_unit(tmp_path, monkeypatch
     assert top.get_ylabel() == "roll angle (deg)"
     record = top.lines[0].get_ydata()  # the CSV's own degrees, over the fit window
     assert np.max(np.abs(record)) == pytest.approx(np.degrees(0.3), rel=0.02)  # not 0.3
+
+
+def test_decay_analysis_title_says_what_it_shows_and_the_periods_are_the_peaks():
+    """The title names the figure and its means; T_d against my own mean spacing of the
+    same-sign peaks (a linear decay: 1e-3 s), ζ against the closed form of the record."""
+    omega, zeta = 1.5, 0.02
+    t = np.arange(0.0, 60.0, 0.01)
+    wd = omega * np.sqrt(1 - zeta**2)
+    x = 0.2 * np.exp(-zeta * omega * t) * (np.cos(wd * t) + zeta * omega / wd * np.sin(wd * t))
+    analysis = rm.decay.analyze(t, x)
+    title = rm.plotting.decay_analysis(analysis, t, x, units="deg").axes[0].get_title()
+    assert title.startswith(f"roll decay, {analysis.n_cycles} cycles: T_d = ")
+    assert analysis.damped_period == pytest.approx(2 * np.pi / wd, abs=1e-3)
+    assert f"T_d = {analysis.damped_period:.4g} s" in title
+    assert analysis.damping_ratio == pytest.approx(zeta, abs=2e-4)
+    assert f"ζ = {analysis.damping_ratio:.4g}" in title

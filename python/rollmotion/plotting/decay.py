@@ -92,8 +92,9 @@ def decay_analysis(
         top.plot(after, scale * (analysis.offset + sign * analysis.paper_envelope(after)), "--",
                  color="C1", lw=1.2, label="Eq. (25) envelope" if sign > 0 else None)  # fmt: skip
     top.axvline(analysis.t_start, color="0.6", lw=0.8, ls=":")
-    title = (f"T_d = {analysis.damped_period:.4g} s, T_n = {analysis.natural_period:.4g} s, "
-             f"zeta = {analysis.damping_ratio:.4g}")  # fmt: skip
+    title = (f"roll decay, {analysis.n_cycles} cycles: T_d = {analysis.damped_period:.4g} s, "
+             f"T_n = {analysis.natural_period:.4g} s, ζ = {analysis.damping_ratio:.4g} "
+             "(means weighted by A²)")  # fmt: skip
     top.set(xlabel="time t (s)", ylabel=f"roll angle ({units})", title=title)
     top.legend(loc="upper right", fontsize=8)
     _zeta_panel(bottom, analysis, units, scale)
