@@ -358,3 +358,18 @@ def test_decay_analysis_title_says_what_it_shows_and_the_periods_are_the_peaks()
     assert f"T_d = {analysis.damped_period:.4g} s" in title
     assert analysis.damping_ratio == pytest.approx(zeta, abs=2e-4)
     assert f"ζ = {analysis.damping_ratio:.4g}" in title
+
+
+def test_legends_below_the_axes_are_under_the_x_label():
+    """Review 25: anchored at -0.13 of the axes height, the legend below the response curve
+    reached up onto the x label once the constrained layout had made room for it."""
+    basin = rm.safe_basin(SOFT, (-1.0, 1.0), (-0.6, 0.6), n=(9, 7), t_end=10.0, dt=0.1)
+    curve = rm.frequency_response(HARDENING, (0.5, 2.0), harmonics=7)
+    for figure in (basin.plot(), curve.plot(backbone=True)):
+        figure.canvas.draw()
+        renderer = figure.canvas.get_renderer()
+        ax = figure.axes[0]
+        legend = ax.get_legend().get_window_extent(renderer)
+        label = ax.xaxis.label.get_window_extent(renderer)
+        assert legend.y1 < label.y0, (legend, label)
+        assert _beyond_canvas(figure) < 0.01

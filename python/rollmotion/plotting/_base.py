@@ -16,7 +16,14 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["FIGURE_FORMATS", "figure_and_axes", "figure_format", "pyplot", "save_figure"]
+__all__ = [
+    "FIGURE_FORMATS",
+    "figure_and_axes",
+    "figure_format",
+    "legend_below",
+    "pyplot",
+    "save_figure",
+]
 
 
 def pyplot() -> Any:
@@ -100,3 +107,17 @@ def figure_and_axes(ax: Axes | None) -> tuple[Figure, Axes]:
         figure, ax = pyplot().subplots(figsize=(6.0, 4.5), layout="constrained")
         return figure, ax
     return ax.figure, ax  # type: ignore[return-value]
+
+
+def legend_below(ax: Axes, **options: Any) -> None:
+    """A frameless legend centred below ``ax``, under its tick labels and x label: anchored a
+    fixed 3.2 font sizes of text below the axes (in axes fractions, -0.13, it fell on the x label
+    once the layout shrank the axes).
+    """
+    from matplotlib.transforms import ScaledTranslation
+
+    fontsize = pyplot().rcParams["font.size"]
+    # points to pixels: the transform of dpi_scale_trans (a figure or a subfigure has one)
+    below = ax.transAxes + ScaledTranslation(0.0, -3.2 * fontsize / 72.0, ax.figure.dpi_scale_trans)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), bbox_transform=below,
+              frameon=False, **options)  # fmt: skip

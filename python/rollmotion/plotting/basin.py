@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from typing import TYPE_CHECKING
 
-from ._base import figure_and_axes, pyplot, save_figure
+from ._base import figure_and_axes, legend_below, pyplot, save_figure
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -90,8 +90,7 @@ def safe_basin(
     ax.set_title(f"safe basin (white){wave}: {basin.safe_fraction:.1%} safe, "
                  f"integrity {basin.integrity:.3f}{grey}", fontsize=10)  # fmt: skip
     # below the axes, where it covers no cell
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3,
-              fontsize=8, frameon=False)  # fmt: skip
+    legend_below(ax, handles=handles, ncol=3, fontsize=8)
     if path is not None:
         save_figure(figure, path)
     return figure

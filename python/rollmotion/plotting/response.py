@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ._base import figure_and_axes, save_figure
+from ._base import figure_and_axes, legend_below, save_figure
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -105,8 +105,7 @@ def frequency_response(
     ax.set_ylabel(_LABELS[quantity])
     ax.grid(alpha=0.3)
     # below the axes: inside, "best" still fell on the unstable branch and the jump arrows
-    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2,
-              frameon=False)  # fmt: skip
+    legend_below(ax, fontsize=8, ncol=2)
     if parametric:
         title = f"parametric roll (at We/2), H = {curve.harmonics}"
     else:
