@@ -265,6 +265,7 @@ def test_parametric_map_panel_titles_do_not_run_into_each_other():
     left, right = figure.axes[0].title, figure.axes[1].title
     assert _overlaps(figure, [left, right]) == []
     assert "overflowed: grey" in right.get_text() and "GZ table" not in right.get_text()
+    assert _beyond_canvas(figure) < 0.01  # three lines of title stay on a plain savefig's canvas
 
 
 # Machado, Oliveira and Fernandes (2009), severity 1, on linear RGB

@@ -129,8 +129,9 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
     if units == "deg":
         amplitude = np.degrees(amplitude)
     panels = result.x0.size
+    # constrained: the notes' lines above each panel stay on the canvas of a plain savefig
     figure, axes = plt.subplots(1, panels, figsize=(5.2 * panels + 1.0, 4.3), squeeze=False,
-                                sharey=True)  # fmt: skip
+                                sharey=True, layout="constrained")  # fmt: skip
     r, a = result.frequency_ratio, result.amplitude
     top = float(np.nanmax(amplitude)) if np.any(np.isfinite(amplitude)) else 1.0
     linear: Any = result.chart() if chart and r.size > 1 and a.size > 1 else None
