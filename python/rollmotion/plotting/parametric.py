@@ -66,9 +66,14 @@ def stability_chart(chart: StabilityChart, path: str | os.PathLike[str] | None =
     if r[0] <= 2.0 <= r[-1]:
         j = int(np.argmin(np.abs(r - 2.0)))
         h = float(chart.threshold[j]) if threshold else float("nan")
-        y = (h if np.isfinite(h) else a[0]) + 0.08 * (a[-1] - a[0])
-        ax.annotate("principal tongue\nωe = 2ω0", (2.0, min(y, a[-1])), ha="center",
-                    va="bottom", fontsize="small")  # fmt: skip
+        tip = min(h if np.isfinite(h) else a[0], a[-1])
+        # beside the tip and below it where there is room (no tongue reaches below its tip),
+        # pointing at it: centred above it the text lay on the threshold line and the cells
+        below = tip - a[0] > 0.15 * (a[-1] - a[0])
+        ax.annotate("principal tongue\nωe = 2ω0", (2.0, tip), xytext=(24, -4 if below else 8),
+                    textcoords="offset points", ha="left", va="top" if below else "bottom",
+                    fontsize="small",
+                    arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.8})  # fmt: skip
     ax.set_xlabel(_RATIO)
     ax.set_ylabel(_amplitude_label(chart.k1_per_amplitude, chart.natural_frequency**2))
     ax.set_title(f"Stability of upright (d1 = {chart.damping:g} 1/s, ω0 = "
@@ -124,8 +129,9 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
     if units == "deg":
         amplitude = np.degrees(amplitude)
     panels = result.x0.size
+    # constrained: the notes' lines above each panel stay on the canvas of a plain savefig
     figure, axes = plt.subplots(1, panels, figsize=(5.2 * panels + 1.0, 4.3), squeeze=False,
-                                sharey=True)  # fmt: skip
+                                sharey=True, layout="constrained")  # fmt: skip
     r, a = result.frequency_ratio, result.amplitude
     top = float(np.nanmax(amplitude)) if np.any(np.isfinite(amplitude)) else 1.0
     linear: Any = result.chart() if chart and r.size > 1 and a.size > 1 else None
@@ -140,8 +146,11 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
             ax.pcolormesh(r, a, np.where(stopped[k], 0.5, np.nan), shading="nearest",
                           cmap="Greys", vmin=0.0, vmax=1.0)  # fmt: skip
         notes = ["capsized: black"] if capsized[k].any() else []
-        if stopped[k].any():
-            notes.append("left the GZ table or overflowed: grey")
+        if stopped[k].any():  # the words of what happened there
+            left = (result.out_of_range.reshape(amplitude.shape)[k] & stopped[k]).any()
+            ran = (result.non_finite.reshape(amplitude.shape)[k] & stopped[k]).any()
+            what = " or ".join(["left the GZ table"] * bool(left) + ["overflowed"] * bool(ran))
+            notes.append(f"{what or 'stopped'}: grey")
         marks = []
         for cells, marker, colour, note in (
             (growing[k], "x", "tab:red", "× growing"),
@@ -158,10 +167,14 @@ def parametric_roll(result: ParametricRollMap, path: str | os.PathLike[str] | No
             ax.contour(r, a, linear.unstable.astype(float), levels=[0.5], colors="w",
                        linewidths=1.0, linestyles="--")  # fmt: skip
         x0 = result.x0[k] if units == "rad" else np.degrees(result.x0[k])
-        title = f"x0 = {x0:.3g} {units}" + ("\n" + "; ".join(notes) if notes else "")
+        # a note a line: on one line the notes of two panels ran into each other
+        title = "\n".join([f"x0 = {x0:.3g} {units}", *notes])
         ax.set_title(title, fontsize="medium")
         ax.set_xlabel(_RATIO)
-    axes[0][0].set_ylabel("parametric amplitude a (-)")
+    # the chart's name for the amplitude (h = k1/k0 in the Mathieu form), as beside it
+    axes[0][0].set_ylabel("parametric amplitude a (-)" if linear is None else
+                          _amplitude_label(linear.k1_per_amplitude,
+                                           linear.natural_frequency**2))  # fmt: skip
     if mesh is not None:
         figure.colorbar(mesh, ax=list(axes[0]), label=f"steady roll amplitude ({units})")
     if linear is not None:

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ._base import figure_and_axes, save_figure
+from ._base import figure_and_axes, legend_below, save_figure
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -24,8 +24,10 @@ _LABELS = {
     "first_harmonic": "first-harmonic amplitude (rad)",
     "phase": "phase lag behind the wave moment (rad)",
 }
-_SWEEP_MARKERS = {"up": ("^", "tab:green", "sweep up (RK4)"),
-                  "down": ("v", "tab:red", "sweep down (RK4)"),
+# Okabe and Ito's bluish green and reddish purple, apart from each other, the curve's blue and
+# the folds' orange for colour-blind readers too (tab:green and tab:red merge for deuteranopes)
+_SWEEP_MARKERS = {"up": ("^", "#009E73", "sweep up (RK4)"),
+                  "down": ("v", "#CC79A7", "sweep down (RK4)"),
                   "grid": (".", "0.3", "RK4 from a grid of states")}  # fmt: skip
 
 
@@ -86,7 +88,7 @@ def frequency_response(
         if sweep is not None:
             _draw_sweep(ax, sweep)
         ax.set_ylim(bottom=0.0)
-        ax.secondary_yaxis("right", functions=(np.degrees, np.radians)).set_ylabel("(deg)")
+        ax.secondary_yaxis("right", functions=(np.degrees, np.radians)).set_ylabel("max |x| (deg)")
     name = "encounter frequency We" if parametric else "wave frequency W"
     ax.set_xlabel(f"{name} (rad/s)")
     w0 = _natural_frequency(curve)
@@ -102,7 +104,8 @@ def frequency_response(
         top.set_xlabel("tuning We/ω0" if parametric else "tuning W/ω0", fontsize=8)
     ax.set_ylabel(_LABELS[quantity])
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    # below the axes: inside, "best" still fell on the unstable branch and the jump arrows
+    legend_below(ax, fontsize=8, ncol=2)
     if parametric:
         title = f"parametric roll (at We/2), H = {curve.harmonics}"
     else:
@@ -169,12 +172,17 @@ def _upright_is_stable(curve: FrequencyResponse, frequency: float) -> bool:
 
 
 def _draw_folds(ax: Any, curve: FrequencyResponse, name: str) -> None:
-    """Folds as markers, with the jump they cause as an arrow to the other stable response."""
-    marked = False
-    for fold in curve.folds:
+    """Folds as markers, with the jump they cause as an arrow to the other stable response; the
+    kind and frequency of each (the first four) in the legend, since text beside the arrows
+    fell on the curve and, for a hardening curve whose jumps face each other, on each other.
+    """
+    shown = 4
+    for k, fold in enumerate(curve.folds):
+        what = "no jump" if fold.kind == "none" else fold.kind
+        label = (f"fold, {what} at {name} = {fold.frequency:.4g} rad/s" if k < shown
+                 else "further folds" if k == shown else None)  # fmt: skip
         ax.plot(fold.frequency, fold.amplitude, "o", color="tab:orange", markersize=5,
-                label=None if marked else "fold")  # fmt: skip
-        marked = True
+                label=label)  # fmt: skip
         if fold.kind == "none":
             continue
         targets = curve.at(fold.frequency)
@@ -191,11 +199,6 @@ def _draw_folds(ax: Any, curve: FrequencyResponse, name: str) -> None:
         target = float(candidates.min() if up else candidates.max())
         ax.annotate("", xy=(fold.frequency, target), xytext=(fold.frequency, fold.amplitude),
                     arrowprops={"arrowstyle": "->", "color": "tab:orange", "lw": 1.0})  # fmt: skip
-        # jump-up labels right of their arrow, jump-down left, clear of the curve between
-        ax.annotate(f"{fold.kind}\n{name} = {fold.frequency:.4g}",
-                    (fold.frequency, 0.5 * (target + fold.amplitude)), fontsize=7,
-                    color="tab:orange", xytext=(5 if up else -5, 0), textcoords="offset points",
-                    va="center", ha="left" if up else "right")  # fmt: skip
 
 
 def _draw_backbone(ax: Any, curve: FrequencyResponse, backbone: Any) -> None:
