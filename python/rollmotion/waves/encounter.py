@@ -312,7 +312,7 @@ def encountered(
         and 0 where they are met, so that the grid is fine where the energy is.
     points : int, optional
         Wave frequencies of the default grid: twice the spectrum's, and at least
-        :data:`ENCOUNTER_POINTS`; at most :data:`MAX_ENCOUNTER_POINTS` (about 1 GB at the
+        :data:`ENCOUNTER_POINTS`; at most ``MAX_ENCOUNTER_POINTS`` (10⁷) (about 1 GB at the
         peak), or the spectrum's own where it has more. Not with ``frequency``.
     gravity : float
         g (m/s²).
@@ -329,7 +329,7 @@ def encountered(
     -----
     RangeWarning
         When the grid's variance, m1 or m2 differs from the exact ∫|ωe|ⁿ·S dω of the
-        spectrum (n = 0, 1, 2) by more than :data:`MOMENT_TOLERANCE` relative: a grid that
+        spectrum (n = 0, 1, 2) by more than ``MOMENT_TOLERANCE`` (1e-3) relative: a grid that
         misses part of the spectrum met, or is too coarse for it (give more ``points``). A
         grid coarse only where a ship's resonance is met is not seen by these moments (200
         equally spaced ωe in bow seas put a linear ship's roll rms 7 % off, unwarned): the
@@ -528,7 +528,7 @@ def oblique_sea(
         From :func:`encountered`, for a grid too coarse for the spectrum met; and where the
         ship's resonance (√k0) is met also by short waves beyond the spectrum's grid (from
         abaft the beam, ω2 < 1/a < ω3) whose closed-form tail holds more than
-        :data:`RESONANCE_TAIL_TOLERANCE` of |H|²·S_e over the resonance: that roll is left out
+        ``RESONANCE_TAIL_TOLERANCE`` (1e-2) of |H|²·S_e over the resonance: that roll is left out
         (at 60° and 6 m/s in a Tp 10 s JONSWAP, waves of 3.81 rad/s past the default 3.77:
         σx 0.287 rad, 0.296 with the grid to 10·ωp). In 384 cases (4 ships, Tp 6 to 16 s, U −5
         to 15 m/s, β 10° to 390°) it warned on the 68 whose σx moved by more than 0.5 % with
