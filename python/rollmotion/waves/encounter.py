@@ -312,7 +312,7 @@ def encountered(
         and 0 where they are met, so that the grid is fine where the energy is.
     points : int, optional
         Wave frequencies of the default grid: twice the spectrum's, and at least
-        :data:`ENCOUNTER_POINTS`; at most ``MAX_ENCOUNTER_POINTS`` (10⁷) (about 1 GB at the
+        :data:`ENCOUNTER_POINTS`; at most ``MAX_ENCOUNTER_POINTS``, 10⁷ (about 1 GB at the
         peak), or the spectrum's own where it has more. Not with ``frequency``.
     gravity : float
         g (m/s²).
