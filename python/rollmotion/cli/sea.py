@@ -24,7 +24,8 @@ def add(sub: Any) -> None:
         "coefficient options) in a JONSWAP or Pierson-Moskowitz sea (DNV-RP-C205) or a "
         "spectrum from a CSV file, one realisation per trajectory (rm.sweep with "
         "sea=rm.waves.Seaway) in beam seas or, with --heading and --speed, in the sea met under "
-        "way (rm.waves.oblique_sea), and prints the capsize probability and rate with their 95 % "
+        "way (rm.waves.oblique_sea; short-crested with --spreading, rm.waves.short_crested_sea), "
+        "and prints the capsize probability and rate with their 95 % "
         "intervals, the significant roll amplitude and the spectral (linear and equivalent "
         "linear) estimates. Angles in rad, times in s. The file's [initial] x0, v0 and [run] "
         "t_end (the exposure), dt, capsize_angle are used too, options winning.",
@@ -261,7 +262,8 @@ def _encounter(args: argparse.Namespace, excitation: Any) -> list[str]:
         return []
     return [
         f"heading {args.heading:g} deg, speed {args.speed:g} m/s{spread}: the roll moment is met "
-        f"at the frequency of encounter (its peak at {excitation.peak_frequency:.4g} rad/s)"
+        f"at the frequency of encounter (its density is largest at "
+        f"{excitation.peak_frequency:.4g} rad/s)"
     ]
 
 
