@@ -205,18 +205,20 @@ def short_crested_sea(
             f"heading = {shown(beta)}, spreading = {spreading}: no direction has a slope "
             "across the ship"
         )
-    exact = np.zeros(3)
+    share = sum(c for _, c in parts)  # E[sin²(β + θ)]
     if all(a == 0.0 for a, _ in parts):  # at rest: every direction is met on the wave grid
-        grid, density = w, s_f * sum(c for _, c in parts)
+        grid, density = w, s_f * share
     else:
         grid = _grid(w, [a for a, _ in parts])
         density = np.zeros(len(grid))
         for a, c in parts:
             density += c * met_density(w, s_f, a, grid)
+    # m0 is the same in every direction; m1, m2 are each direction's own
+    exact = np.array([float(np.trapezoid(s_f, w)) * share, 0.0, 0.0])
     beyond = within = 0.0
     far = math.inf
     for a, c in parts:
-        exact += c * np.array(met_moments(w, s_f, a))
+        exact[1:] += c * np.array(met_moments(w, s_f, a))
         # the waves beyond the grid that meet the resonance, as oblique_sea warns of them
         out, inside, shortest = resonance_tail(spectrum, across, model, a)
         beyond, within, far = beyond + c * out, within + c * inside, min(far, shortest)

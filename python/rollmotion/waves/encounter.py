@@ -367,7 +367,7 @@ def encountered(
         grid = _default_grid(w, branches, count)
     with np.errstate(over="ignore"):
         finite = bool(np.all(np.isfinite(grid))) and math.isfinite(4.0 * abs(a) * grid[-1])
-    if grid.size and not finite:
+    if not finite:
         if frequency is not None:
             raise InvalidArgumentError(
                 f"frequency[-1] = {shown(grid[-1])}: 4·ωe·U·cos β/g overflows a float "
@@ -669,6 +669,8 @@ def met_density(w: FloatArray, s: FloatArray, a: float, grid: FloatArray) -> Flo
     return _density(w, s, _Branches(a), grid)
 
 
-def met_moments(w: FloatArray, s: FloatArray, a: float) -> tuple[float, float, float]:
-    """The exact (m0, m1, m2) = ∫|ωe|ⁿ·S dω of the piecewise-linear S on ``w`` met with a."""
-    return (float(np.trapezoid(s, w)), *_exact_moments(w, s, _Branches(a)))
+def met_moments(w: FloatArray, s: FloatArray, a: float) -> tuple[float, float]:
+    """The exact (m1, m2) = ∫|ωe|ⁿ·S dω of the piecewise-linear S on ``w`` met with a (m0 is
+    the trapezoid of S on ``w``, whatever a).
+    """
+    return _exact_moments(w, s, _Branches(a))
